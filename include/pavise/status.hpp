@@ -1,0 +1,50 @@
+#pragma once
+//! @file status.hpp
+//! How a runtime call ended. Every public runtime function returns a Status (or a result carrying one);
+//! none throws, aborts or returns NaN for bad input.
+
+#include <cstdint>
+
+namespace pavise {
+
+//! Outcome of a runtime call. Values are stable: they are part of the JSON output and of the firmware ABI.
+//! Append new values at the end of their group; never renumber.
+enum class Status : std::uint8_t {
+  // --- success ---------------------------------------------------------------------------------------------------
+  kOk = 0,                   //!< The call did what it was asked.
+
+  // --- misuse: the caller passed something the contract excludes -------------------------------------------------
+  kInvalidInput = 10,        //!< NaN, Inf, or a value outside the documented range (see docs/status.md).
+  kInvalidSurface = 11,      //!< The protective surface itself is malformed (radius <= 0, half-angle outside (0, pi]).
+  kTableMismatch = 12,       //!< A table was built for a different schema or robot model.
+
+  // --- landing prediction ----------------------------------------------------------------------------------------
+  kMissesSphere = 20,        //!< The parabola never enters the sphere for t > 0.
+  kOutsideCap = 21,          //!< The parabola enters the sphere, but outside the cap's half-angle.
+  kStartsInside = 22,        //!< The object starts inside the sphere (or on it, moving inward).
+
+  // --- kinematics ------------------------------------------------------------------------------------------------
+  kUnreachable = 30,         //!< No joint configuration reaches the pose (for this free angle).
+  kOutsideJointLimits = 31,  //!< Solutions exist, but none lies within the soft joint limits.
+  kDegenerate = 32,          //!< A kinematic singularity leaves the solution undetermined (e.g. wrist on the pan axis).
+
+  // --- planning --------------------------------------------------------------------------------------------------
+  kNotCovered = 40,          //!< No subregion of the table covers any goal candidate.
+  kInCollision = 41,         //!< The goal configuration is in collision (not part of the verified goal set).
+  kLate = 42,                //!< A plan was found, but the shield arrives after the object does.
+  kBudgetExhausted = 43,     //!< A named compile-time bound was hit (a table violated its own proven bound).
+  kCapacityExceeded = 44,    //!< A fixed-capacity output could not hold the result.
+};
+
+//! A short, constant English description of a status; never null. Unknown values give "unknown status".
+const char* to_string(Status status) noexcept;
+
+//! A stable snake_case identifier for a status (used as the JSON "status" field); never null.
+const char* status_name(Status status) noexcept;
+
+//! True for statuses that describe caller misuse rather than an outcome of the physics or the tables.
+constexpr bool is_misuse(Status s) noexcept {
+  return static_cast<std::uint8_t>(s) >= 10 && static_cast<std::uint8_t>(s) < 20;
+}
+
+}  // namespace pavise

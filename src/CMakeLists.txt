@@ -1,0 +1,32 @@
+include(PaviseWarnings)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Sources are the algorithm stages in this folder plus the generated tables in gen/.
+# A glob keeps stage files and regenerated tables from needing CMake edits; CONFIGURE_DEPENDS re-globs on build.
+file(GLOB PAVISE_RUNTIME_SOURCES CONFIGURE_DEPENDS
+     "${PROJECT_SOURCE_DIR}/src/*.cpp"
+     "${PROJECT_SOURCE_DIR}/gen/*.cpp")
+
+add_library(pavise_runtime STATIC ${PAVISE_RUNTIME_SOURCES})
+add_library(pavise::runtime ALIAS pavise_runtime)
+set_target_properties(pavise_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME pavise)
+
+target_include_directories(pavise_runtime
+  PUBLIC  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+          $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/gen>
+          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pavise/gen>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pavise_runtime PUBLIC Eigen3::Eigen)
+target_compile_features(pavise_runtime PUBLIC cxx_std_17)
+pavise_target_warnings(pavise_runtime)
+pavise_runtime_flags(pavise_runtime)
+pavise_sanitize(pavise_runtime)
+# Eigen must never size anything at run time; this also keeps it from pulling in iostream-based asserts.
+target_compile_definitions(pavise_runtime PUBLIC EIGEN_MPL2_ONLY)
+if(PAVISE_ALLOC_TRAP)
+  # Lets a test turn any Eigen heap allocation into an assertion failure (Eigen::internal::set_is_malloc_allowed).
+  # Eigen reports through eigen_assert, which NDEBUG silences; in this build it traps instead, so an Eigen
+  # allocation inside a NoHeapScope fails even before the malloc wrapper sees it.
+  target_compile_definitions(pavise_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC "eigen_assert(x)=((x)?(void)0:__builtin_trap())")
+endif()

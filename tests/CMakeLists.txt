@@ -1,0 +1,74 @@
+include(PaviseWarnings)
+
+# GoogleTest: Debian's prebuilt library natively; built from Debian's sources (/usr/src/googletest) when
+# cross-compiling, so the aarch64 tests link an aarch64 gtest.
+if(CMAKE_CROSSCOMPILING)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  set(PAVISE_GTEST gtest)
+else()
+  find_package(GTest REQUIRED)
+  set(PAVISE_GTEST GTest::gtest)
+endif()
+
+# Test support: the heap trap and the suite-size flags, shared by every test executable.
+add_library(pavise_test_support STATIC support/alloc_trap.cpp support/test_main.cpp)
+target_include_directories(pavise_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(pavise_test_support PUBLIC pavise::runtime ${PAVISE_GTEST})
+pavise_sanitize(pavise_test_support)
+# Route every C allocation in the test executables through the trap (see support/alloc_trap.cpp).
+target_link_options(pavise_test_support INTERFACE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)
+if(CMAKE_CROSSCOMPILING)
+  # Static executables run under qemu-user without a target sysroot.
+  target_link_options(pavise_test_support INTERFACE -static)
+endif()
+
+# pavise_add_test(NAME <name> SOURCES <files...> [ARGS <ctest args...>] [LIBS <libs...>] [LABELS <labels...>])
+# Adds a gtest executable linked with the runtime and the test support, and registers it with ctest.
+function(pavise_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;ARGS;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE pavise_test_support ${T_LIBS})
+  pavise_target_warnings(${T_NAME})
+  pavise_sanitize(${T_NAME})
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} --scale=${PAVISE_TEST_SCALE})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+# ---- runtime tests (run natively and under qemu-aarch64) ------------------------------------------------------
+pavise_add_test(NAME test_foundation SOURCES test_foundation.cpp LABELS runtime)
+
+# ---- source checks (host only) --------------------------------------------------------------------------------
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME check_heap_free
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_heap_free.py
+                   ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  # The check must be able to fail: run it on a fixture full of violations and expect failure.
+  add_test(NAME check_heap_free_catches_violations
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_heap_free.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/heap_violations)
+  set_tests_properties(check_heap_free_catches_violations PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(check_heap_free check_heap_free_catches_violations PROPERTIES LABELS "lint")
+
+  # One-include compile check per public header: each header must stand alone.
+  file(GLOB _pavise_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pavise/*.hpp)
+  set(_header_check_sources)
+  foreach(h ${_pavise_public_headers})
+    get_filename_component(_n ${h} NAME_WE)
+    set(_src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${_n}.cpp)
+    file(WRITE ${_src}.in "#include <pavise/${_n}.hpp>\n#include <pavise/${_n}.hpp>\n")
+    configure_file(${_src}.in ${_src} COPYONLY)
+    list(APPEND _header_check_sources ${_src})
+  endforeach()
+  add_library(pavise_header_check OBJECT ${_header_check_sources})
+  target_link_libraries(pavise_header_check PRIVATE pavise::runtime)
+  pavise_target_warnings(pavise_header_check)
+  target_compile_options(pavise_header_check PRIVATE -fno-exceptions -fno-rtti)
+endif()
+
+if(PAVISE_BUILD_HOST_TOOLS AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(host)
+endif()

@@ -1,0 +1,34 @@
+// gtest main that also takes the suite-size flags of cases.hpp.
+#include "cases.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+
+namespace {
+std::size_t g_cases_override = 0;
+double g_scale = 1.0;
+std::uint64_t g_seed = 20261213u;
+}  // namespace
+
+namespace pavise_test {
+std::size_t cases(std::size_t ci_default) noexcept {
+  if (g_cases_override > 0) return g_cases_override;
+  const double n = static_cast<double>(ci_default) * g_scale;
+  return n < 1.0 ? 1u : static_cast<std::size_t>(n);
+}
+std::uint64_t seed() noexcept { return g_seed; }
+}  // namespace pavise_test
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--cases=", 8) == 0) g_cases_override = std::strtoull(argv[i] + 8, nullptr, 10);
+    else if (std::strncmp(argv[i], "--scale=", 8) == 0) g_scale = std::strtod(argv[i] + 8, nullptr);
+    else if (std::strncmp(argv[i], "--seed=", 7) == 0) g_seed = std::strtoull(argv[i] + 7, nullptr, 10);
+  }
+  // Death tests must fork+exec under qemu-user as well as natively.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  return RUN_ALL_TESTS();
+}

@@ -19,3 +19,7 @@ add_executable(pavise ${PAVISE_CLI_SOURCES})
 target_link_libraries(pavise PRIVATE pavise_host CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
+
+if(PAVISE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

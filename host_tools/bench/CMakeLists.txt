@@ -1,0 +1,20 @@
+# Benchmarks (Google Benchmark or p50/p99/max harnesses). Never timed unit tests: ctest only smoke-runs each one
+# briefly (label bench_smoke) so they keep building and running; the figures come from running them by hand.
+find_package(benchmark REQUIRED)
+
+# pavise_add_benchmark(NAME <name> SOURCES <files...> [LIBS <libs...>] [SMOKE_ARGS <args...>])
+function(pavise_add_benchmark)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS;SMOKE_ARGS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE pavise_host benchmark::benchmark ${B_LIBS})
+  pavise_target_warnings(${B_NAME})
+  if(NOT B_SMOKE_ARGS)
+    set(B_SMOKE_ARGS --benchmark_min_time=0.001)
+  endif()
+  if(PAVISE_BUILD_TESTS)
+    add_test(NAME smoke_${B_NAME} COMMAND ${B_NAME} ${B_SMOKE_ARGS})
+    set_tests_properties(smoke_${B_NAME} PROPERTIES LABELS bench_smoke)
+  endif()
+endfunction()
+
+# ---- benchmarks, one line each --------------------------------------------------------------------------------

@@ -25,8 +25,12 @@ pavise_sanitize(pavise_runtime)
 # Eigen must never size anything at run time; this also keeps it from pulling in iostream-based asserts.
 target_compile_definitions(pavise_runtime PUBLIC EIGEN_MPL2_ONLY)
 if(PAVISE_ALLOC_TRAP)
-  # Lets a test turn any Eigen heap allocation into an assertion failure (Eigen::internal::set_is_malloc_allowed).
-  # Eigen reports through eigen_assert, which NDEBUG silences; in this build it traps instead, so an Eigen
-  # allocation inside a NoHeapScope fails even before the malloc wrapper sees it.
-  target_compile_definitions(pavise_runtime PUBLIC EIGEN_RUNTIME_NO_MALLOC "eigen_assert(x)=((x)?(void)0:__builtin_trap())")
+  # Lets a test turn any Eigen heap allocation into a failure (Eigen::internal::set_is_malloc_allowed). Eigen
+  # reports through eigen_assert, which NDEBUG silences; in this build it traps instead, so an Eigen allocation
+  # inside a NoHeapScope fails even before the malloc wrapper sees it. A forced include, because a function-like
+  # macro cannot be passed portably with -D.
+  set(_trap_cfg ${PROJECT_BINARY_DIR}/pavise_alloc_trap_config.h)
+  file(WRITE ${_trap_cfg}.in "#pragma once\n#define EIGEN_RUNTIME_NO_MALLOC 1\n#define eigen_assert(x) ((x) ? (void)0 : __builtin_trap())\n")
+  configure_file(${_trap_cfg}.in ${_trap_cfg} COPYONLY)
+  target_compile_options(pavise_runtime PUBLIC "SHELL:-include ${_trap_cfg}")
 endif()

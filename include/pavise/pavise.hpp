@@ -6,3 +6,4 @@
 #include <pavise/status.hpp>
 #include <pavise/assert.hpp>
 #include <pavise/fixed_vector.hpp>
+#include <pavise/types.hpp>

@@ -1,0 +1,55 @@
+#include "throws.hpp"
+
+#include <cmath>
+
+namespace pavise_host {
+
+ThrowSampler::ThrowSampler(std::uint64_t seed, ThrowDistribution dist) : state_(seed), dist_(dist) {}
+
+double ThrowSampler::uniform(double lo, double hi) {
+  // SplitMix64 (Steele, Lea, Flood 2014): tiny, statistically sound for this use, and identical everywhere.
+  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  const double u = static_cast<double>(z >> 11) * 0x1.0p-53;  // exact: 53 random bits in [0, 1)
+  return lo + (hi - lo) * u;
+}
+
+Throw ThrowSampler::next() {
+  Throw t;
+  t.index = index_++;
+  t.azimuth = uniform(dist_.azimuth_min, dist_.azimuth_max);
+  t.speed = uniform(dist_.speed_min, dist_.speed_max);
+  t.height = uniform(dist_.height_min, dist_.height_max);
+  t.pitch = uniform(dist_.pitch_min, dist_.pitch_max);
+
+  // The object flies straight at the robot: horizontally along -u, u the unit vector toward the start point.
+  const pavise::Vec3 u(std::cos(t.azimuth), std::sin(t.azimuth), 0.0);
+  // Arrival point: on the ray rho * u at the aimed height, on the sphere, the outer intersection (the one an
+  // object coming from the arc meets first): |rho u + (0,0,h) - c|^2 = R^2, a quadratic in rho.
+  const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, t.height) - dist_.centre;
+  const double b = u.dot(w);
+  const double c = w.squaredNorm() - dist_.radius * dist_.radius;
+  const double disc = b * b - c;  // > 0 for heights within the sphere's vertical extent, which 0.4..1.6 m is
+  const double rho = -b + std::sqrt(disc);
+  t.aimed_point = rho * u + pavise::Vec3(0.0, 0.0, t.height);
+
+  // Simulate backward from the arrival: horizontal speed constant, vertical under gravity.
+  t.aimed_time = (dist_.arc_radius - rho) / t.speed;
+  const double vz_arrival = t.speed * std::tan(t.pitch);
+  const double vz0 = vz_arrival + dist_.gravity * t.aimed_time;
+  const double z0 = t.height - vz0 * t.aimed_time + 0.5 * dist_.gravity * t.aimed_time * t.aimed_time;
+  t.start.position = dist_.arc_radius * u + pavise::Vec3(0.0, 0.0, z0);
+  t.start.velocity = -t.speed * u + pavise::Vec3(0.0, 0.0, vz0);
+  return t;
+}
+
+std::vector<Throw> ThrowSampler::take(std::size_t n) {
+  std::vector<Throw> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(next());
+  return out;
+}
+
+}  // namespace pavise_host

@@ -1,0 +1,294 @@
+// Closed-form IK of the PR2 right arm with the upper-arm roll q3 fixed (pr2.md section 4, variant A; derivation
+// in docs/robot.md). Frame: torso_lift_link, wrist centre w relative to the shoulder-pan origin.
+//
+//   w = Rz(q1) (a1 ex + Ry(q2) v),   v = (d3 + d5 c4, d5 s3 s4, -d5 c3 s4)   (the wrist seen from the lift point)
+//
+// |w|^2 = a1^2 + |v|^2 + 2 a1 h with h = c2 vx + s2 vz, so h = K + L c4 is LINEAR in c4; h^2 + wz^2 = vx^2 + vz^2
+// then gives a quadratic in c4. Because h keeps its sign (it is not squared away), each root gives exactly one
+// (q2, q1): no spurious roots to filter, unlike the cosine-equation route. The wrist is an X-Y-X Euler set.
+#include <pavise/ik.hpp>
+
+#include <pavise/robot.hpp>
+
+#include "detail/arm_geometry.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+namespace pavise {
+namespace {
+
+constexpr double kA1 = pr2::kShoulderOffset;
+constexpr double kD3 = pr2::kUpperArmLength;
+constexpr double kD5 = pr2::kForearmLength;
+constexpr int kElbowRoots = 2;   // quadratic in cos(q4)
+constexpr int kElbowSigns = 2;   // q4 = -acos, +acos
+constexpr int kWristSigns = 2;   // sin(q6) < 0, > 0
+static_assert(kElbowRoots * kElbowSigns * kWristSigns == static_cast<int>(kMaxIkSolutions), "branch count");
+//! A discriminant above -this * (b^2 + |4ac|) counts as a double root (rounding at the workspace boundary) [-].
+constexpr double kDiscriminantTolerance = 1e-12;
+
+inline bool within(int joint, double v) noexcept {
+  const std::size_t k = static_cast<std::size_t>(joint);
+  return v >= pr2::kSoftLower[k] && v <= pr2::kSoftUpper[k];
+}
+
+//! Roots of the elbow quadratic closer than this (in cos q4) trigger the Newton polish [-].
+constexpr double kFoldRootGap = 1e-2;
+//! Newton steps of the polish: one already takes a 1e-9 rad error to rounding level (quadratic convergence).
+constexpr int kFoldPolishSteps = 1;
+
+//! Shoulder pan, lift and elbow angles with their cosines and sines.
+struct ArmAngles {
+  double q1 = 0, q2 = 0, q4 = 0, c1 = 1, s1 = 0, c2 = 1, s2 = 0, c4 = 1, s4 = 0;
+};
+
+//! Wrist centre relative to the pan origin for joints 1, 2, 4 (joint 3 given by c3, s3).
+inline Vec3 wrist_centre(const ArmAngles& a, double c3, double s3) noexcept {
+  const double vx = kD3 + kD5 * a.c4, vy = kD5 * s3 * a.s4, vz = -kD5 * c3 * a.s4;
+  const double rx = kA1 + a.c2 * vx + a.s2 * vz;  // radial reach of the wrist in the pan frame
+  const double rz = -a.s2 * vx + a.c2 * vz;
+  return Vec3(a.c1 * rx - a.s1 * vy, a.s1 * rx + a.c1 * vy, rz);
+}
+
+//! One Newton step on wrist_centre(q1, q2, q4) = w with the analytic Jacobian (columns: axis x (point - axis point)).
+void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
+  const Vec3 f = wrist_centre(a, c3, s3);
+  const Vec3 lift_axis(-a.s1, a.c1, 0.0);
+  const Vec3 lift_point(kA1 * a.c1, kA1 * a.s1, 0.0);
+  const Vec3 upper_dir(a.c1 * a.c2, a.s1 * a.c2, -a.s2);       // Rz(q1) Ry(q2) ex
+  const Vec3 col2(a.c1 * a.s2, a.s1 * a.s2, a.c2);             // Rz(q1) Ry(q2) ez
+  const Vec3 elbow_axis = c3 * lift_axis + s3 * col2;          // Rz(q1) Ry(q2) Rx(q3) ey
+  const Vec3 elbow_point = lift_point + kD3 * upper_dir;
+  Mat3 j;
+  j.col(0) = Vec3(-f.y(), f.x(), 0.0);  // ez x f
+  j.col(1) = lift_axis.cross(f - lift_point);
+  j.col(2) = elbow_axis.cross(f - elbow_point);
+  const double det = j.determinant();
+  if (!(std::fabs(det) > 1e-30)) return;  // exactly singular: keep the closed-form values
+  const Vec3 d = j.inverse() * (w - f);
+  a.q1 = robot::wrap_once(a.q1 + d(0));
+  a.q2 += d(1);
+  a.q4 += d(2);
+  a.c1 = std::cos(a.q1);
+  a.s1 = std::sin(a.q1);
+  a.c2 = std::cos(a.q2);
+  a.s2 = std::sin(a.q2);
+  a.c4 = std::cos(a.q4);
+  a.s4 = std::sin(a.q4);
+}
+
+bool valid_pose(const Pose& pose) noexcept {
+  const Vec3& p = pose.position;
+  // Written so NaN fails every comparison.
+  if (!(p.norm() <= kIkMaxPositionMagnitude)) return false;
+  const Mat3& r = pose.rotation;
+  const Mat3 e = r.transpose() * r - Mat3::Identity();
+  if (!(e.cwiseAbs().maxCoeff() <= kIkOrthonormalityTolerance)) return false;
+  return r.determinant() > 0.0;
+}
+
+}  // namespace
+
+Pose wrist_in_torso_from_shield(const Pose& shield) noexcept {
+  Pose w;
+  if constexpr (detail::mount_is_identity()) {
+    w.rotation = shield.rotation;
+  } else {
+    w.rotation = shield.rotation * detail::mount_rotation().transpose();
+  }
+  w.position = shield.position - w.rotation * detail::wrist_to_shield() - detail::torso_origin();
+  return w;
+}
+
+std::size_t select_ik_solution(const FixedVector<JointVector, kMaxIkSolutions>& solutions) noexcept {
+  std::size_t best = 0;
+  double best_d = 0.0;
+  for (std::size_t n = 0; n < solutions.size(); ++n) {
+    double d = 0.0;
+    for (int i = 0; i < kArmJoints; ++i) {
+      if (i == 2) continue;  // the free angle: identical in every solution
+      const double e = robot::joint_difference(i, solutions[n](i), pr2::kIkSelectionReference[static_cast<std::size_t>(i)]);
+      d += e * e;
+    }
+    if (n == 0 || d < best_d - kIkSelectionTieTolerance) {
+      best = n;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// The closed form proper; the caller has validated the pose and the free angle is finite.
+Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) noexcept {
+  out.solutions.clear();
+  out.selected = 0;
+  if (!within(2, free_angle)) return out.status = Status::kOutsideJointLimits;
+
+  const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
+  const double wz = w.z();
+  const double wxy2 = w.x() * w.x() + w.y() * w.y();
+  const double s3 = std::sin(free_angle);
+  const double c3 = std::cos(free_angle);
+
+  // h = K + L c4, and (K + L c4)^2 = (d3 + d5 c4)^2 + d5^2 c3^2 (1 - c4^2) - wz^2.
+  const double k = (wxy2 + wz * wz - kA1 * kA1 - kD3 * kD3 - kD5 * kD5) / (2.0 * kA1);
+  const double l = -kD3 * kD5 / kA1;
+  const double qa = l * l - kD5 * kD5 * s3 * s3;  // > 0 on the PR2 (|L| = 1.284 > d5), kept general
+  const double qb = 2.0 * (k * l - kD3 * kD5);
+  const double qc = k * k - kD3 * kD3 - kD5 * kD5 * c3 * c3 + wz * wz;
+
+  double roots[kElbowRoots] = {0.0, 0.0};
+  int n_roots = 0;
+  if (qa > 0.0) {
+    double disc = qb * qb - 4.0 * qa * qc;
+    if (disc < 0.0 && disc >= -kDiscriminantTolerance * (qb * qb + std::fabs(4.0 * qa * qc))) disc = 0.0;
+    if (disc >= 0.0) {
+      // Stable form: no cancellation between -b and sqrt(disc).
+      const double sq = std::sqrt(disc);
+      const double q = -0.5 * (qb + (qb >= 0.0 ? sq : -sq));
+      if (q != 0.0) {
+        const double r1 = q / qa;
+        const double r2 = qc / q;
+        roots[0] = r1 >= r2 ? r1 : r2;  // larger cos(q4) first: the less bent elbow
+        roots[1] = r1 >= r2 ? r2 : r1;
+        n_roots = disc > 0.0 ? 2 : 1;
+      } else {
+        n_roots = 1;  // b = 0 and disc = 0: the double root c4 = 0
+      }
+    }
+  } else if (qb != 0.0) {
+    roots[0] = -qc / qb;  // degenerate leading coefficient: linear (does not occur for the PR2 lengths)
+    n_roots = 1;
+  }
+
+  // Wrist centre on the pan axis: every q1 fits equally, so the configuration is undetermined.
+  if (wxy2 < kIkPanAxisTolerance * kIkPanAxisTolerance) {
+    for (int ri = 0; ri < n_roots; ++ri)
+      if (roots[ri] >= -1.0 && roots[ri] <= 1.0) return out.status = Status::kDegenerate;
+    return out.status = Status::kUnreachable;
+  }
+
+  const Mat3& rw = target.rotation;
+  bool exact_exists = false;  // an exact solution ignoring limits exists (=> kOutsideJointLimits, not kUnreachable)
+  bool degenerate = false;
+
+  // Two close elbow roots mean the target is near a fold of the position map (its Jacobian is nearly singular), where
+  // rounding in the closed form is amplified; those candidates get Newton steps on the exact position equations.
+  const bool near_fold = n_roots == 2 && roots[0] - roots[1] < kFoldRootGap;
+
+  for (int ri = 0; ri < n_roots; ++ri) {
+    const double c4_root = roots[ri];
+    if (!(c4_root >= -1.0 && c4_root <= 1.0)) continue;
+    const double h = k + l * c4_root;
+    const double abs_s4 = std::sqrt((1.0 - c4_root) * (1.0 + c4_root));
+    const double acos4 = std::acos(c4_root);
+    for (int es = 0; es < kElbowSigns; ++es) {
+      const double sign4 = es == 0 ? -1.0 : 1.0;
+      ArmAngles a;
+      a.q4 = sign4 * acos4;
+      a.c4 = c4_root;
+      a.s4 = sign4 * abs_s4;
+      exact_exists = true;
+      if (!within(3, a.q4)) continue;
+      {
+        const double vx = kD3 + kD5 * a.c4;
+        const double vy = kD5 * s3 * a.s4;
+        const double vz = -kD5 * c3 * a.s4;
+        // q2 from  c2 vx + s2 vz = h  and  c2 vz - s2 vx = wz  (unique; vx >= d3 - d5 > 0).
+        const double n2 = vx * vx + vz * vz;
+        const double c2 = (h * vx + wz * vz) / n2;
+        const double s2 = (h * vz - wz * vx) / n2;
+        a.q2 = std::atan2(s2, c2);
+        if (!within(1, a.q2)) continue;
+        const double m2 = std::sqrt(c2 * c2 + s2 * s2);
+        a.c2 = c2 / m2;
+        a.s2 = s2 / m2;
+        // q1 rotates (hx, vy) onto (wx, wy), where hx = a1 + c2 vx + s2 vz is the lift point's radial reach.
+        const double hx = kA1 + a.c2 * vx + a.s2 * vz;
+        const double u = w.x() * hx + w.y() * vy;
+        const double t = w.y() * hx - w.x() * vy;
+        a.q1 = std::atan2(t, u);
+        const double m1 = std::sqrt(u * u + t * t);
+        a.c1 = u / m1;
+        a.s1 = t / m1;
+      }
+      if (near_fold) {
+        for (int step = 0; step < kFoldPolishSteps; ++step) polish(w, c3, s3, a);
+        if (!within(1, a.q2) || !within(3, a.q4)) continue;
+      }
+      if (!within(0, a.q1)) continue;
+      // Cheap verification of the position part: the wrist centre from (q1, q2, q4).
+      if (!((wrist_centre(a, c3, s3) - w).squaredNorm() <= kIkVerifyTolerance * kIkVerifyTolerance)) continue;
+      const double c1 = a.c1, s1 = a.s1, c2 = a.c2, s2 = a.s2, c4 = a.c4, s4 = a.s4;
+      const double q1 = a.q1, q2 = a.q2, q4 = a.q4;
+
+      // Rotation of joints 1-4: Rz(q1) Ry(q2) Rx(q3) Ry(q4), built column by column.
+      Mat3 r = Mat3::Identity();
+      detail::rotate_local(r, 2, c1, s1);
+      detail::rotate_local(r, 1, c2, s2);
+      detail::rotate_local(r, 0, c3, s3);
+      detail::rotate_local(r, 1, c4, s4);
+      // G = r^T rw = Rx(q5) Ry(q6) Rx(q7): G00 = c6, G01 = s6 s7, G02 = s6 c7, G10 = s5 s6, G20 = -c5 s6.
+      const double g00 = r.col(0).dot(rw.col(0));
+      const double g01 = r.col(0).dot(rw.col(1));
+      const double g02 = r.col(0).dot(rw.col(2));
+      const double g10 = r.col(1).dot(rw.col(0));
+      const double g20 = r.col(2).dot(rw.col(0));
+      const double abs_s6 = std::sqrt(g01 * g01 + g02 * g02);
+      if (abs_s6 < kIkStraightWristTolerance) {
+        degenerate = true;
+        continue;
+      }
+      for (int ws = 0; ws < kWristSigns; ++ws) {
+        const double sign6 = ws == 0 ? -1.0 : 1.0;
+        const double q6 = std::atan2(sign6 * abs_s6, g00);
+        if (!within(5, q6)) continue;
+        const double q7 = std::atan2(sign6 * g01, sign6 * g02);
+        const double q5 = std::atan2(sign6 * g10, -sign6 * g20);
+        JointVector q;
+        q << q1, q2, free_angle, q4, q5, q6, q7;
+        const std::size_t slot = out.solutions.size();
+        if (!out.solutions.push_back(q)) break;  // cannot happen: capacity = branch count
+        out.branch[slot] = static_cast<std::uint8_t>((ri << 2) | (es << 1) | ws);
+      }
+    }
+  }
+
+  if (!out.solutions.empty()) {
+    out.selected = select_ik_solution(out.solutions);
+    return out.status = Status::kOk;
+  }
+  if (degenerate) return out.status = Status::kDegenerate;
+  return out.status = exact_exists ? Status::kOutsideJointLimits : Status::kUnreachable;
+}
+
+Status invalid(IkSolutions& out) noexcept {
+  out.solutions.clear();
+  out.selected = 0;
+  return out.status = Status::kInvalidInput;
+}
+
+}  // namespace
+
+Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions& out) noexcept {
+  if (!std::isfinite(free_angle) || !valid_pose(wrist_in_torso)) return invalid(out);
+  return solve_validated(wrist_in_torso, free_angle, out);
+}
+
+Status solve_ik(const Pose& shield, double free_angle, IkSolutions& out) noexcept {
+  // Validated before the frame change so a bad rotation is reported, not propagated.
+  if (!std::isfinite(free_angle) || !valid_pose(shield)) return invalid(out);
+  return solve_validated(wrist_in_torso_from_shield(shield), free_angle, out);
+}
+
+Status ik_selected(const Pose& shield, double free_angle, JointVector& q) noexcept {
+  IkSolutions all;
+  const Status s = solve_ik(shield, free_angle, all);
+  if (s == Status::kOk) q = all.solutions[all.selected];
+  return s;
+}
+
+}  // namespace pavise

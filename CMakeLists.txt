@@ -17,6 +17,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Before any add_subdirectory: host tools and the firmware register tests (benchmark smoke runs, image checks).
+if(PAVISE_BUILD_TESTS OR PAVISE_BUILD_FIRMWARE)
+  enable_testing()
+endif()
+
 # The runtime: Eigen only, heap-free, no exceptions, no RTTI.
 add_subdirectory(src)
 
@@ -25,11 +30,10 @@ if(PAVISE_BUILD_HOST_TOOLS)
 endif()
 
 if(PAVISE_BUILD_FIRMWARE)
-  add_subdirectory(host_tools/firmware)
+  add_subdirectory(host_tools/firmware)  # its image checks run under ctest even without PAVISE_BUILD_TESTS
 endif()
 
 if(PAVISE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 

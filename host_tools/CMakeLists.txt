@@ -4,13 +4,21 @@ include(PaviseWarnings)
 
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Collision world (lib/collision_world.cpp): FCL primitives from the URDF (urdfdom).
+find_package(fcl REQUIRED)
+find_package(urdfdom REQUIRED)
+
+# The robot model and the constants emitter (pavise_emit, pavise_emit_constants, target regen_constants).
+add_subdirectory(robot)
 
 # Everything the CLI's subcommands share lives in pavise_host (a static library), so tests can link it too.
 file(GLOB PAVISE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 add_library(pavise_host STATIC ${PAVISE_HOST_SOURCES})
 target_include_directories(pavise_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann_json)
+target_link_libraries(pavise_host PUBLIC pavise_emit)
 target_compile_definitions(pavise_host PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pavise_host PUBLIC fcl urdfdom::urdfdom_model)
 pavise_target_warnings(pavise_host)
 pavise_sanitize(pavise_host)
 
@@ -19,6 +27,8 @@ add_executable(pavise ${PAVISE_CLI_SOURCES})
 target_link_libraries(pavise PRIVATE pavise_host CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
+# Rewrites host_tools/robot/allowed_collisions.json after a URDF change (docs/collision.md).
+add_custom_target(regen_acm COMMAND pavise derive-acm WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} VERBATIM)
 
 if(PAVISE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

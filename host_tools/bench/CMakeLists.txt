@@ -18,3 +18,11 @@ function(pavise_add_benchmark)
 endfunction()
 
 # ---- benchmarks, one line each --------------------------------------------------------------------------------
+pavise_add_benchmark(NAME bench_quartic SOURCES bench_quartic.cpp)
+pavise_add_benchmark(NAME bench_collision SOURCES bench_collision.cpp LIBS fcl)
+# Analytic IK vs KDL NR_JL (TRAC-IK methodology) + Google Benchmarks of FK/IK. Full run: bench_ik (10,000 poses).
+find_package(orocos_kdl REQUIRED)
+find_package(kdl_parser REQUIRED)
+pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
+                     SMOKE_ARGS --poses=50 --benchmark_min_time=0.001)
+target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})

@@ -7,3 +7,10 @@
 #include <pavise/assert.hpp>
 #include <pavise/fixed_vector.hpp>
 #include <pavise/types.hpp>
+#include <pavise/quartic.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/kinematics.hpp>
+#include <pavise/ik.hpp>
+#include <pavise/lattice.hpp>
+#include <pavise/greedy_search.hpp>

@@ -1,1 +1,15 @@
 # Host-only tests: they compare the runtime against KDL, FCL and OMPL, or drive the CLI.
+
+# ---- robot: FK/IK against KDL (chain from the URDF via kdl_parser), generated constants up to date ---------------
+find_package(orocos_kdl REQUIRED)
+find_package(kdl_parser REQUIRED)
+pavise_add_test(NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
+                LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} LABELS host)
+target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+pavise_add_test(NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
+
+# ---- CTMP preprocessing core on synthetic worlds (toy oracles; no robot) ----------------------------------------
+pavise_add_test(NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)
+
+# ---- collision world (FCL primitives from the URDF, ACM, segment checks) ------------------------------------------
+pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host fcl LABELS host)

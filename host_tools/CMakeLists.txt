@@ -7,6 +7,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # Collision world (lib/collision_world.cpp): FCL primitives from the URDF (urdfdom).
 find_package(fcl REQUIRED)
 find_package(urdfdom REQUIRED)
+# Home -> attractor paths and the online baseline (lib/home_planner.cpp): OMPL 1.5 (Debian, config in /usr/share/ompl/cmake).
+find_package(ompl REQUIRED)
 
 # The robot model and the constants emitter (pavise_emit, pavise_emit_constants, target regen_constants).
 add_subdirectory(robot)
@@ -19,6 +21,8 @@ target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann
 target_link_libraries(pavise_host PUBLIC pavise_emit)
 target_compile_definitions(pavise_host PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pavise_host PUBLIC fcl urdfdom::urdfdom_model)
+target_include_directories(pavise_host SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(pavise_host PUBLIC ${OMPL_LIBRARIES})
 pavise_target_warnings(pavise_host)
 pavise_sanitize(pavise_host)
 

@@ -13,3 +13,6 @@ pavise_add_test(NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS 
 
 # ---- collision world (FCL primitives from the URDF, ACM, segment checks) ------------------------------------------
 pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host fcl LABELS host)
+
+# ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
+pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)

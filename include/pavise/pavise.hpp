@@ -14,3 +14,6 @@
 #include <pavise/ik.hpp>
 #include <pavise/lattice.hpp>
 #include <pavise/greedy_search.hpp>
+#include <pavise/table.hpp>
+#include <pavise/trajectory.hpp>
+#include <pavise/planner.hpp>

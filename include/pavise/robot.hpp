@@ -7,6 +7,7 @@
 
 #include "pr2_constants.hpp"
 
+#include <cmath>
 #include <cstddef>
 
 namespace pavise {
@@ -47,6 +48,19 @@ inline double wrap_once(double a) noexcept {
 inline double joint_difference(int joint, double a, double b) noexcept {
   const double d = a - b;
   return is_continuous(joint) ? wrap_once(d) : d;
+}
+
+//! `to` with each continuous joint moved by a whole number of turns so that it lies within pi of `from`: the
+//! configuration a controller reaches from `from` by the short way. The generator verifies every segment of a
+//! path with exactly this rule, and the planner builds executed paths with it. [rad]
+inline JointVector unwrap_toward(const JointVector& from, const JointVector& to) noexcept {
+  JointVector out = to;
+  for (int i = 0; i < kArmJoints; ++i) {
+    if (!is_continuous(i)) continue;
+    const double d = to(i) - from(i);
+    out(i) = from(i) + (d - kTwoPi * std::floor((d + kPi) / kTwoPi));
+  }
+  return out;
 }
 
 //! True if every joint is finite and within the soft limits (continuous joints: within [-pi, pi]).

@@ -4,7 +4,7 @@
 //! stopping at interior waypoints: linear segments joined by constant-acceleration (parabolic) blends whose
 //! deviation from each corner is bounded (docs/trajectory.md). Heap-free; every loop bounded by a named constant.
 //!
-//! Footprint of Trajectory: kMaxTrajectoryWaypoints * (7 + 7 + 5 doubles + 1 byte) + eight sizes (about 9.8 KiB).
+//! Footprint of Trajectory: kMaxTrajectoryWaypoints * (7 + 7 + 5 doubles + 1 byte) + eight sizes (about 4.9 KiB).
 
 #include <pavise/fixed_vector.hpp>
 #include <pavise/status.hpp>
@@ -15,8 +15,8 @@
 
 namespace pavise {
 
-//! Most waypoints a trajectory holds (home path + greedy chain + goal).
-inline constexpr std::size_t kMaxTrajectoryWaypoints = 64;
+//! Most waypoints a trajectory holds: home, stored path, greedy chain (tables prove they fit).
+inline constexpr std::size_t kMaxTrajectoryWaypoints = 32;
 //! Local repair passes before the exact global rescale takes over (see time_path).
 inline constexpr int kMaxTimingRepairPasses = 32;
 

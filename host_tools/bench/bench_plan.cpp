@@ -1,0 +1,83 @@
+// Planning latency of plan_block on the default table: p50 / p99 / max over seeded §IV throws, the paper's
+// first-candidate choice side by side with pavise's earliest-arrival choice on the same throws, in one run.
+// Usage: bench_plan [--throws N] [--seed S] [--table NAME]
+#include <pavise/planner.hpp>
+#include <pavise/tables.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "throws.hpp"
+
+namespace {
+
+struct Stats {
+  double p50, p99, max, mean;
+};
+
+Stats summarise(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  Stats s{};
+  if (v.empty()) return s;
+  s.p50 = v[v.size() / 2];
+  s.p99 = v[std::min(v.size() - 1, (v.size() * 99) / 100)];
+  s.max = v.back();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / static_cast<double>(v.size());
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t n = 20000;
+  std::uint64_t seed = 1;
+  std::string table_name;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--throws=", 9) == 0) n = std::strtoull(argv[i] + 9, nullptr, 10);
+    else if (std::strncmp(argv[i], "--seed=", 7) == 0) seed = std::strtoull(argv[i] + 7, nullptr, 10);
+    else if (std::strncmp(argv[i], "--table=", 8) == 0) table_name = argv[i] + 8;
+    else if (std::strncmp(argv[i], "--benchmark", 11) == 0) n = 200;  // ctest smoke run
+  }
+  const pavise::Table* t = table_name.empty() ? &pavise::default_table() : pavise::find_table(table_name.c_str());
+  if (t == nullptr) return 2;
+  pavise_host::ThrowSampler sampler(seed);
+  const std::vector<pavise_host::Throw> throws = sampler.take(n);
+  static pavise::Plan plan;
+  pavise::PlanOptions earliest, first;
+  first.choice = pavise::Choice::kFirstCandidate;
+  std::vector<double> ta, tb, ta_planned;
+  std::size_t planned = 0;
+  // Warm up caches and branch predictors on the same inputs, then interleave the two choices per throw so both
+  // see the same machine state.
+  for (std::size_t i = 0; i < std::min<std::size_t>(n, 500); ++i) pavise::plan_block(*t, throws[i].start, earliest, &plan);
+  for (const pavise_host::Throw& th : throws) {
+    auto t0 = std::chrono::steady_clock::now();
+    pavise::plan_block(*t, th.start, earliest, &plan);
+    auto t1 = std::chrono::steady_clock::now();
+    const bool ok = plan.has_plan;
+    pavise::plan_block(*t, th.start, first, &plan);
+    auto t2 = std::chrono::steady_clock::now();
+    ta.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    tb.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    if (ok) {
+      ++planned;
+      ta_planned.push_back(ta.back());
+    }
+  }
+  const Stats a = summarise(ta), b = summarise(tb), c = summarise(ta_planned);
+  std::printf("table %s, %zu throws of the §IV protocol (seed %llu), %zu with a plan\n", t->name, n,
+              static_cast<unsigned long long>(seed), planned);
+  std::printf("%-34s %10s %10s %10s %10s\n", "plan_block latency [us]", "p50", "p99", "max", "mean");
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival (pavise), all", a.p50, a.p99, a.max, a.mean);
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival, throws planned", c.p50, c.p99, c.max, c.mean);
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "first candidate (paper), all", b.p50, b.p99, b.max, b.mean);
+  std::printf("ratio earliest / first: p50 %.2f, max %.2f\n", a.p50 / b.p50, a.max / b.max);
+  return 0;
+}

@@ -1,0 +1,83 @@
+#pragma once
+//! @file planner.hpp
+//! BlockObject (paper Algorithm 1) on a generated table: predict the landing, enumerate goal candidates, find
+//! each candidate's subregion, walk greedily to its attractor, join the stored home path, time the result, and
+//! return the plan whose shield arrives earliest. Heap-free; every loop bounded by a named constant, so the work
+//! of one call is bounded by the table's proven bounds (docs/planner.md).
+//!
+//! Footprint: Plan is ~6.3 KiB; plan_block uses one further Trajectory and GreedyChain of scratch (~6 KiB stack).
+
+#include <pavise/greedy_search.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/lattice.hpp>
+#include <pavise/status.hpp>
+#include <pavise/table.hpp>
+#include <pavise/trajectory.hpp>
+#include <pavise/types.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace pavise {
+
+//! Orientation candidates per landing: the snapped best orientation and its +-1 lattice neighbours in yaw and pitch.
+inline constexpr std::size_t kOrientationCandidates = 9;
+//! Goal candidates examined per call (orientations x the table's rolls x its free angles); validate_table and
+//! plan_block refuse tables whose window would exceed it.
+inline constexpr std::size_t kMaxCandidates = 54;
+
+//! How the candidate is chosen among those that plan.
+enum class Choice : std::uint8_t {
+  kEarliestArrival = 0,  //!< the plan whose shield reaches the goal first (pavise)
+  kFirstCandidate = 1,   //!< the first candidate that plans, in candidate order (the paper's Algorithm 1)
+};
+
+struct PlanOptions {
+  TimingOptions timing{};                       //!< blend deviation bound
+  Choice choice = Choice::kEarliestArrival;
+  //! Velocity and acceleration limits the plan is timed with; default: the PR2 MoveIt limits (pr2.md §5).
+  bool use_moveit_limits = true;
+  JointLimits limits{};                         //!< used when use_moveit_limits is false
+};
+
+//! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time).
+struct PlanWork {
+  std::uint32_t candidates = 0;       //!< goal candidates enumerated
+  std::uint32_t lookups = 0;          //!< table lookups
+  std::uint32_t covered = 0;          //!< candidates whose state the table covers
+  std::uint32_t greedy_steps = 0;     //!< greedy successor steps walked
+  std::uint32_t ik_calls = 0;         //!< analytic IK solves (joint vectors of chain states)
+  std::uint32_t timings = 0;          //!< trajectories timed
+  LatticeWork lattice{};              //!< heuristic evaluations, goal tests
+};
+
+//! The answer of plan_block.
+struct Plan {
+  Status status = Status::kInvalidInput;  //!< kOk, kLate (plan present but late), or why there is none
+  bool has_plan = false;                  //!< kOk or kLate
+  LandingPrediction landing{};            //!< always filled when the input was valid
+  LatticeState goal_state{};              //!< the chosen goal cell (lattice state)
+  Pose goal_pose{};                       //!< its shield pose (cell centre) [m]
+  JointVector goal_joints = JointVector::Zero();  //!< [rad], as executed (continuous joints unwrapped)
+  std::uint32_t region = 0;               //!< subregion of the table used
+  std::uint8_t candidate = 0;             //!< index of the chosen candidate in candidate order
+  GreedyChain chain;                      //!< goal ... attractor, the lattice path of the greedy part
+  Trajectory trajectory;                  //!< home ... goal, timed; its waypoints are the plan's waypoints
+  double execution_time = 0.0;            //!< [s] trajectory duration: the shield is at the goal then
+  double arrival_time = 0.0;              //!< [s] when the object reaches the surface (landing.time)
+  double margin = 0.0;                    //!< [s] arrival_time - execution_time (negative: late)
+  PlanWork work{};
+};
+
+//! Plans a block of `object` with `table`. Statuses: kOk; kLate (a plan, but the shield arrives after the
+//! object); kMissesSphere / kOutsideCap / kStartsInside (nothing to block); kNotCovered (no candidate covered);
+//! kInvalidInput (NaN, Inf, absurd magnitudes); kTableMismatch (table from another schema or robot model);
+//! kCapacityExceeded / kBudgetExhausted (a table broke its own proven bounds; never for a table that validates).
+Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept;
+
+//! The goal candidates for a landing, in examination order (best orientation first). Exposed for tests and the
+//! coverage measurement. Returns the number written (<= kMaxCandidates).
+std::size_t goal_candidates(const Table& table, const LandingPrediction& landing, LatticeState* out,
+                            std::size_t capacity) noexcept;
+
+}  // namespace pavise

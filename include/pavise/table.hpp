@@ -1,0 +1,100 @@
+#pragma once
+//! @file table.hpp
+//! The constant tables the generator emits into gen/ (docs/tables.md). A table belongs to one home configuration:
+//! the subregions that cover the goal region G_S, each with its attractor and the intermediate waypoints of its
+//! stored home path, and an exact index from every covered lattice state to the subregion that verified it.
+//! Plain aggregates of integers, doubles and pointers to const arrays: a table is constant-initialised and lives
+//! in flash (.rodata), never in RAM.
+//!
+//! Index: G_S is a box of orientation cells (yaw window x pitch window x allowed rolls x free-angle range), each
+//! holding the covered position cells sorted by a 16-bit position code. Lookup = one directory read plus a binary
+//! search of at most kTableMaxSearchSteps steps. Footprint: 4 bytes per covered state, 4 per orientation cell,
+//! 16 per region, 56 per stored waypoint.
+
+#include <pavise/lattice.hpp>
+#include <pavise/greedy_search.hpp>
+#include <pavise/status.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace pavise {
+
+//! Version of the layout below. A generated table static_asserts it equals the one it was written for.
+inline constexpr std::uint32_t kTableSchemaVersion = 1;
+//! Binary search steps that cover the largest possible cell (65536 position codes).
+inline constexpr int kTableMaxSearchSteps = 17;
+
+//! One subregion. Footprint: 16 bytes.
+struct TableRegion {
+  std::uint64_t attractor;    //!< LatticeState key of the attractor
+  std::uint32_t path_first;   //!< first intermediate waypoint of the home path in Table::waypoints
+  //! Stored waypoints after home, the last one being the attractor's configuration (continuous joints unwrapped
+  //! along the path). 0: the path is the straight segment from home to the attractor's IK, continuous joints
+  //! taking the short way.
+  std::uint16_t path_count;
+  std::uint16_t chain_bound;  //!< longest greedy chain (steps) from a state this region answers for
+};
+
+//! The goal region's parameters in plain numbers (CapGoalParams without Eigen, so the table stays POD).
+struct TableGoalRegion {
+  double centre[3];        //!< [m]
+  double radius;           //!< [m]
+  double axis[3];          //!< unit
+  double half_angle;       //!< [rad]
+  double shell;            //!< [m]
+  double angle_margin;     //!< [rad]
+  std::uint32_t right_half;
+  std::int32_t yaw_first, yaw_length, pitch_min, pitch_max;
+  std::uint64_t roll_mask;
+  std::int32_t free_min, free_max;
+};
+
+//! One generated table. The struct itself is ~1 KiB; its arrays are what the report's "bytes" counts.
+struct Table {
+  std::uint32_t schema_version;      //!< == kTableSchemaVersion
+  const char* name;                  //!< e.g. "home_050"
+  std::uint64_t inputs_hash;         //!< FNV-1a 64 over every generator input (config, URDF, ACM, robot params)
+  std::uint64_t urdf_hash;           //!< pr2::kUrdfHash the table was built for
+  std::uint64_t robot_config_hash;   //!< pr2::kConfigHash the table was built for
+  double home_shield[6];             //!< home shield pose x, y, z [m], roll, pitch, yaw [rad]
+  double home_joints[kArmJoints];    //!< [rad] the start of every stored path
+  LatticeSpec spec;
+  Metric metric;                     //!< kLattice or kJoint (the joint map is the runtime IK rule)
+  std::uint32_t weights[kLatticeDims];
+  double tie_tolerance;              //!< [h units]
+  double r_max;                      //!< the cap used while generating [h units]
+  TableGoalRegion goal;
+  // Directory: cell c's states are states[cell_begin[c] .. cell_begin[c+1]), sorted by position code.
+  const std::uint32_t* cell_begin;   //!< cell_count + 1 entries
+  std::uint32_t cell_count;          //!< yaw_length * pitch count * popcount(roll_mask) * free count
+  const std::uint16_t* position_code;  //!< per covered state: (ix-x0) * ny*nz + (iy-y0) * nz + (iz-z0)
+  const std::uint16_t* state_region;   //!< per covered state: index into regions
+  std::uint32_t state_count;           //!< covered states
+  const TableRegion* regions;
+  std::uint32_t region_count;
+  const double* waypoints;           //!< kArmJoints doubles per waypoint [rad], continuous joints unwrapped
+  std::uint32_t waypoint_count;
+  // Proven bounds, checked by the generator over every state the table answers for.
+  std::uint32_t max_chain;           //!< <= kMaxGreedySteps
+  std::uint32_t max_path_count;      //!< longest stored intermediate path
+  std::uint32_t max_cell_states;     //!< largest cell (binary search length)
+};
+
+//! Checks a table against this build: schema, robot model hashes, array sizes and bounds. kTableMismatch or kOk.
+Status validate_table(const Table& table) noexcept;
+
+//! The G_S of a table, rebuilt from its plain numbers (kInvalidInput if they are malformed).
+Status table_goal_region(const Table& table, CapGoalRegion* out) noexcept;
+
+//! The heuristic of a table. The kJoint metric maps states with the runtime IK rule (ik_selected).
+Heuristic table_heuristic(const Table& table) noexcept;
+
+//! The orientation cell of a state in the table's directory, or -1 if the state lies outside the table's window.
+std::int32_t table_cell(const Table& table, const LatticeState& s) noexcept;
+
+//! The subregion that verified state s: kOk with *region set, kNotCovered if the table does not cover s, or
+//! kInvalidInput for a state outside the lattice. At most kTableMaxSearchSteps probes.
+Status table_lookup(const Table& table, const LatticeState& s, std::uint32_t* region) noexcept;
+
+}  // namespace pavise

@@ -1,0 +1,141 @@
+// Finding the subregion of a goal state in a generated table: one directory read and a bounded binary search.
+#include <pavise/ik.hpp>
+#include <pavise/planner.hpp>
+#include <pavise/table.hpp>
+
+#include "pr2_constants.hpp"
+
+#include <cmath>
+
+namespace pavise {
+namespace {
+
+// Joint map of the kJoint metric: the runtime IK rule, the same function the generator used.
+Status ik_joint_map(const void* context, const LatticeState& s, JointVector* q) noexcept {
+  const LatticeSpec& spec = *static_cast<const LatticeSpec*>(context);
+  Pose pose;
+  double free_angle = 0.0;
+  const Status st = state_to_pose(spec, s, &pose, &free_angle);
+  if (st != Status::kOk) return st;
+  return ik_selected(pose, free_angle, *q);
+}
+
+std::int32_t roll_rank(std::uint64_t mask, std::int32_t roll) noexcept {
+  if (roll < 0 || roll >= 64 || ((mask >> roll) & 1u) == 0) return -1;
+  std::int32_t rank = 0;
+  for (std::int32_t k = 0; k < roll; ++k) rank += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: 64
+  return rank;
+}
+
+std::int32_t roll_count(std::uint64_t mask) noexcept {
+  std::int32_t n = 0;
+  for (int k = 0; k < 64; ++k) n += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: 64
+  return n;
+}
+
+}  // namespace
+
+Status validate_table(const Table& t) noexcept {
+  if (t.schema_version != kTableSchemaVersion) return Status::kTableMismatch;
+  if (t.urdf_hash != pr2::kUrdfHash || t.robot_config_hash != pr2::kConfigHash) return Status::kTableMismatch;
+  if (validate_spec(t.spec) != Status::kOk) return Status::kTableMismatch;
+  const TableGoalRegion& g = t.goal;
+  const std::int64_t pitch = static_cast<std::int64_t>(g.pitch_max) - g.pitch_min + 1;
+  const std::int64_t free = static_cast<std::int64_t>(g.free_max) - g.free_min + 1;
+  const std::int64_t cells = static_cast<std::int64_t>(g.yaw_length) * pitch * roll_count(g.roll_mask) * free;
+  if (g.yaw_length < 1 || pitch < 1 || free < 1 || cells != static_cast<std::int64_t>(t.cell_count)) {
+    return Status::kTableMismatch;
+  }
+  if (t.cell_begin == nullptr || t.cell_begin[0] != 0 || t.cell_begin[t.cell_count] != t.state_count) {
+    return Status::kTableMismatch;
+  }
+  if (t.max_chain > kMaxGreedySteps || t.region_count > 0xFFFFu + 1u) return Status::kTableMismatch;
+  // The planner's fixed capacities must hold whatever this table can produce.
+  if (static_cast<std::int64_t>(kOrientationCandidates) * roll_count(g.roll_mask) * free >
+      static_cast<std::int64_t>(kMaxCandidates)) {
+    return Status::kTableMismatch;
+  }
+  if (static_cast<std::size_t>(1 + (t.max_path_count > 0 ? t.max_path_count : 1) + t.max_chain) >
+      kMaxTrajectoryWaypoints) {
+    return Status::kTableMismatch;
+  }
+  const std::int64_t positions = static_cast<std::int64_t>(t.spec.axis[kAxisX].count) * t.spec.axis[kAxisY].count *
+                                 t.spec.axis[kAxisZ].count;
+  if (positions > 65536) return Status::kTableMismatch;
+  return Status::kOk;
+}
+
+Status table_goal_region(const Table& t, CapGoalRegion* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  CapGoalParams p;
+  p.surface.centre = Vec3(t.goal.centre[0], t.goal.centre[1], t.goal.centre[2]);
+  p.surface.radius = t.goal.radius;
+  p.surface.axis = Vec3(t.goal.axis[0], t.goal.axis[1], t.goal.axis[2]);
+  p.surface.half_angle = t.goal.half_angle;
+  p.shell = t.goal.shell;
+  p.angle_margin = t.goal.angle_margin;
+  p.right_half = t.goal.right_half != 0;
+  p.yaw_first = t.goal.yaw_first;
+  p.yaw_length = t.goal.yaw_length;
+  p.pitch_min = t.goal.pitch_min;
+  p.pitch_max = t.goal.pitch_max;
+  p.roll_mask = t.goal.roll_mask;
+  p.free_min = t.goal.free_min;
+  p.free_max = t.goal.free_max;
+  return make_cap_goal_region(t.spec, p, out);
+}
+
+Heuristic table_heuristic(const Table& t) noexcept {
+  Heuristic h;
+  h.metric = t.metric;
+  for (int k = 0; k < kLatticeDims; ++k) h.weights[static_cast<std::size_t>(k)] = t.weights[k];
+  h.tie_tolerance = t.tie_tolerance;
+  if (t.metric == Metric::kJoint) {
+    h.joints.fn = &ik_joint_map;
+    h.joints.context = &t.spec;
+  }
+  return h;
+}
+
+std::int32_t table_cell(const Table& t, const LatticeState& s) noexcept {
+  const TableGoalRegion& g = t.goal;
+  const std::int32_t yaw_count = t.spec.axis[kAxisYaw].count;
+  if (yaw_count < 1) return -1;
+  std::int32_t yaw_off = (static_cast<std::int32_t>(s.i[kAxisYaw]) - g.yaw_first) % yaw_count;
+  if (yaw_off < 0) yaw_off += yaw_count;
+  if (yaw_off >= g.yaw_length) return -1;
+  const std::int32_t pitch = s.i[kAxisPitch], fa = s.i[kAxisFree];
+  if (pitch < g.pitch_min || pitch > g.pitch_max || fa < g.free_min || fa > g.free_max) return -1;
+  const std::int32_t rank = roll_rank(g.roll_mask, s.i[kAxisRoll]);
+  if (rank < 0) return -1;
+  const std::int32_t n_pitch = g.pitch_max - g.pitch_min + 1;
+  const std::int32_t n_roll = roll_count(g.roll_mask);
+  const std::int32_t n_free = g.free_max - g.free_min + 1;
+  return ((yaw_off * n_pitch + (pitch - g.pitch_min)) * n_roll + rank) * n_free + (fa - g.free_min);
+}
+
+Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region) noexcept {
+  if (region == nullptr || !state_in_spec(t.spec, s)) return Status::kInvalidInput;
+  const std::int32_t cell = table_cell(t, s);
+  if (cell < 0 || static_cast<std::uint32_t>(cell) >= t.cell_count) return Status::kNotCovered;
+  const LatticeAxis& ax = t.spec.axis[kAxisX];
+  const LatticeAxis& ay = t.spec.axis[kAxisY];
+  const LatticeAxis& az = t.spec.axis[kAxisZ];
+  const std::uint32_t code = static_cast<std::uint32_t>(((s.i[kAxisX] - ax.min_index) * ay.count +
+                                                         (s.i[kAxisY] - ay.min_index)) * az.count +
+                                                        (s.i[kAxisZ] - az.min_index));
+  std::uint32_t lo = t.cell_begin[cell], hi = t.cell_begin[cell + 1];  // search [lo, hi)
+  for (int step = 0; step < kTableMaxSearchSteps && lo < hi; ++step) {
+    const std::uint32_t mid = lo + (hi - lo) / 2;
+    const std::uint32_t c = t.position_code[mid];
+    if (c == code) {
+      *region = t.state_region[mid];
+      return Status::kOk;
+    }
+    if (c < code) lo = mid + 1;
+    else hi = mid;
+  }
+  return Status::kNotCovered;
+}
+
+}  // namespace pavise

@@ -1,0 +1,39 @@
+// The committed regression table is exactly what the generator produces now, for one thread and for two.
+#include <gtest/gtest.h>
+
+#include "emit_constants.hpp"
+#include "generator.hpp"
+
+#include <string>
+
+namespace {
+
+const std::string kConfig = "host_tools/tables/patch.json";
+
+std::string regenerate(int threads) {
+  pavise_host::GeneratorConfig cfg = pavise_host::GeneratorConfig::from_json(
+      nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + kConfig)));
+  cfg.threads = threads;
+  const pavise_host::GeneratedTable t = pavise_host::generate_table(cfg, false);
+  return pavise_host::emit_table_source(t, kConfig);
+}
+
+TEST(TableRegen, PatchIsByteIdenticalToTheCommittedCopy) {
+  const std::string committed =
+      pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch.cpp");
+  const std::string one = regenerate(1);
+  EXPECT_TRUE(one == committed) << "gen/regression/table_patch.cpp is stale: run the `regen` target";
+  const std::string two = regenerate(2);
+  EXPECT_TRUE(two == one) << "the output depends on the thread count";
+}
+
+TEST(TableRegen, AChangedInputChangesTheTable) {
+  // The comparison above can fail: a different seed order gives different bytes (at least the hash).
+  pavise_host::GeneratorConfig cfg = pavise_host::GeneratorConfig::from_json(
+      nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + kConfig)));
+  cfg.seed += 1;
+  const std::string changed = pavise_host::emit_table_source(pavise_host::generate_table(cfg, false), kConfig);
+  EXPECT_NE(changed, regenerate(1));
+}
+
+}  // namespace

@@ -1,0 +1,231 @@
+// The runtime planner on the committed default table: the worst-case work bound holds (counted, not timed) over
+// every covered goal state and over seeded random throws; no heap; plans are well formed; bad input gets a status.
+#include <pavise/ik.hpp>
+#include <pavise/kinematics.hpp>
+#include <pavise/planner.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/tables.hpp>
+
+#include "alloc_trap.hpp"
+#include "cases.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace {
+
+using pavise::Status;
+
+// SplitMix64 throws of the paper's §IV protocol (the same law as host_tools/lib/throws.cpp, restated here so this
+// test stays runtime-only and runs under qemu too).
+struct ThrowGen {
+  std::uint64_t s;
+  double u(double lo, double hi) {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+  pavise::ObjectState next() {
+    const double az = u(-0.4, 0.0), speed = u(3.0, 8.0), h = u(0.4, 1.6), pitch = u(-50.0, 50.0) * M_PI / 180.0;
+    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+    const double rho = -b + std::sqrt(b * b - c);
+    const double T = (8.0 - rho) / speed, g = 9.81;
+    const double vz0 = speed * std::tan(pitch) + g * T;
+    pavise::ObjectState o;
+    o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+    o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+    return o;
+  }
+};
+
+// The worst case of one plan_block call, from the table's proven bounds and the compile-time capacities.
+struct Bound {
+  std::uint32_t lookups, ik_calls, greedy_steps, timings, heuristic_evals;
+};
+Bound bound_of(const pavise::Table& t) {
+  const std::uint32_t c = static_cast<std::uint32_t>(pavise::kMaxCandidates);
+  const std::uint32_t chain = t.max_chain;
+  Bound b{};
+  b.lookups = c;
+  b.timings = c;
+  b.greedy_steps = c * chain;
+  b.ik_calls = c * (1 + 1 + chain);  // goal IK for the bound, attractor IK (straight paths), chain states
+  b.heuristic_evals = c * chain * static_cast<std::uint32_t>(pavise::kNumPrimitives);
+  return b;
+}
+
+void expect_within(const pavise::PlanWork& w, const Bound& b) {
+  EXPECT_LE(w.lookups, b.lookups);
+  EXPECT_LE(w.ik_calls, b.ik_calls);
+  EXPECT_LE(w.greedy_steps, b.greedy_steps);
+  EXPECT_LE(w.timings, b.timings);
+  EXPECT_LE(w.lattice.heuristic_evals, b.heuristic_evals);
+}
+
+TEST(Planner, DefaultTableValidates) {
+  EXPECT_EQ(pavise::validate_table(pavise::default_table()), Status::kOk);
+  for (std::size_t i = 0; i < pavise::table_count(); ++i) {
+    EXPECT_EQ(pavise::validate_table(*pavise::table_at(i)), Status::kOk) << pavise::table_at(i)->name;
+  }
+}
+
+// Every covered goal state of the default table: the walk reaches the attractor within the region's bound, and
+// that bound within the table's.
+TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
+  const pavise::Table& t = pavise::default_table();
+  pavise::CapGoalRegion region;
+  ASSERT_EQ(pavise::table_goal_region(t, &region), Status::kOk);
+  const pavise::Heuristic h = pavise::table_heuristic(t);
+  const std::int32_t n_pitch = t.goal.pitch_max - t.goal.pitch_min + 1, n_free = t.goal.free_max - t.goal.free_min + 1;
+  const pavise::LatticeAxis& ay = t.spec.axis[pavise::kAxisY];
+  const pavise::LatticeAxis& az = t.spec.axis[pavise::kAxisZ];
+  std::size_t walked = 0, longest = 0;
+  pavise::GreedyChain chain;
+  for (std::uint32_t cell = 0; cell < t.cell_count; ++cell) {
+    // Decode the cell: ((yaw_off * n_pitch + pitch_off) * n_roll + roll_rank) * n_free + free_off, one roll here.
+    ASSERT_EQ(t.goal.roll_mask, 1u) << "the decoding below assumes the single roll 0";
+    const std::int32_t free_off = static_cast<std::int32_t>(cell) % n_free;
+    const std::int32_t pitch_off = (static_cast<std::int32_t>(cell) / n_free) % n_pitch;
+    const std::int32_t yaw_off = static_cast<std::int32_t>(cell) / n_free / n_pitch;
+    for (std::uint32_t k = t.cell_begin[cell]; k < t.cell_begin[cell + 1]; ++k) {
+      const std::int32_t code = t.position_code[k];
+      pavise::LatticeState s;
+      s.i[pavise::kAxisZ] = static_cast<std::int16_t>(az.min_index + code % az.count);
+      s.i[pavise::kAxisY] = static_cast<std::int16_t>(ay.min_index + (code / az.count) % ay.count);
+      s.i[pavise::kAxisX] = static_cast<std::int16_t>(t.spec.axis[pavise::kAxisX].min_index + code / az.count / ay.count);
+      s.i[pavise::kAxisRoll] = 0;
+      s.i[pavise::kAxisPitch] = static_cast<std::int16_t>(t.goal.pitch_min + pitch_off);
+      s.i[pavise::kAxisYaw] = static_cast<std::int16_t>((t.goal.yaw_first + yaw_off) % t.spec.axis[pavise::kAxisYaw].count);
+      s.i[pavise::kAxisFree] = static_cast<std::int16_t>(t.goal.free_min + free_off);
+      std::uint32_t r = 0;
+      Status walk;
+      {
+        pavise_test::NoHeapScope no_heap;
+        ASSERT_EQ(pavise::table_lookup(t, s, &r), Status::kOk);
+        ASSERT_EQ(r, t.state_region[k]);
+        walk = pavise::greedy_walk(t.spec, h, region.predicate(), s, pavise::LatticeState::from_key(t.regions[r].attractor),
+                                   t.regions[r].chain_bound, &chain);
+      }
+      ASSERT_EQ(walk, Status::kOk);
+      ASSERT_LE(chain.size() - 1, t.regions[r].chain_bound);
+      ASSERT_LE(t.regions[r].chain_bound, t.max_chain);
+      longest = std::max(longest, chain.size() - 1);
+      ++walked;
+    }
+  }
+  EXPECT_EQ(walked, t.state_count);
+  EXPECT_EQ(longest, t.max_chain);
+}
+
+TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
+  const pavise::Table& t = pavise::default_table();
+  const Bound b = bound_of(t);
+  ThrowGen gen{pavise_test::seed()};
+  const std::size_t n = pavise_test::cases(100000);
+  static pavise::Plan plan;
+  std::size_t planned = 0, late = 0, not_covered = 0, outside = 0;
+  pavise::PlanWork worst{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const pavise::ObjectState o = gen.next();
+    Status st;
+    {
+      pavise_test::NoHeapScope no_heap;
+      st = pavise::plan_block(t, o, {}, &plan);
+    }
+    expect_within(plan.work, b);
+    worst.ik_calls = std::max(worst.ik_calls, plan.work.ik_calls);
+    worst.greedy_steps = std::max(worst.greedy_steps, plan.work.greedy_steps);
+    if (st == Status::kOk || st == Status::kLate) {
+      ++planned;
+      late += st == Status::kLate;
+      ASSERT_TRUE(plan.has_plan);
+      ASSERT_GE(plan.trajectory.waypoints.size(), 2u);
+      // Starts at home, ends at the goal's joints, whose FK is the goal cell's shield pose.
+      for (int j = 0; j < pavise::kArmJoints; ++j) EXPECT_EQ(plan.trajectory.waypoints[0](j), t.home_joints[j]);
+      pavise::Pose fk;
+      ASSERT_EQ(pavise::shield_pose(plan.goal_joints, fk), Status::kOk);
+      EXPECT_LT((fk.position - plan.goal_pose.position).norm(), 1e-9);
+      EXPECT_LT((fk.rotation - plan.goal_pose.rotation).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_NEAR(plan.margin, plan.arrival_time - plan.execution_time, 1e-12);
+      EXPECT_EQ(st == Status::kLate, plan.margin < 0.0);
+      EXPECT_EQ(plan.chain.back().key(), t.regions[plan.region].attractor);
+      // The goal cell holds the landing point (the shield centre is within half a cell diagonal of it).
+      EXPECT_LT((plan.goal_pose.position - plan.landing.point).norm(), 0.0174);
+    } else if (st == Status::kNotCovered) {
+      ++not_covered;
+    } else {
+      EXPECT_TRUE(st == Status::kOutsideCap || st == Status::kMissesSphere) << pavise::status_name(st);
+      ++outside;
+    }
+    if (HasFailure()) return;
+  }
+  std::printf("throws %zu: planned %zu (late %zu), not covered %zu, no landing on the cap %zu; worst ik %u, steps %u "
+              "(bounds %u, %u)\n", n, planned, late, not_covered, outside, worst.ik_calls, worst.greedy_steps,
+              b.ik_calls, b.greedy_steps);
+  EXPECT_GT(planned, n / 2);
+}
+
+TEST(Planner, BadInputGetsAStatusAndNoPlan) {
+  const pavise::Table& t = pavise::default_table();
+  static pavise::Plan plan;
+  pavise_test::NoHeapScope no_heap;
+  auto run = [&](pavise::Vec3 p, pavise::Vec3 v) {
+    pavise::ObjectState o;
+    o.position = p;
+    o.velocity = v;
+    const Status st = pavise::plan_block(t, o, {}, &plan);
+    EXPECT_FALSE(plan.has_plan);
+    return st;
+  };
+  EXPECT_EQ(run({NAN, 0, 1}, {-5, 0, 0}), Status::kInvalidInput);
+  EXPECT_EQ(run({8, 0, 1}, {-INFINITY, 0, 0}), Status::kInvalidInput);
+  EXPECT_EQ(run({1e9, 0, 1}, {-5, 0, 0}), Status::kInvalidInput);
+  EXPECT_EQ(run({8, 0, 1}, {-5e6, 0, 0}), Status::kInvalidInput);
+  EXPECT_EQ(run({0.0, 0.0, 0.9}, {1, 0, 0}), Status::kStartsInside);
+  EXPECT_EQ(run({8, 0, 1}, {5, 0, 0}), Status::kMissesSphere);
+  EXPECT_EQ(pavise::plan_block(t, pavise::ObjectState{}, {}, nullptr), Status::kInvalidInput);
+  pavise::Table other = t;
+  other.urdf_hash ^= 1u;
+  pavise::ObjectState o;
+  o.position = {8, -0.5, 1.5};
+  o.velocity = {-7, 0.4, 3};
+  EXPECT_EQ(pavise::plan_block(other, o, {}, &plan), Status::kTableMismatch);
+  other = t;
+  other.schema_version += 1;
+  EXPECT_EQ(pavise::plan_block(other, o, {}, &plan), Status::kTableMismatch);
+}
+
+// pavise's choice is never later than the paper's first-candidate choice on the same throw.
+TEST(Planner, EarliestArrivalIsNeverLaterThanFirstCandidate) {
+  const pavise::Table& t = pavise::default_table();
+  ThrowGen gen{pavise_test::seed() + 7};
+  static pavise::Plan a, b;
+  pavise::PlanOptions first;
+  first.choice = pavise::Choice::kFirstCandidate;
+  const std::size_t n = pavise_test::cases(2000);
+  double sum_a = 0, sum_b = 0;
+  std::size_t planned = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const pavise::ObjectState o = gen.next();
+    pavise::plan_block(t, o, {}, &a);
+    pavise::plan_block(t, o, first, &b);
+    ASSERT_EQ(a.has_plan, b.has_plan);
+    if (!a.has_plan) continue;
+    EXPECT_LE(a.execution_time, b.execution_time + 1e-12);
+    sum_a += a.execution_time;
+    sum_b += b.execution_time;
+    ++planned;
+  }
+  ASSERT_GT(planned, 0u);
+  const double m = static_cast<double>(planned);
+  std::printf("mean execution time over %zu plans: earliest-arrival %.4f s, first-candidate %.4f s\n", planned,
+              sum_a / m, sum_b / m);
+}
+
+}  // namespace

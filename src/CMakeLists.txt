@@ -1,4 +1,5 @@
 include(PaviseWarnings)
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR for the INSTALL_INTERFACE include paths below
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Sources are the algorithm stages in this folder plus the generated tables in gen/.
@@ -22,6 +23,12 @@ target_compile_features(pavise_runtime PUBLIC cxx_std_17)
 pavise_target_warnings(pavise_runtime)
 pavise_runtime_flags(pavise_runtime)
 pavise_sanitize(pavise_runtime)
+# Same bits on every target: GCC contracts a*b+c into a fused multiply-add by default in C++ wherever the ISA has one
+# (aarch64, Cortex-M7's fpv5, x86-64 with -mfma), and a fused result rounds once instead of twice. Branch decisions
+# (hit or miss, root kept or dropped, goal chosen) that hinge on the last bit would then differ between the x86-64
+# host and the target. PUBLIC, so inline code in the public headers rounds the same way in every translation unit.
+# tests/test_crossarch_digest.cpp checks the outcome.
+target_compile_options(pavise_runtime PUBLIC -ffp-contract=off)
 # Eigen must never size anything at run time; this also keeps it from pulling in iostream-based asserts.
 target_compile_definitions(pavise_runtime PUBLIC EIGEN_MPL2_ONLY)
 if(PAVISE_ALLOC_TRAP)

@@ -24,6 +24,10 @@ if(CMAKE_CROSSCOMPILING)
   # Static executables run under qemu-user without a target sysroot.
   target_link_options(pavise_test_support INTERFACE -static)
 endif()
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  # qemu-user cannot re-exec a foreign binary: death tests fork without exec there (see support/test_main.cpp).
+  target_compile_definitions(pavise_test_support PRIVATE PAVISE_DEATH_TEST_STYLE="fast")
+endif()
 
 # pavise_add_test(NAME <name> SOURCES <files...> [ARGS <ctest args...>] [LIBS <libs...>] [LABELS <labels...>])
 # Adds a gtest executable linked with the runtime and the test support, and registers it with ctest.
@@ -39,6 +43,15 @@ endfunction()
 
 # ---- runtime tests (run natively and under qemu-aarch64) ------------------------------------------------------
 pavise_add_test(NAME test_foundation SOURCES test_foundation.cpp LABELS runtime)
+pavise_add_test(NAME test_trajectory SOURCES test_trajectory.cpp LABELS runtime)
+pavise_add_test(NAME test_quartic SOURCES test_quartic.cpp LABELS runtime)
+pavise_add_test(NAME test_landing SOURCES test_landing.cpp LABELS runtime)
+pavise_add_test(NAME test_kinematics SOURCES test_kinematics.cpp LABELS runtime)
+pavise_add_test(NAME test_lattice SOURCES test_lattice.cpp LABELS runtime)
+pavise_add_test(NAME test_planner SOURCES test_planner.cpp LABELS runtime)
+
+# ---- cross-architecture digest: same bits on x86-64 and aarch64 (see crossarch/CMakeLists.txt) ----------------
+add_subdirectory(crossarch)
 
 # ---- source checks (host only) --------------------------------------------------------------------------------
 if(NOT CMAKE_CROSSCOMPILING)
@@ -52,6 +65,16 @@ if(NOT CMAKE_CROSSCOMPILING)
                    ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/heap_violations)
   set_tests_properties(check_heap_free_catches_violations PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(check_heap_free check_heap_free_catches_violations PROPERTIES LABELS "lint")
+
+  # Install/export: install the runtime into a fresh prefix and build tests/consumer (find_package) against it.
+  if(PAVISE_INSTALL)
+    add_test(NAME consumer_find_package
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer "-DGENERATOR=${CMAKE_GENERATOR}"
+                     -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+    set_tests_properties(consumer_find_package PROPERTIES LABELS "install")
+  endif()
 
   # One-include compile check per public header: each header must stand alone.
   file(GLOB _pavise_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pavise/*.hpp)

@@ -1,20 +1,30 @@
+# Install and export rules for the runtime: `find_package(pavise)` + `pavise::runtime` from an installed copy.
+# Everything here is in the install component "pavise_runtime" (cmake --install <build> --component pavise_runtime);
+# tests/consumer/run_consumer_test.cmake checks the result.
 if(NOT PAVISE_INSTALL)
   return()
 endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS pavise_runtime EXPORT paviseTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/pavise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pavise/gen FILES_MATCHING PATTERN "*.hpp")
-install(EXPORT paviseTargets NAMESPACE pavise:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pavise)
+set(PAVISE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pavise)
 
-configure_package_config_file(host_tools/cmake/paviseConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/paviseConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pavise)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/paviseConfigVersion.cmake
+install(TARGETS pavise_runtime EXPORT paviseTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT pavise_runtime
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/pavise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        COMPONENT pavise_runtime FILES_MATCHING PATTERN "*.hpp")
+# The generated tables' headers: the runtime includes them by bare name (the build adds gen/ to the include path,
+# the installed target adds include/pavise/gen).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pavise/gen
+        COMPONENT pavise_runtime FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(EXPORT paviseTargets NAMESPACE pavise:: DESTINATION ${PAVISE_INSTALL_CMAKEDIR} COMPONENT pavise_runtime)
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/paviseConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/paviseConfig.cmake
+  INSTALL_DESTINATION ${PAVISE_INSTALL_CMAKEDIR})
+# 0.x: a minor version may break the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/paviseConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/paviseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/paviseConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pavise)
+install(FILES ${PROJECT_BINARY_DIR}/paviseConfig.cmake ${PROJECT_BINARY_DIR}/paviseConfigVersion.cmake
+        DESTINATION ${PAVISE_INSTALL_CMAKEDIR} COMPONENT pavise_runtime)

@@ -7,7 +7,9 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(PAVISE_CM7_FLAGS "-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb -ffunction-sections -fdata-sections")
 set(CMAKE_C_FLAGS_INIT "${PAVISE_CM7_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT "${PAVISE_CM7_FLAGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "-specs=nano.specs -specs=nosys.specs -Wl,--gc-sections")
+# newlib-nano, but no nosys stubs: the runtime needs no system calls, and a missing stub is a link error that points
+# at whatever dragged one in (the firmware adds its own start-up code, see host_tools/firmware/).
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-specs=nano.specs -Wl,--gc-sections")
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)

@@ -1,0 +1,113 @@
+// Minimal bare-metal application: calls the public runtime API and leaves the results in a mailbox a debugger
+// (or a host over SWD) can read. It exists to prove the runtime links for Cortex-M7 without heap or exception
+// support, and to measure its size and stack depth (see check_image.py).
+#include <pavise/landing.hpp>
+#include <pavise/pavise.hpp>
+#include <pavise/planner.hpp>
+#include <pavise/tables.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace {
+
+//! Results of the last run, kept in RAM where a debugger finds them by symbol name.
+struct Mailbox {
+  std::uint32_t runs;               //!< Number of completed passes over the API.
+  std::uint32_t status_name_chars;  //!< Sum of the lengths of all status names (proves the table is linked).
+  std::uint8_t landing_status;      //!< pavise::Status of the last predict_landing
+  double landing_time;              //!< [s]
+  double landing_point[3];          //!< [m], base_footprint
+  std::uint8_t plan_status;         //!< pavise::Status of the last plan_block on the default table
+  std::uint32_t plan_waypoints;     //!< waypoints of that plan
+  double plan_execution_time;       //!< [s]
+  double plan_margin;               //!< [s]
+  const char* assert_expr;          //!< Set by pavise_assert_failed.
+  const char* assert_file;
+  int assert_line;
+};
+
+volatile Mailbox g_mailbox{};
+
+constexpr pavise::Status kStatuses[] = {
+    pavise::Status::kOk,           pavise::Status::kInvalidInput,       pavise::Status::kInvalidSurface,
+    pavise::Status::kTableMismatch, pavise::Status::kMissesSphere,      pavise::Status::kOutsideCap,
+    pavise::Status::kStartsInside, pavise::Status::kUnreachable,        pavise::Status::kOutsideJointLimits,
+    pavise::Status::kDegenerate,   pavise::Status::kNotCovered,         pavise::Status::kInCollision,
+    pavise::Status::kLate,         pavise::Status::kBudgetExhausted,    pavise::Status::kCapacityExceeded};
+
+constexpr std::size_t kMaxNameLength = 64;  // bound on the strlen loop below
+
+std::uint32_t bounded_length(const char* s) {
+  std::uint32_t n = 0;
+  while (n < kMaxNameLength && s[n] != '\0') ++n;
+  return n;
+}
+
+void exercise_status_table() {
+  std::uint32_t chars = 0;
+  for (pavise::Status s : kStatuses) {
+    chars += bounded_length(pavise::status_name(s));
+    chars += bounded_length(pavise::to_string(s)) > 0 ? 0u : 1000u;  // every message must be non-empty
+  }
+  g_mailbox.status_name_chars = chars;
+}
+
+// The throw to predict, in RAM so the compiler cannot fold the prediction at build time (a host would write it).
+volatile double g_throw[6] = {3.0, 0.1, 1.2, -6.0, 0.0, 2.0};  // position [m], velocity [m/s]
+
+void exercise_landing() {
+  pavise::ObjectState state;
+  for (int i = 0; i < 3; ++i) {
+    state.position[i] = g_throw[i];
+    state.velocity[i] = g_throw[3 + i];
+  }
+  const pavise::LandingPrediction p = pavise::predict_landing(state);
+  g_mailbox.landing_status = static_cast<std::uint8_t>(p.status);
+  g_mailbox.landing_time = p.time;
+  for (int i = 0; i < 3; ++i) g_mailbox.landing_point[i] = p.point[i];
+}
+
+// A throw of the paper's §IV protocol (the planner's own test data), in RAM like g_throw.
+volatile double g_block_throw[6] = {7.93, -1.04, -3.15, -6.61, 0.87, 9.75};  // position [m], velocity [m/s]
+
+// The plan lives in .bss (~6 KiB), not on the stack; plan_block itself needs ~10 KiB of stack.
+pavise::Plan g_plan;
+
+void exercise_planning() {
+  pavise::ObjectState state;
+  for (int i = 0; i < 3; ++i) {
+    state.position[i] = g_block_throw[i];
+    state.velocity[i] = g_block_throw[3 + i];
+  }
+  pavise::plan_block(pavise::default_table(), state, pavise::PlanOptions{}, &g_plan);
+  g_mailbox.plan_status = static_cast<std::uint8_t>(g_plan.status);
+  g_mailbox.plan_waypoints = static_cast<std::uint32_t>(g_plan.trajectory.waypoints.size());
+  g_mailbox.plan_execution_time = g_plan.execution_time;
+  g_mailbox.plan_margin = g_plan.margin;
+}
+
+}  // namespace
+
+#if defined(PAVISE_FIRMWARE_PLANTED_HEAP)
+extern "C" void pavise_planted_allocation();  // planted_heap.cpp: the check's self-test image only
+#endif
+
+// The firmware's own assertion handler replaces the runtime's weak default: record where, then park.
+extern "C" [[noreturn]] void pavise_assert_failed(const char* expr, const char* file, int line) {
+  g_mailbox.assert_expr = expr;
+  g_mailbox.assert_file = file;
+  g_mailbox.assert_line = line;
+  for (;;) __asm volatile("bkpt #1");
+}
+
+int main() {
+  exercise_status_table();
+  exercise_landing();
+  exercise_planning();
+#if defined(PAVISE_FIRMWARE_PLANTED_HEAP)
+  pavise_planted_allocation();
+#endif
+  g_mailbox.runs = g_mailbox.runs + 1u;
+  return 0;
+}

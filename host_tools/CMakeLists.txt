@@ -37,3 +37,18 @@ add_custom_target(regen_acm COMMAND pavise derive-acm WORKING_DIRECTORY ${PROJEC
 if(PAVISE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The generator alone: it never references the committed tables, so it links even when gen/ holds none (or stale
+# ones were deleted after a schema change). `regen` rebuilds every table with it.
+add_executable(pavise_generate cli/main.cpp cli/commands.cpp cli/cmd_generate.cpp)
+target_link_libraries(pavise_generate PRIVATE pavise_host CLI11::CLI11)
+pavise_target_warnings(pavise_generate)
+file(GLOB PAVISE_TABLE_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/host_tools/tables/home_*.json)
+set(_regen_commands)
+foreach(cfg ${PAVISE_TABLE_CONFIGS})
+  file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${cfg})
+  list(APPEND _regen_commands COMMAND pavise_generate generate --config ${_rel} --out gen)
+endforeach()
+add_custom_target(regen ${_regen_commands}
+  COMMAND pavise_generate generate --config host_tools/tables/patch.json --out gen/regression
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL VERBATIM)

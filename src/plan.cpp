@@ -19,10 +19,35 @@ namespace {
 struct Candidate {
   LatticeState state{};
   std::uint32_t region = 0;
-  JointVector goal_q = JointVector::Zero();  // IK of the goal state, in [-pi, pi] for continuous joints
-  double bound = 0.0;                        // [s] lower bound on the execution time
-  std::uint8_t index = 0;                    // position in candidate order
+  bool direct = false;     // the straight segment home -> goal is verified: the plan is that segment
+  double bound = 0.0;      // [s] lower bound on the execution time
+  std::uint8_t index = 0;  // position in candidate order
 };
+
+// Resets a plan in place: assigning Plan{} would put a ~6 KiB temporary on the stack.
+void reset(Plan& p) noexcept {
+  p.status = Status::kInvalidInput;
+  p.has_plan = false;
+  p.landing = LandingPrediction{};
+  p.goal_state = LatticeState{};
+  p.goal_pose = Pose{};
+  p.goal_joints.setZero();
+  p.region = 0;
+  p.candidate = 0;
+  p.direct = false;
+  p.chain.clear();
+  p.trajectory.waypoints.clear();
+  p.trajectory.velocity.clear();
+  p.trajectory.segment_time.clear();
+  p.trajectory.blend_in.clear();
+  p.trajectory.blend_out.clear();
+  p.trajectory.arrival.clear();
+  p.trajectory.departure.clear();
+  p.trajectory.corner.clear();
+  p.trajectory.duration = 0.0;
+  p.execution_time = p.arrival_time = p.margin = 0.0;
+  p.work = PlanWork{};
+}
 
 std::int32_t wrap_index(std::int32_t i, std::int32_t count) noexcept {
   const std::int32_t m = i % count;
@@ -162,7 +187,7 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
 
 Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;
-  *out = Plan{};
+  reset(*out);
   Plan& plan = *out;
   if (validate_table(table) != Status::kOk) return plan.status = Status::kTableMismatch;
 
@@ -190,15 +215,18 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
   for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
     ++plan.work.lookups;
     std::uint32_t r = 0;
-    if (table_lookup(table, states[k], &r) != Status::kOk) continue;
+    bool direct = false;
+    if (table_lookup(table, states[k], &r, &direct) != Status::kOk) continue;
     if (r >= table.region_count) return plan.status = Status::kTableMismatch;
     ++plan.work.covered;
     Candidate c;
     c.state = states[k];
     c.region = r;
+    c.direct = direct;
     c.index = static_cast<std::uint8_t>(k);
-    if (joints_of(table.spec, c.state, &c.goal_q, &plan.work) != Status::kOk) continue;  // cannot happen for a valid table
-    c.bound = lower_bound(home, robot::unwrap_toward(home, c.goal_q), limits);
+    JointVector goal_q;
+    if (joints_of(table.spec, c.state, &goal_q, &plan.work) != Status::kOk) continue;  // cannot happen for a valid table
+    c.bound = lower_bound(home, robot::unwrap_toward(home, goal_q), limits);
     cands[n++] = c;
   }
   if (n == 0) return plan.status = Status::kNotCovered;
@@ -225,19 +253,31 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
     const Candidate& c = cands[k];
     if (c.bound > best || (c.bound == best && c.index > best_index)) break;  // sorted: no later one can win
     const TableRegion& r = table.regions[c.region];
-    LatticeWork lw{};
-    const Status walked = greedy_walk(table.spec, h, goal, c.state, LatticeState::from_key(r.attractor),
-                                      r.chain_bound, &chain, &lw);
-    plan.work.lattice.heuristic_evals += lw.heuristic_evals;
-    plan.work.lattice.goal_tests += lw.goal_tests;
-    plan.work.lattice.joint_calls += lw.joint_calls;
-    if (walked != Status::kOk) {
-      failure = walked == Status::kNotCovered ? Status::kBudgetExhausted : walked;
-      continue;
-    }
-    plan.work.greedy_steps += static_cast<std::uint32_t>(chain.size() - 1);
     Status built;
-    const std::size_t count = build_path(table, r, chain, waypoints, &plan.work, &built);
+    std::size_t count = 0;
+    if (c.direct) {
+      // The generator verified home -> goal as one straight segment: no stored path, no greedy chain.
+      chain.clear();
+      chain.push_back(c.state);
+      waypoints[0] = home;
+      JointVector q;
+      built = joints_of(table.spec, c.state, &q, &plan.work) == Status::kOk ? Status::kOk : Status::kBudgetExhausted;
+      waypoints[1] = robot::unwrap_toward(home, q);
+      count = 2;
+    } else {
+      LatticeWork lw{};
+      const Status walked = greedy_walk(table.spec, h, goal, c.state, LatticeState::from_key(r.attractor),
+                                        r.chain_bound, &chain, &lw);
+      plan.work.lattice.heuristic_evals += lw.heuristic_evals;
+      plan.work.lattice.goal_tests += lw.goal_tests;
+      plan.work.lattice.joint_calls += lw.joint_calls;
+      if (walked != Status::kOk) {
+        failure = walked == Status::kNotCovered ? Status::kBudgetExhausted : walked;
+        continue;
+      }
+      plan.work.greedy_steps += static_cast<std::uint32_t>(chain.size() - 1);
+      count = build_path(table, r, chain, waypoints, &plan.work, &built);
+    }
     if (built != Status::kOk) {
       failure = built;
       continue;
@@ -257,6 +297,7 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
       plan.region = c.region;
       plan.candidate = c.index;
       plan.goal_joints = waypoints[count - 1];
+      plan.direct = c.direct;
     }
     if (options.choice == Choice::kFirstCandidate) break;
   }

@@ -49,7 +49,7 @@ Status validate_table(const Table& t) noexcept {
   if (t.cell_begin == nullptr || t.cell_begin[0] != 0 || t.cell_begin[t.cell_count] != t.state_count) {
     return Status::kTableMismatch;
   }
-  if (t.max_chain > kMaxGreedySteps || t.region_count > 0xFFFFu + 1u) return Status::kTableMismatch;
+  if (t.max_chain > kMaxGreedySteps || t.region_count > kMaxTableRegions) return Status::kTableMismatch;
   // The planner's fixed capacities must hold whatever this table can produce.
   if (static_cast<std::int64_t>(kOrientationCandidates) * roll_count(g.roll_mask) * free >
       static_cast<std::int64_t>(kMaxCandidates)) {
@@ -114,7 +114,7 @@ std::int32_t table_cell(const Table& t, const LatticeState& s) noexcept {
   return ((yaw_off * n_pitch + (pitch - g.pitch_min)) * n_roll + rank) * n_free + (fa - g.free_min);
 }
 
-Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region) noexcept {
+Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region, bool* direct) noexcept {
   if (region == nullptr || !state_in_spec(t.spec, s)) return Status::kInvalidInput;
   const std::int32_t cell = table_cell(t, s);
   if (cell < 0 || static_cast<std::uint32_t>(cell) >= t.cell_count) return Status::kNotCovered;
@@ -129,7 +129,9 @@ Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region
     const std::uint32_t mid = lo + (hi - lo) / 2;
     const std::uint32_t c = t.position_code[mid];
     if (c == code) {
-      *region = t.state_region[mid];
+      const std::uint16_t v = t.state_region[mid];
+      *region = v & static_cast<std::uint16_t>(~kDirectHomePath);
+      if (direct != nullptr) *direct = (v & kDirectHomePath) != 0;
       return Status::kOk;
     }
     if (c < code) lo = mid + 1;

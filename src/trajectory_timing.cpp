@@ -28,9 +28,23 @@ bool valid_limits(const JointLimits& l) noexcept {
   return true;
 }
 
+// Empties a trajectory in place (assigning a value-initialised Trajectory would build a ~5 KiB temporary on the
+// stack, which a firmware stack budget notices).
+void reset(Trajectory& t) noexcept {
+  t.waypoints.clear();
+  t.velocity.clear();
+  t.segment_time.clear();
+  t.blend_in.clear();
+  t.blend_out.clear();
+  t.arrival.clear();
+  t.departure.clear();
+  t.corner.clear();
+  t.duration = 0.0;
+}
+
 // Copies the waypoints, dropping exact consecutive duplicates (a zero-length segment has no direction).
 Status load_waypoints(const JointVector* waypoints, std::size_t count, Trajectory& out) noexcept {
-  out = Trajectory{};
+  reset(out);
   if (waypoints == nullptr || count == 0) return Status::kInvalidInput;
   if (count > kMaxTrajectoryWaypoints) return Status::kCapacityExceeded;
   for (std::size_t k = 0; k < count; ++k) {  // bounded: count <= kMaxTrajectoryWaypoints
@@ -150,7 +164,7 @@ void set_corners(Trajectory& t, Corner interior) noexcept {
 Status prepare(const JointVector* waypoints, std::size_t count, const JointLimits& limits, double max_deviation,
                Trajectory& out) noexcept {
   if (!valid_limits(limits) || !std::isfinite(max_deviation) || !(max_deviation > 0.0)) {
-    out = Trajectory{};
+    reset(out);
     return Status::kInvalidInput;
   }
   return load_waypoints(waypoints, count, out);

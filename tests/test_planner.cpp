@@ -108,7 +108,7 @@ TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
       {
         pavise_test::NoHeapScope no_heap;
         ASSERT_EQ(pavise::table_lookup(t, s, &r), Status::kOk);
-        ASSERT_EQ(r, t.state_region[k]);
+        ASSERT_EQ(r, static_cast<std::uint32_t>(t.state_region[k] & 0x7FFFu));
         walk = pavise::greedy_walk(t.spec, h, region.predicate(), s, pavise::LatticeState::from_key(t.regions[r].attractor),
                                    t.regions[r].chain_bound, &chain);
       }
@@ -154,7 +154,7 @@ TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
       EXPECT_LT((fk.rotation - plan.goal_pose.rotation).cwiseAbs().maxCoeff(), 1e-9);
       EXPECT_NEAR(plan.margin, plan.arrival_time - plan.execution_time, 1e-12);
       EXPECT_EQ(st == Status::kLate, plan.margin < 0.0);
-      EXPECT_EQ(plan.chain.back().key(), t.regions[plan.region].attractor);
+      if (!plan.direct) EXPECT_EQ(plan.chain.back().key(), t.regions[plan.region].attractor);
       // The goal cell holds the landing point (the shield centre is within half a cell diagonal of it).
       EXPECT_LT((plan.goal_pose.position - plan.landing.point).norm(), 0.0174);
     } else if (st == Status::kNotCovered) {

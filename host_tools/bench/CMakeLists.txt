@@ -26,3 +26,5 @@ find_package(kdl_parser REQUIRED)
 pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
                      SMOKE_ARGS --poses=50 --benchmark_min_time=0.001)
 target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+# plan_block latency p50/p99/max on the default table (a harness, not Google Benchmark: percentiles over throws).
+pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws=200)

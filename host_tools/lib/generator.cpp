@@ -419,7 +419,43 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   bar.finish();
 
   // ---- the index ------------------------------------------------------------------------------------------
-  if (result.regions.size() > 0xFFFFu) throw std::runtime_error("more than 65535 regions: widen state_region");
+  if (result.regions.size() > pavise::kMaxTableRegions) throw std::runtime_error("too many regions for state_region");
+
+  // Direct home paths: for every covered state, is the straight segment home -> its configuration (continuous
+  // joints the short way, exactly as the planner builds it) collision free at the 1 cm bound? Then the plan may be
+  // that one segment. A pure function of the state, computed in parallel into per-state slots.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> covered_list(result.region_of.begin(), result.region_of.end());
+  std::vector<std::uint8_t> direct(covered_list.size(), 0);
+  {
+    ProgressBar direct_bar("direct " + c.name, covered_list.size(), show_progress);
+    std::atomic<std::size_t> done{0};
+    std::mutex m;
+    std::vector<std::thread> pool;
+    const int threads = std::max(1, c.threads);
+    for (int th = 0; th < threads; ++th) {
+      pool.emplace_back([&, th]() {
+        for (std::size_t k = static_cast<std::size_t>(th); k < covered_list.size(); k += static_cast<std::size_t>(threads)) {
+          JointVector q;
+          if (state_joints(out.spec, LatticeState::from_key(covered_list[k].first), &q) == Status::kOk &&
+              world.check_segment(out.home_q, unwrap_toward(out.home_q, q), false).valid) {
+            direct[k] = 1;
+          }
+          const std::size_t n = done.fetch_add(1) + 1;
+          if (n % 4096 == 0) {
+            std::lock_guard<std::mutex> lock(m);
+            direct_bar.update(n);
+          }
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+  }
+  std::map<std::uint64_t, bool> is_direct;
+  std::size_t direct_count = 0;
+  for (std::size_t k = 0; k < covered_list.size(); ++k) {
+    is_direct.emplace(covered_list[k].first, direct[k] != 0);
+    direct_count += direct[k];
+  }
   out.regions.resize(result.regions.size());
   for (std::size_t r = 0; r < result.regions.size(); ++r) {
     const CtmpRegion& cr = result.regions[r];
@@ -454,7 +490,9 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     const std::int32_t cell = pavise::table_cell(empty_view, s);
     if (cell < 0) throw std::runtime_error("a covered state lies outside the table window");
     const int code = ((s.i[0] - ax.min_index) * ay.count + (s.i[1] - ay.min_index)) * az.count + (s.i[2] - az.min_index);
-    per_cell[static_cast<std::size_t>(cell)].emplace_back(static_cast<std::uint16_t>(code), static_cast<std::uint16_t>(reg));
+    const std::uint16_t flag = is_direct.at(key) ? pavise::kDirectHomePath : std::uint16_t{0};
+    per_cell[static_cast<std::size_t>(cell)].emplace_back(static_cast<std::uint16_t>(code),
+                                                          static_cast<std::uint16_t>(reg | flag));
   }
   out.cell_begin.push_back(0);
   for (auto& v : per_cell) {
@@ -485,7 +523,11 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     const LatticeState s = LatticeState::from_key(covered[k].first);
     std::uint32_t reg = 0;
     std::string why;
-    if (pavise::table_lookup(view, s, &reg) != Status::kOk || reg != covered[k].second) why = "lookup";
+    bool direct_flag = false;
+    if (pavise::table_lookup(view, s, &reg, &direct_flag) != Status::kOk || reg != covered[k].second ||
+        direct_flag != is_direct.at(covered[k].first)) {
+      why = "lookup";
+    }
     pavise::GreedyChain chain;
     if (why.empty()) {
       const pavise::TableRegion& tr = view.regions[reg];
@@ -671,6 +713,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   s["membership_margin_checks"] = margin_checks;
   s["home_paths"] = {{"straight", oracle.straight_}, {"planned", oracle.planned_}, {"calls", oracle.home_calls_}};
   s["reverified_states"] = covered.size();
+  s["direct_home_path_states"] = direct_count;
   s["home_clearance_m"] = out.home_clearance;
   std::map<std::uint32_t, std::size_t> path_hist;
   double path_len_sum = 0.0;
@@ -834,6 +877,7 @@ std::string emit_report(const GeneratedTable& t, const std::string& config_path)
     << "| attractors whose home path failed | " << s.value("bad_attractors", 0) << " |\n"
     << "| longest greedy chain [steps] | " << s.value("longest_chain", 0) << " |\n"
     << "| largest directory cell [states] | " << t.max_cell_states << " |\n"
+    << "| covered states with a verified direct segment from home | " << s.value("direct_home_path_states", 0) << " |\n"
     << "| home paths straight / planned | " << s["home_paths"].value("straight", 0) << " / "
     << s["home_paths"].value("planned", 0) << " |\n"
     << "| longest stored path [waypoints after home] | " << t.max_path_count << " |\n"

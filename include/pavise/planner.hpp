@@ -61,7 +61,8 @@ struct Plan {
   JointVector goal_joints = JointVector::Zero();  //!< [rad], as executed (continuous joints unwrapped)
   std::uint32_t region = 0;               //!< subregion of the table used
   std::uint8_t candidate = 0;             //!< index of the chosen candidate in candidate order
-  GreedyChain chain;                      //!< goal ... attractor, the lattice path of the greedy part
+  bool direct = false;                    //!< the plan is the verified straight segment home -> goal
+  GreedyChain chain;                      //!< goal ... attractor (just the goal when direct)
   Trajectory trajectory;                  //!< home ... goal, timed; its waypoints are the plan's waypoints
   double execution_time = 0.0;            //!< [s] trajectory duration: the shield is at the goal then
   double arrival_time = 0.0;              //!< [s] when the object reaches the surface (landing.time)

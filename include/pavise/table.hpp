@@ -25,6 +25,11 @@ inline constexpr std::uint32_t kTableSchemaVersion = 1;
 //! Binary search steps that cover the largest possible cell (65536 position codes).
 inline constexpr int kTableMaxSearchSteps = 17;
 
+//! state_region bit: the plan may be the single verified segment home -> goal (no stored path, no greedy chain).
+inline constexpr std::uint16_t kDirectHomePath = 0x8000u;
+//! Regions a table can index next to that bit.
+inline constexpr std::uint32_t kMaxTableRegions = 0x8000u;
+
 //! One subregion. Footprint: 16 bytes.
 struct TableRegion {
   std::uint64_t attractor;    //!< LatticeState key of the attractor
@@ -69,7 +74,9 @@ struct Table {
   const std::uint32_t* cell_begin;   //!< cell_count + 1 entries
   std::uint32_t cell_count;          //!< yaw_length * pitch count * popcount(roll_mask) * free count
   const std::uint16_t* position_code;  //!< per covered state: (ix-x0) * ny*nz + (iy-y0) * nz + (iz-z0)
-  const std::uint16_t* state_region;   //!< per covered state: index into regions
+  //! Per covered state: index into regions (low 15 bits) | kDirectHomePath if the straight segment home -> the
+  //! state's configuration (continuous joints the short way) was verified collision free.
+  const std::uint16_t* state_region;
   std::uint32_t state_count;           //!< covered states
   const TableRegion* regions;
   std::uint32_t region_count;
@@ -93,8 +100,9 @@ Heuristic table_heuristic(const Table& table) noexcept;
 //! The orientation cell of a state in the table's directory, or -1 if the state lies outside the table's window.
 std::int32_t table_cell(const Table& table, const LatticeState& s) noexcept;
 
-//! The subregion that verified state s: kOk with *region set, kNotCovered if the table does not cover s, or
-//! kInvalidInput for a state outside the lattice. At most kTableMaxSearchSteps probes.
-Status table_lookup(const Table& table, const LatticeState& s, std::uint32_t* region) noexcept;
+//! The subregion that verified state s: kOk with *region set (and *direct, if given, telling whether the straight
+//! segment home -> s was verified), kNotCovered if the table does not cover s, or kInvalidInput for a state
+//! outside the lattice. At most kTableMaxSearchSteps probes.
+Status table_lookup(const Table& table, const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) noexcept;
 
 }  // namespace pavise

@@ -16,3 +16,6 @@ pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host 
 
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
 pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
+
+# ---- tables: the committed regression patch is what the generator makes now (any thread count) -------------------
+pavise_add_test(NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)

@@ -19,6 +19,13 @@
 #if defined(PAVISE_DIGEST_HAS_LANDING)
 #include <pavise/landing.hpp>
 #endif
+#if defined(PAVISE_DIGEST_HAS_PLANNER)
+#include <pavise/ik.hpp>
+#include <pavise/kinematics.hpp>
+#include <pavise/planner.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/tables.hpp>
+#endif
 
 #include <cmath>
 #include <cstdint>
@@ -233,6 +240,59 @@ void section_landing(Recorder& r) {
 }
 #endif
 
+#if defined(PAVISE_DIGEST_HAS_PLANNER)
+// FK and IK of seeded configurations, then plan_block on seeded throws of the paper's §IV protocol on the default
+// table: status, goal, lattice path and every joint value and time of the plan.
+void section_kinematics(Recorder& r) {
+  Rng rng(0x4B494E454D415449ull);
+  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
+  for (int i = 0; i < 2000; ++i) {
+    pavise::JointVector q;
+    for (int j = 0; j < pavise::kArmJoints; ++j) q(j) = rng.uniform(lo(j), hi(j));
+    pavise::Pose shield;
+    r.add(pavise::shield_pose(q, shield));
+    r.add(shield.position);
+    for (int c = 0; c < 3; ++c) r.add(pavise::Vec3(shield.rotation.col(c)));
+    pavise::IkSolutions sol;
+    r.add(pavise::solve_ik(shield, q(2), sol));
+    r.add(static_cast<std::int64_t>(sol.solutions.size()));
+    for (const pavise::JointVector& s : sol.solutions) {
+      for (int j = 0; j < pavise::kArmJoints; ++j) r.add(s(j));
+    }
+  }
+}
+
+void section_planner(Recorder& r) {
+  Rng rng(0x504C414E4E455221ull);
+  static pavise::Plan plan;
+  for (int i = 0; i < 300; ++i) {
+    // §IV: start 8 m out on the right half of the arc, horizontal 3..8 m/s at the robot, arriving at 0.4..1.6 m
+    // height with a pitch of +-50 deg.
+    const double az = rng.uniform(-0.4, 0.0), speed = rng.uniform(3.0, 8.0), h = rng.uniform(0.4, 1.6);
+    const double pitch = rng.uniform(-50.0, 50.0) * 3.14159265358979323846 / 180.0;
+    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+    const double rho = -b + std::sqrt(b * b - c), T = (8.0 - rho) / speed, g = pavise::kGravity;
+    const double vz0 = speed * std::tan(pitch) + g * T;
+    pavise::ObjectState s;
+    s.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+    s.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+    r.add(pavise::plan_block(pavise::default_table(), s, pavise::PlanOptions{}, &plan));
+    r.add(plan.has_plan);
+    if (!plan.has_plan) continue;
+    r.add(static_cast<std::int64_t>(plan.goal_state.key()));
+    r.add(static_cast<std::int64_t>(plan.region));
+    for (const pavise::LatticeState& st : plan.chain) r.add(static_cast<std::int64_t>(st.key()));
+    for (const pavise::JointVector& q : plan.trajectory.waypoints) {
+      for (int j = 0; j < pavise::kArmJoints; ++j) r.add(q(j));
+    }
+    r.add(plan.execution_time);
+    r.add(plan.margin);
+  }
+}
+#endif
+
 struct Section {
   const char* name;
   void (*run)(Recorder&);
@@ -245,6 +305,10 @@ constexpr Section kSections[] = {
 #endif
 #if defined(PAVISE_DIGEST_HAS_LANDING)
     {"landing", section_landing},
+#endif
+#if defined(PAVISE_DIGEST_HAS_PLANNER)
+    {"kinematics", section_kinematics},
+    {"planner", section_planner},
 #endif
 };
 

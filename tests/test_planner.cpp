@@ -154,7 +154,9 @@ TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
       EXPECT_LT((fk.rotation - plan.goal_pose.rotation).cwiseAbs().maxCoeff(), 1e-9);
       EXPECT_NEAR(plan.margin, plan.arrival_time - plan.execution_time, 1e-12);
       EXPECT_EQ(st == Status::kLate, plan.margin < 0.0);
-      if (!plan.direct) EXPECT_EQ(plan.chain.back().key(), t.regions[plan.region].attractor);
+      if (!plan.direct) {
+        EXPECT_EQ(plan.chain.back().key(), t.regions[plan.region].attractor);
+      }
       // The goal cell holds the landing point (the shield centre is within half a cell diagonal of it).
       EXPECT_LT((plan.goal_pose.position - plan.landing.point).norm(), 0.0174);
     } else if (st == Status::kNotCovered) {

@@ -2,8 +2,13 @@
 //   1. validate, drop zero leading coefficients, deflate exact zero roots;
 //   2. scale the variable and the coefficients by powers of two (exact) so that the largest root is O(1) and the
 //      leading coefficient lies in [1, 2);
-//   3. quartic: largest root of Ferrari's resolvent cubic -> factorisation into two real quadratics, the best of a
-//      few algebraically equivalent candidates, refined by Newton on the four coefficient equations;
+//   3. quartic, fast path (quartic_fast, the common case): the largest root of Ferrari's resolvent cubic -> one
+//      factorisation into two real quadratics, checked by its residual; the real roots of both factors sorted by a
+//      sorting network and polished by one Newton step each. Declined (-> full path) when the residual stays
+//      above 1e-12, a factor is nearly a double root, or two real roots lie within 2 %;
+//      quartic, full path: the best of a few algebraically equivalent factorisations over the resolvent roots,
+//      refined by Newton on the four coefficient equations; if even that stays inaccurate (clusters), the real
+//      roots come from the critical points instead (monotone stretches of p, bracketed);
 //      cubic: analytic roots; quadratic: directly;
 //   4. cancellation-free quadratic formula; a near-real complex pair is tested for being a double real root at
 //      the nearby stationary point of p;
@@ -11,6 +16,7 @@
 //   6. unscale, sort.
 #include <pavise/quartic.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -21,7 +27,6 @@ namespace pavise {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = 3.14159265358979323846;
 
 //! Newton steps on the largest root of the resolvent cubic (the analytic value is already close).
 constexpr int kMaxResolventNewton = 3;
@@ -33,6 +38,14 @@ constexpr double kSplitRootBackwardTolerance = 64.0 * kEps;
 constexpr int kMaxFactorRefinements = 6;
 //! Newton steps of the final polish on the scaled polynomial.
 constexpr int kMaxPolishIterations = 4;
+//! Factorisation residual (factor_error) above which the factors are not used at all (roots_from_critical_points).
+constexpr double kAccurateFactorError = 1.0e-14;
+//! Newton / bisection steps of the bracketed search on a monotone stretch of p (bisection alone: ~60 for a
+//! bracket of O(1) down to eps; Newton takes over long before).
+constexpr int kMaxBracketIterations = 128;
+//! Relative distance beyond 2 w from a near-real complex pair re +- i w at which a stationary point of p is not
+//! taken as the pair's own (a rounded double root's pair lies far closer; see add_near_degenerate).
+constexpr double kPairWindow = 1.0e-6;
 //! Newton steps on p' when locating the stationary point of a near-double root.
 constexpr int kMaxStationaryIterations = 16;
 //! A quadratic factor whose roots re +- w or re +- i w have w <= kNearRealRatio * |re| is decided on p itself
@@ -109,7 +122,9 @@ struct Candidates {
   }
 };
 
-void polish(const Coeffs& c, int n, double& x) noexcept;
+// last_step (optional): |size| of the last Newton step proposed, kept or refused (0 when p(x) == 0).
+void polish(const Coeffs& c, int n, double& x, int max_iterations = kMaxPolishIterations,
+            double* last_step = nullptr) noexcept;
 
 // A nearly degenerate quadratic factor: roots re +- i w (complex pair) or re +- w (close real pair), w small.
 // The factorisation cannot be trusted to tell these apart (its rounding is amplified near a double root), the
@@ -129,9 +144,21 @@ void add_near_degenerate(const Coeffs& c, int n, double re, double w, bool real_
                          bool check_pair_first = true) noexcept {
   double lo = re - w, hi = re + w;
   if (real_pair && check_pair_first) {
-    polish(c, n, lo);
-    polish(c, n, hi);
-    if (hi - lo >= w && is_root(c, n, lo) && is_root(c, n, hi)) {
+    double lo_step = 0.0, hi_step = 0.0;
+    polish(c, n, lo, kMaxPolishIterations, &lo_step);
+    polish(c, n, hi, kMaxPolishIterations, &hi_step);
+    bool lo_ok = is_root(c, n, lo), hi_ok = is_root(c, n, hi);
+    if (hi - lo >= w && lo_ok != hi_ok) {
+      // One member is a genuine root, clearly apart from the other, and a real quadratic factor with one real root
+      // has two: the other one sits in a cluster, where Newton converges only linearly. Polish it longer.
+      polish(c, n, lo_ok ? hi : lo, kMaxStationaryIterations, lo_ok ? &hi_step : &lo_step);
+      lo_ok = hi_ok = is_root(c, n, lo_ok ? hi : lo);
+    }
+    // Small backward errors alone do not make two roots: near the midpoint of a close pair |p| can stay below the
+    // tolerance while Newton wants to jump far away from both points (and is refused). One such member is fine (it
+    // sits in a near-double pair of its own, located to its merge radius); both are two points near a midpoint.
+    if (lo_step > hi - lo && hi_step > hi - lo) lo_ok = hi_ok = false;
+    if (hi - lo >= w && lo_ok && hi_ok) {
       out.add(lo, false);
       out.add(hi, false);
       return;
@@ -147,7 +174,12 @@ void add_near_degenerate(const Coeffs& c, int n, double re, double w, bool real_
     x = next;
     if (std::fabs(step) <= 2.0 * kEps * std::fabs(x)) break;
   }
-  if (std::fabs(x - re) <= 2.0 * w + kNearRealRatio * std::fabs(re)) {  // this factor's stationary point
+  // This factor's stationary point? For a complex pair re +- i w the window is tight: a pair owns a stationary
+  // point within ~w^2 / D of re (D: distance to the other roots; re itself, the mean of the pair, is accurate to
+  // rounding in an accurate factorisation, the only kind used here). A wider window catches the stationary point
+  // between two real roots of the other factor when w ~ D and reports those roots twice.
+  const double window = real_pair ? 2.0 * w + kNearRealRatio * std::fabs(re) : 0.5 * w + kPairWindow * std::fabs(re);
+  if (std::fabs(x - re) <= window) {
     const Eval e = evaluate(c, n, x);
     if (e.p != 0.0 && e.ddp != 0.0 && (e.p > 0.0) != (e.ddp > 0.0)) {
       const double half = std::sqrt(-2.0 * e.p / e.ddp);
@@ -199,6 +231,61 @@ void add_quadratic_roots(double alpha, double beta, const Coeffs& c, int n, Cand
   }
 }
 
+// ---- cube root and Viete's roots from basic operations ---------------------------------------------------------
+// libm's cbrt, acos and cos differ in the last bits between platforms (glibc even picks FMA variants at run time
+// on x86-64). These replacements use only +, -, *, / and sqrt, which IEEE 754 rounds exactly, so the solver gives
+// the same bits on x86-64 and aarch64 (tests/test_crossarch_digest.cpp); they are also cheaper.
+
+//! Halley steps of cube_root from its ~1e-4 polynomial start (cubic convergence: 1e-12, then rounding level).
+constexpr int kCubeRootHalleySteps = 2;
+//! Newton steps of viete_largest from its ~4e-7 polynomial start (quadratic convergence: ~2e-13, then rounding).
+constexpr int kVieteNewtonSteps = 2;
+
+// Real cube root of a finite v.
+double cube_root(double v) noexcept {
+  if (v == 0.0) return v;
+  const double a = std::fabs(v);
+  const int e = binary_exponent(a);
+  const int q = floor_div(e, 3);
+  const int r = e - 3 * q;                 // 0, 1, 2
+  const double m = times_pow2(a, -e);      // [1, 2), exact
+  const double mm = times_pow2(m, r);      // m 2^r in [1, 8), exact; cbrt(a) = cbrt(mm) 2^q
+  const double t = 2.0 * m - 3.0;          // [-1, 1)
+  // Chebyshev fit of cbrt on [1, 2) (relative error 1.0e-4), times cbrt(2)^r.
+  double y = ((0.0027685874010301426 * t - 0.01474832840402207) * t + 0.1271713653170891) * t + 1.1447918716844299;
+  y *= r == 0 ? 1.0 : (r == 1 ? 1.2599210498948732 : 1.5874010519681994);
+  for (int it = 0; it < kCubeRootHalleySteps; ++it) {  // Halley: y (y^3 + 2 mm) / (2 y^3 + mm)
+    const double y3 = y * y * y;
+    y = y * (y3 + 2.0 * mm) / (2.0 * y3 + mm);
+  }
+  return std::copysign(times_pow2(y, q), v);
+}
+
+// Largest root, in [1, 2], of u^3 - 3 u + 2 rho = 0 for rho in [-1, 1] (Viete: 2 cos(acos(-rho) / 3)). As a function
+// of w = sqrt(1 - rho) it is analytic on [0, sqrt 2] (the square-root branch point at rho = 1, where it meets the
+// middle root, is absorbed by w): a degree-6 fit (error 3.7e-7), then Newton, kept >= 1.
+double viete_largest(double rho) noexcept {
+  const double w = std::sqrt(rho < 1.0 ? 1.0 - rho : 0.0);
+  const double t = 1.4142135623730951 * w - 1.0;
+  double u = (((((-6.57340940727177e-05 * t + 0.0002619550352902828) * t - 0.001004182081111717) * t +
+                0.0049177302777804344) * t - 0.031018890364933497) * t + 0.49482002244599815) * t +
+             1.5320888862379562;
+  for (int it = 0; it < kVieteNewtonSteps; ++it) {
+    const double d = 3.0 * (u * u - 1.0);
+    if (!(d > 0.0)) break;
+    const double next = u - ((u * u - 3.0) * u + 2.0 * rho) / d;
+    u = next > 1.0 ? next : 1.0;
+  }
+  return u;
+}
+
+// The three roots of u^3 - 3 u + 2 rho = 0, rho in [-1, 1], descending (the depressed resolvent in units of sqrt Q).
+void viete_roots(double rho, double& largest, double& middle, double& smallest) noexcept {
+  largest = viete_largest(rho);
+  smallest = -viete_largest(-rho);
+  middle = -2.0 * rho / (largest * smallest);  // product of the roots is -2 rho; |largest * smallest| >= 1
+}
+
 // ---- cubic -----------------------------------------------------------------------------------------------------
 
 double cubic_value(double p, double q, double r, double x) noexcept { return ((x + p) * x + q) * x + r; }
@@ -231,10 +318,10 @@ class Resolvent {
       sq_ = std::sqrt(Q);
       double ratio = R / (sq_ * Q);
       ratio = ratio > 1.0 ? 1.0 : (ratio < -1.0 ? -1.0 : ratio);  // rounding only: |ratio| < 1 in exact arithmetic
-      theta_ = std::acos(ratio);
+      viete_roots(ratio, u_[0], u_[1], u_[2]);
       count_ = 3;
     } else {
-      A_ = -std::copysign(std::cbrt(std::fabs(R) + std::sqrt(R2 - Q3)), R);
+      A_ = -std::copysign(cube_root(std::fabs(R) + std::sqrt(R2 - Q3)), R);
       B_ = (A_ != 0.0) ? Q / A_ : 0.0;
       count_ = 2;
     }
@@ -243,9 +330,7 @@ class Resolvent {
   double root(int k) const noexcept {
     double y = 0.0;
     if (count_ == 3) {
-      // k = 1, 2, 0 of -2 sqrt(Q) cos((theta + 2 pi k) / 3) - p/3 are descending for theta in [0, pi].
-      const double shift = k == 0 ? 2.0 * kPi : (k == 1 ? 4.0 * kPi : 0.0);
-      y = -2.0 * sq_ * std::cos((theta_ + shift) / 3.0) - p3_;
+      y = sq_ * u_[k] - p3_;  // k = 0, 1, 2 descending
     } else {
       y = k == 0 ? A_ + B_ - p3_ : -0.5 * (A_ + B_) - p3_;
     }
@@ -254,7 +339,8 @@ class Resolvent {
 
  private:
   double p_, q_, r_, p3_;
-  double sq_ = 0.0, theta_ = 0.0, A_ = 0.0, B_ = 0.0;
+  double sq_ = 0.0, A_ = 0.0, B_ = 0.0;
+  std::array<double, 3> u_{};  // roots of the depressed cubic in units of sqrt(Q), three-real-root case
   int count_ = 0;
 };
 
@@ -276,12 +362,11 @@ void cubic_roots(const Coeffs& c, Candidates& out) noexcept {
     const double sq = std::sqrt(Q);
     double ratio = R / (sq * Q);
     ratio = ratio > 1.0 ? 1.0 : (ratio < -1.0 ? -1.0 : ratio);  // rounding only: |ratio| < 1 in exact arithmetic
-    const double theta = std::acos(ratio);
-    const double largest = -2.0 * sq * std::cos((theta + 2.0 * kPi) / 3.0) - p3;
-    const double smallest = -2.0 * sq * std::cos(theta / 3.0) - p3;
+    const double largest = sq * viete_largest(ratio) - p3;
+    const double smallest = -sq * viete_largest(-ratio) - p3;
     x1 = std::fabs(largest) >= std::fabs(smallest) ? largest : smallest;
   } else {
-    const double A = -std::copysign(std::cbrt(std::fabs(R) + std::sqrt(R2 - Q3)), R);
+    const double A = -std::copysign(cube_root(std::fabs(R) + std::sqrt(R2 - Q3)), R);
     const double B = (A != 0.0) ? Q / A : 0.0;
     x1 = A + B - p3;
   }
@@ -389,6 +474,78 @@ void refine(Factorisation& f, double& err, double a, double b, double c, double 
   }
 }
 
+void separate_close_roots(const Coeffs& s, int n, Candidates& cand) noexcept;
+
+// The root of the quartic c in (lo, hi), where p(lo) (sign of p_lo) and p(hi) differ in sign and p is monotone:
+// Newton, replaced by bisection whenever it would leave the shrinking bracket.
+double bracketed_root(const Coeffs& c, double lo, double hi, double p_lo) noexcept {
+  double x = 0.5 * (lo + hi);
+  for (int it = 0; it < kMaxBracketIterations; ++it) {
+    const Eval e = evaluate(c, 4, x);
+    if (e.p == 0.0) return x;
+    if ((e.p > 0.0) == (p_lo > 0.0)) {
+      lo = x;
+    } else {
+      hi = x;
+    }
+    double next = e.dp != 0.0 ? x - e.p / e.dp : lo;
+    if (!(next > lo && next < hi)) next = lo + 0.5 * (hi - lo);
+    if (!(next > lo && next < hi) || std::fabs(next - x) <= kEps * std::fabs(x)) return next;
+    x = next;
+  }
+  return x;
+}
+
+// Real roots of the scaled quartic from its critical points, for the rare polynomials without an accurate
+// factorisation (clusters: the resolvent root is then multiple and the factors ill-determined, which can smear a
+// well-separated simple root next to a triple cluster out of both factors). p is monotone between consecutive real
+// critical points, so a sign change there (both values clearly above the rounding level) is exactly one root,
+// found by bracketing. A critical point where |p| is at the rounding level (kDoubleRootBackwardTolerance) lies in
+// a cluster: a run of r such points between points of definite sign carries r + 1 roots (double root: one
+// critical point, triple: two, quadruple: three), or r when the signs around the run demand the other parity;
+// they are reported at the critical points, which is as accurate as such a cluster can be located (its rounding
+// radius, ~eps^(1/m) for m roots).
+void roots_from_critical_points(const Coeffs& s, Candidates& out) noexcept {
+  const Coeffs dc{s[1], 2.0 * s[2], 3.0 * s[3], 4.0 * s[4], 0.0};  // p', exact (small integer multiples)
+  Candidates crit;
+  cubic_roots(dc, crit);
+  separate_close_roots(dc, 3, crit);  // polished, ascending
+  double bound = 0.0;                 // Cauchy: every root lies in (-1 - max|s_k / s_4|, 1 + max|s_k / s_4|)
+  for (int k = 0; k < 4; ++k) bound = std::max(bound, std::fabs(s[k] / s[4]));  // bounded: degree 4
+  bound += 1.0;
+  std::array<double, kMaxPolynomialDegree + 1> t{}, v{};
+  std::array<bool, kMaxPolynomialDegree + 1> zero{};
+  int m = 0;
+  t[m] = -bound;
+  v[m++] = evaluate(s, 4, -bound).p;
+  for (int i = 0; i < crit.n; ++i) {  // bounded: crit.n <= 3
+    if (!(crit.x[i] > -bound && crit.x[i] < bound)) continue;
+    t[m] = crit.x[i];
+    v[m] = evaluate(s, 4, t[m]).p;
+    zero[m] = std::fabs(v[m]) <= kDoubleRootBackwardTolerance * abs_sum(s, 4, t[m]);
+    ++m;
+  }
+  t[m] = bound;
+  v[m++] = evaluate(s, 4, bound).p;
+  for (int i = 0; i + 1 < m;) {  // bounded: each pass advances i by at least one, m <= 5
+    int j = i + 1;
+    while (zero[j]) ++j;  // bounded: zero[m - 1] is false
+    const int run = j - i - 1;
+    const bool change = (v[i] > 0.0) != (v[j] > 0.0);
+    if (run == 0) {
+      if (change) out.add(bracketed_root(s, t[i], t[j], v[i]), false);
+    } else {
+      int flattest = i + 1;
+      for (int k = i + 1; k < j; ++k) {  // bounded: run <= 3
+        out.add(t[k], false);
+        if (std::fabs(v[k]) < std::fabs(v[flattest])) flattest = k;
+      }
+      if (((run + 1) % 2 == 1) == change) out.add(t[flattest], false);
+    }
+    i = j;
+  }
+}
+
 void quartic_roots(const Coeffs& s, Candidates& out) noexcept {
   const double a = s[3] / s[4];
   const double b = s[2] / s[4];
@@ -429,24 +586,168 @@ void quartic_roots(const Coeffs& s, Candidates& out) noexcept {
     }
   }
   refine(best, best_err, a, b, c, d);
+  if (!(best_err <= kAccurateFactorError)) {  // no accurate factorisation exists numerically: a cluster
+    roots_from_critical_points(s, out);
+    return;
+  }
   add_quadratic_roots(best.a1, best.b1, s, 4, out);
   add_quadratic_roots(best.a2, best.b2, s, 4, out);
 }
 
-// ---- driver ----------------------------------------------------------------------------------------------------
+// ---- quartic fast path -----------------------------------------------------------------------------------------
+// The common case (no near-double factor, no two real roots within 2 %) needs none of the candidate search above:
+// the largest resolvent root gives a factorisation accurate enough for the polish, and the polish converges in
+// one step. Everything the fast path cannot vouch for is handed to the full path (quartic_roots), unchanged.
 
-void polish(const Coeffs& c, int n, double& x) noexcept {
-  Eval e = evaluate(c, n, x);
-  for (int it = 0; it < kMaxPolishIterations && e.p != 0.0; ++it) {
+//! Factorisation residual (factor_error) up to which the fast path uses the factorisation as it is: every root is
+//! polished on p afterwards, so the factors only have to decide real / complex (w > kNearRealRatio |re|, far
+//! from the boundary at this residual) and put each root well inside Newton's quadratic-convergence region.
+constexpr double kFastFactorError = 1.0e-12;
+
+// Largest real root of the monic cubic x^3 + p x^2 + q x + r (Viete / Cardano as in Resolvent, no extra polish).
+double largest_cubic_root(double p, double q, double r) noexcept {
+  const double p3 = p / 3.0;
+  const double Q = p3 * p3 - q / 3.0;
+  const double R = p3 * p3 * p3 - 0.5 * p3 * q + 0.5 * r;
+  const double Q3 = Q * Q * Q;
+  const double R2 = R * R;
+  if (R2 < Q3) {
+    const double sq = std::sqrt(Q);
+    double ratio = R / (sq * Q);
+    ratio = ratio > 1.0 ? 1.0 : (ratio < -1.0 ? -1.0 : ratio);  // rounding only
+    return sq * viete_largest(ratio) - p3;
+  }
+  const double A = -std::copysign(cube_root(std::fabs(R) + std::sqrt(R2 - Q3)), R);
+  const double B = (A != 0.0) ? Q / A : 0.0;
+  return A + B - p3;
+}
+
+// Newton on the scaled quartic, continued from where the fast path's single step left a root unconverged; a step
+// is kept only while |p| drops (the safeguard of polish()).
+void polish_fast(const Coeffs& c, double& x) noexcept {
+  double prev_x = x;
+  double prev_p = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < kMaxPolishIterations; ++it) {
+    const Eval e = evaluate(c, 4, x);
+    if (!(std::fabs(e.p) < prev_p)) {
+      x = prev_x;
+      return;
+    }
     if (e.dp == 0.0) return;
     const double step = e.p / e.dp;
+    prev_x = x;
+    prev_p = std::fabs(e.p);
+    x -= step;
+    if (std::fabs(e.ddp) * step * step <= 0.25 * kEps * std::fabs(e.dp) * std::fabs(x)) return;
+  }
+}
+
+// Fast path for a scaled quartic. Returns the number of real roots written to x (ascending, polished), or -1 when
+// the case needs the full path. Written with few data-dependent branches (selects, a sorting network, one Newton
+// step for all candidates at once): on random inputs mispredicted branches cost more than the arithmetic.
+int quartic_fast(const Coeffs& s, std::array<double, kMaxPolynomialDegree>& x) noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double a = s[3] / s[4];
+  const double b = s[2] / s[4];
+  const double c = s[1] / s[4];
+  const double d = s[0] / s[4];
+  const double y = largest_cubic_root(-b, a * c - 4.0 * d, -(a * a * d - 4.0 * b * d + c * c));
+  const double h = 0.5 * a;
+  const double hy = 0.5 * y;
+  const double A = h * h - b + y;
+  const double B = h * y - c;
+  const double C = hy * hy - d;
+  // B^2 = 4AC: the less cancelled of A and C (relative to the size of its terms) gives the other.
+  const double sA0 = std::sqrt(A > 0.0 ? A : 0.0);
+  const double sC0 = std::copysign(std::sqrt(C > 0.0 ? C : 0.0), B);
+  const bool use_A = A * (hy * hy + std::fabs(d)) >= C * (h * h + std::fabs(b) + std::fabs(y));
+  const double sA = use_A || sC0 == 0.0 ? sA0 : 0.5 * B / sC0;
+  const double sC = !use_A || sA0 == 0.0 ? sC0 : 0.5 * B / sA0;
+  Factorisation f{h + sA, hy + sC, h - sA, hy - sC};
+  // The smaller constant from the product b1 b2 = d: no cancellation.
+  const bool first_big = std::fabs(f.b1) >= std::fabs(f.b2);
+  if (first_big) {
+    if (f.b1 != 0.0) f.b2 = d / f.b1;
+  } else {
+    f.b1 = d / f.b2;
+  }
+  double err = factor_error(f, a, b, c, d);
+  if (!(err <= kFastFactorError)) {
+    refine(f, err, a, b, c, d);
+    if (!(err <= kFastFactorError)) return -1;
+  }
+  // Roots of both factors; a complex pair becomes +inf, sorted to the end.
+  const double alphas[2] = {f.a1, f.a2};
+  const double betas[2] = {f.b1, f.b2};
+  bool near_double = false;
+  int n = 0;
+  for (int k = 0; k < 2; ++k) {  // bounded: two quadratic factors
+    const double hh = 0.5 * alphas[k];
+    const double disc = hh * hh - betas[k];
+    const double w = std::sqrt(std::fabs(disc));
+    near_double = near_double || !(w > kNearRealRatio * std::fabs(hh));  // (or NaN): decided on p
+    const double q = -(hh + std::copysign(w, hh));  // w > 0 unless near_double, so q != 0
+    const bool real = disc >= 0.0;
+    x[2 * k] = real ? q : kInf;
+    x[2 * k + 1] = real ? betas[k] / q : kInf;
+    n += real ? 2 : 0;
+  }
+  if (near_double) return -1;
+  auto order = [&x](int i, int j) noexcept {
+    const double lo = std::min(x[i], x[j]);
+    x[j] = std::max(x[i], x[j]);
+    x[i] = lo;
+  };
+  order(0, 1);
+  order(2, 3);
+  order(0, 2);
+  order(1, 3);
+  order(1, 2);
+  // Two real roots within 2 % (from different factors): separate_close_roots in the full path.
+  bool close = false;
+  for (int i = 0; i + 1 < n; ++i) {  // bounded: n <= kMaxPolynomialDegree
+    const double half = 0.5 * (x[i + 1] - x[i]);
+    close = close || !(half > kNearRealRatio * std::fabs(x[i] + half));
+  }
+  if (close) return -1;
+  // One Newton step for every root; done when the quadratic-convergence estimate of the remaining error,
+  // |p''| step^2 / (2 |p'|), is below eps/8 |x| (no confirming evaluation). Otherwise polish_fast goes on.
+  std::array<double, kMaxPolynomialDegree> next{};
+  bool converged = true;
+  for (int i = 0; i < n; ++i) {  // bounded: n <= kMaxPolynomialDegree
+    const Eval e = evaluate(s, 4, x[i]);
+    const double step = e.dp != 0.0 ? e.p / e.dp : 0.0;
+    next[i] = x[i] - step;
+    converged = converged && std::fabs(e.ddp) * step * step <= 0.25 * kEps * std::fabs(e.dp) * std::fabs(next[i]);
+  }
+  if (converged) {
+    x = next;
+  } else {
+    for (int i = 0; i < n; ++i) polish_fast(s, x[i]);  // bounded: n <= kMaxPolynomialDegree
+  }
+  return n;
+}
+
+// ---- driver ----------------------------------------------------------------------------------------------------
+
+void polish(const Coeffs& c, int n, double& x, int max_iterations, double* last_step) noexcept {
+  Eval e = evaluate(c, n, x);
+  double proposed = 0.0;
+  for (int it = 0; it < max_iterations && e.p != 0.0; ++it) {  // bounded: max_iterations <= kMaxStationaryIterations
+    if (e.dp == 0.0) {
+      proposed = std::numeric_limits<double>::infinity();
+      break;
+    }
+    const double step = e.p / e.dp;
+    proposed = std::fabs(step);
     const double next = x - step;
     const Eval en = evaluate(c, n, next);
-    if (!(std::fabs(en.p) < std::fabs(e.p))) return;  // at the rounding floor
+    if (!(std::fabs(en.p) < std::fabs(e.p))) break;  // at the rounding floor
     x = next;
     e = en;
-    if (std::fabs(step) <= kEps * std::fabs(x)) return;
+    if (std::fabs(step) <= kEps * std::fabs(x)) break;
   }
+  if (last_step != nullptr) *last_step = proposed;
 }
 
 // Polishes the candidates, then re-examines adjacent ones that ended up close together: two close roots found in
@@ -554,10 +855,44 @@ PolynomialRoots solve(Coeffs c, int n) noexcept {
   return result;
 }
 
+// A true quartic without zero roots, through the fast path: solve()'s scaling unrolled for n = 4 (constant divisors,
+// no integer division), no deflation, the roots come sorted. Returns false (result untouched) when the fast path
+// declines; solve() then starts over with the same scaled polynomial.
+bool solve_quartic_fast(const Coeffs& c, PolynomialRoots& result) noexcept {
+  const int e4 = binary_exponent(c[4]);
+  constexpr int kNone = std::numeric_limits<int>::min();
+  const int k3 = c[3] != 0.0 ? binary_exponent(c[3]) - e4 : kNone;
+  const int k2 = c[2] != 0.0 ? floor_div(binary_exponent(c[2]) - e4, 2) : kNone;
+  const int k1 = c[1] != 0.0 ? floor_div(binary_exponent(c[1]) - e4, 3) : kNone;
+  const int k0 = floor_div(binary_exponent(c[0]) - e4, 4);
+  const int K = std::max(std::max(k3, k2), std::max(k1, k0));
+  Coeffs s{};
+  for (int k = 0; k <= 4; ++k) s[k] = times_pow2(c[k], K * (k - 4) - e4);  // bounded: degree 4
+  std::array<double, kMaxPolynomialDegree> x{};
+  const int n = quartic_fast(s, x);
+  if (n < 0) return false;
+  result.degree = 4;
+  for (int i = 0; i < n; ++i) {  // bounded: n <= kMaxPolynomialDegree
+    const double root = times_pow2(x[i], K);
+    if (std::isfinite(root)) {
+      result.roots.push_back(root);
+    } else {
+      ++result.unrepresentable;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 PolynomialRoots solve_quartic(double a4, double a3, double a2, double a1, double a0) noexcept {
-  return solve(Coeffs{a0, a1, a2, a3, a4}, 4);
+  const Coeffs c{a0, a1, a2, a3, a4};
+  if (a4 != 0.0 && a0 != 0.0 && std::isfinite(a4) && std::isfinite(a3) && std::isfinite(a2) && std::isfinite(a1) &&
+      std::isfinite(a0)) {
+    PolynomialRoots result;
+    if (solve_quartic_fast(c, result)) return result;
+  }
+  return solve(c, 4);
 }
 
 PolynomialRoots solve_cubic(double a3, double a2, double a1, double a0) noexcept {

@@ -1,14 +1,21 @@
 // Quartic solver: polynomials built from chosen roots (the independent reference), checked for forward error after
 // best matching, backward error, missed / invented real roots, exact invariance under power-of-two scaling, and
-// finite output for every finite input. Sizes: --cases=N (per suite), --seed=S.
+// finite output for every finite input. Sizes: --cases=N (per suite), --seed=S. A failing polynomial does not end
+// its suite (up to kMaxReportedFailures failed assertions are shown).
 //
 // Tolerances (justified in docs/landing.md, "Accuracy"):
 // - Coefficients built from the chosen roots in double are themselves rounded: coefficient k carries an absolute
 //   error up to ~4 eps * A_k, where A(x) = prod (x + |r_i|) (the polynomial of the root moduli). To first order a
 //   simple root then moves by eps * A(|r|) / |p'(r)|, so the forward tolerance is
 //       |z - r| / |r| <= 1e-13 + 32 * kappa * eps,   kappa = A(|r|) / (|r| |p'(r)|).
-//   A root of a cluster of m (roots within 1e-3 relative) moves by about (eps A(|r|) / |q(r)|)^(1/m) instead,
-//   q = p / (x - r)^m; the tolerance is the smaller of the two estimates (times a margin of 32).
+//   A root of a cluster of m (roots within 1e-3 relative) moves by about rho = (eps A(|r|) / |q(r)|)^(1/m) instead,
+//   q = p / (x - r)^m (anchors.md: an m-fold root's attainable error is ~eps^(1/m)); the tolerance is the smaller
+//   of the two estimates (margins 32 and 64). Except inside the merge radius: the solver reports a close pair as a
+//   double root at its midpoint when |p| there is below kDoubleRootBackwardTolerance = 16 eps sum|a_k||x|^k. With
+//   the coefficients' own rounding (<= 4 eps A) that happens while |q| h^2 <= 20 eps A, i.e. for a half-separation
+//   h <= sqrt(20) rho, and costs an error h, which the first-order term (32 kappa eps ~ 16 rho^2 / h) undercuts
+//   near that boundary. So a cluster with spread <= 16 rho (> 2 sqrt(20) rho) gets the cluster bound 64 rho alone;
+//   the same holds for triple and quadruple clusters, whose roots are reported at p's critical points inside them.
 //   "Well-conditioned" means kappa <= 1e2; there the bar is 1e-12.
 // - Backward error |p(z)| / sum |a_k| |z|^k (evaluated in long double) <= 64 eps for every reported root.
 // - Real roots are never missed: the count of reported roots equals the number of chosen real roots with
@@ -34,6 +41,13 @@
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// A failing polynomial does not end its suite (the big runs should show every failure, not only the first), but
+// after kMaxReportedFailures failed assertions the suite stops.
+constexpr int kMaxReportedFailures = 30;
+bool pavise_quartic_test_stop() {
+  return ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() >= kMaxReportedFailures;
+}
 
 struct Chosen {
   std::vector<double> real;                        // real roots with multiplicity
@@ -85,12 +99,14 @@ double forward_tolerance(const Chosen& ch, std::size_t i) {
   double dp = std::fabs(ch.lead);     // |p'(r)| = |lead| prod_{j != i} |r - r_j|
   double q = std::fabs(ch.lead);      // |q(r)| without the cluster
   int m = 1;
+  double spread = 0.0;  // largest distance from r to another member of its cluster
   for (std::size_t j = 0; j < ch.real.size(); ++j) {
     if (j == i) continue;
     const double dist = std::fabs(r - ch.real[j]);
     dp *= dist;
     if (dist <= 1e-3 * std::fabs(r)) {
       ++m;
+      spread = std::max(spread, dist);
     } else {
       q *= dist;
     }
@@ -102,7 +118,13 @@ double forward_tolerance(const Chosen& ch, std::size_t i) {
   }
   const double ar = std::fabs(r) > 0 ? std::fabs(r) : 1.0;
   double tol = (dp > 0) ? 32.0 * kEps * A / (ar * dp) : std::numeric_limits<double>::infinity();
-  if (m > 1) tol = std::min(tol, 64.0 * std::pow(kEps * A / q, 1.0 / m) / ar);
+  if (m > 1) {
+    const double rho = std::pow(kEps * A / q, 1.0 / m);  // the cluster's perturbation radius
+    const double cluster_tol = 64.0 * rho / ar;
+    // A cluster whose spread is within its merge radius (16 rho, see the header) may be reported merged: the
+    // first-order estimate does not hold there, the cluster bound does.
+    tol = spread <= 16.0 * rho ? cluster_tol : std::min(tol, cluster_tol);
+  }
   return 1e-13 + tol;
 }
 
@@ -304,7 +326,7 @@ TEST(Quartic, FourRealRoots) {
     ch.real = separated_reals(rng, 4, -10.0, 10.0, 1e-2);
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("four real");
 }
@@ -319,7 +341,7 @@ TEST(Quartic, RealAndComplexPair) {
     ch.pairs.push_back({re, std::max(1e-6, rng.log_uniform(-5, 1)) * std::max(std::fabs(re), 1.0)});
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("2 real + pair");
 }
@@ -335,7 +357,7 @@ TEST(Quartic, TwoComplexPairs) {
     }
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("two pairs");
 }
@@ -360,7 +382,7 @@ TEST(Quartic, RootsOverSixteenOrdersOfMagnitude) {
     }
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("1e-8..1e8");
 }
@@ -376,7 +398,7 @@ TEST(Quartic, ClusteredRoots) {
     for (int k = 1; k < cluster; ++k) ch.real.push_back(r * (1.0 + rng.sign() * rng.log_uniform(-9, -3)));
     while (ch.real.size() < 4) ch.real.push_back(rng.uniform(-10, 10) * std::max(1.0, std::fabs(r)));
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("clustered");
 }
@@ -398,7 +420,7 @@ TEST(Quartic, ExactMultipleRoots) {
     if (ch.real.size() == 4 && std::fabs(ch.real[2] - r) < 1e-3 * std::fabs(r)) continue;  // keep multiplicities as drawn
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("multiple");
 }
@@ -412,7 +434,7 @@ TEST(Quartic, NearRealComplexPairs) {
     ch.pairs.push_back({re, std::fabs(re) * rng.log_uniform(-12, -6.5)});
     ch.real = separated_reals(rng, 2, -10.0, 10.0, 1e-2);
     check(ch, st, /*ambiguous_pairs=*/true);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("near-real pairs");
 }
@@ -437,7 +459,7 @@ TEST(Quartic, LowerDegreesFromChosenRoots) {
     }
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);  // a4 (and a3...) are exactly zero: handled as lower degree
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
     // The dedicated entry points agree bit for bit.
     const Poly p = build(ch);
     pavise::PolynomialRoots a, b;
@@ -494,7 +516,7 @@ TEST(Quartic, DecimalScaling) {
     ch.real = separated_reals(rng, 4, -10.0, 10.0, 1e-2);
     ch.lead = std::pow(10.0, rng.integer(-200, 200)) * rng.sign();
     check(ch, st);
-    if (HasFatalFailure()) return;
+    if (pavise_quartic_test_stop()) return;
   }
   st.print("lead 1e-200..1e200");
 }
@@ -574,6 +596,38 @@ TEST(Quartic, KnownCases) {
   }
   EXPECT_EQ(r.unrepresentable, 1);
   for (double z : r.roots) EXPECT_TRUE(std::isfinite(z));
+}
+
+// Regressions from the 100 000-case runs (coefficients as printed by describe(); chosen roots to 6 digits).
+TEST(Quartic, ClusterRegressions) {
+  auto solve = [](double a4, double a3, double a2, double a1, double a0) {
+    pavise::PolynomialRoots r;
+    {
+      pavise_test::NoHeapScope no_heap;
+      r = pavise::solve_quartic(a4, a3, a2, a1, a0);
+    }
+    return std::vector<double>(r.roots.begin(), r.roots.end());
+  };
+  // Triple cluster at 53.38577 (spread 3e-7) and a simple root 0.74 % away: the simple root used to be lost
+  // (both factors smeared into the cluster). The cluster may show 1 or 3 real roots, the simple one always.
+  std::vector<double> z = solve(1, -213.9374870090557, 17163.409801348978, -611978.64164537436, 8182740.1734531904);
+  ASSERT_TRUE(z.size() == 2 || z.size() == 4) << z.size();
+  EXPECT_NEAR(z.back(), 53.780165, 1e-6);
+  for (std::size_t i = 0; i + 1 < z.size(); ++i) EXPECT_NEAR(z[i], 53.38577, 1e-3);
+  // Two simple real roots 1 % apart and a complex pair with Im/Re ~ 1 % beside them: the pair's stationary-point
+  // analysis used to find the real pair's stationary point and report both real roots twice.
+  z = solve(-0.0019232476139529142, -0.049408014785829762, -0.47597826026351986, -2.0379369258178239,
+            -3.2720673789089605);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_NEAR(z[0], -6.504007, 1e-6);
+  EXPECT_NEAR(z[1], -6.436109, 1e-6);
+  // A double root with a complex pair 1.3 % off the real axis next to it (not within its rounding radius, ~2e-4):
+  // used to come out as a quadruple root.
+  z = solve(0.26476257896411853, 0.80906959861540906, 0.92716959738899307, 0.47223993880823278,
+            0.090200773074131546);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_NEAR(z[0], -0.763933, 1e-6);
+  EXPECT_NEAR(z[1], -0.763933, 1e-6);
 }
 
 TEST(Quartic, DegenerateLeadingCoefficients) {

@@ -1,7 +1,11 @@
 // Quartic solve and full landing prediction vs Eigen's unsupported PolynomialSolver, on the same pre-generated
 // inputs (4096 landing quartics from the paper's §IV throw distribution + 4096 well-conditioned quartics from
-// chosen roots, cycled). Prints ns per solve, the ratio, and the max forward error of both on the chosen-root set.
-//   build/<dir>/host_tools/bench/bench_quartic [--benchmark_min_time=1]
+// chosen roots, cycled). Prints CPU ns per solve (median of the repetitions), the ratio, and the max forward error
+// of both on the chosen-root set. The machine is shared: quote CPU-time medians, and the load-independent
+// instruction counts of one pass per solver (callgrind):
+//   build/<dir>/host_tools/bench/bench_quartic --benchmark_repetitions=5
+//   valgrind --tool=callgrind --callgrind-out-file=cg.out build/<dir>/host_tools/bench/bench_quartic --instructions
+//   callgrind_annotate --inclusive=yes cg.out | grep pass_      (inclusive Ir of each pass / 4096 = per solve)
 #include <pavise/landing.hpp>
 #include <pavise/quartic.hpp>
 
@@ -142,7 +146,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Iteration) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      // CPU time per solve: the median over --benchmark_repetitions when given, else the single run.
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        ns[r.run_name.function_name] = r.GetAdjustedCPUTime();
+      } else if (r.run_type == Run::RT_Iteration && r.repetitions <= 1) {
+        ns[r.run_name.function_name] = r.GetAdjustedCPUTime();
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -179,9 +188,47 @@ void accuracy() {
               kInputs, ours, ours_bad, eig, eig_bad);
 }
 
+// One pass over a fixed input set per solver, in functions of their own: under
+//   valgrind --tool=callgrind bench_quartic --instructions
+// the inclusive instruction count of each pass divided by kInputs is the load-independent cost per solve.
+__attribute__((noipa)) double pass_pavise(const std::vector<Coeffs>& in) {
+  double sink = 0.0;
+  for (const Coeffs& c : in) {
+    const pavise::PolynomialRoots r = pavise::solve_quartic(c[4], c[3], c[2], c[1], c[0]);
+    sink += r.roots.empty() ? 0.0 : r.roots[0];
+  }
+  return sink;
+}
+__attribute__((noipa)) double pass_eigen(const std::vector<Coeffs>& in) {
+  Eigen::PolynomialSolver<double, 4> solver;
+  std::vector<double> real;
+  real.reserve(4);
+  double sink = 0.0;
+  for (const Coeffs& c : in) {
+    solver.compute(Eigen::Matrix<double, 5, 1>(c[0], c[1], c[2], c[3], c[4]));
+    real.clear();
+    solver.realRoots(real);
+    sink += real.empty() ? 0.0 : real[0];
+  }
+  return sink;
+}
+__attribute__((noipa)) double pass_pavise_landing(const std::vector<Coeffs>& in) { return pass_pavise(in); }
+__attribute__((noipa)) double pass_eigen_landing(const std::vector<Coeffs>& in) { return pass_eigen(in); }
+__attribute__((noipa)) double pass_pavise_chosen(const std::vector<Coeffs>& in) { return pass_pavise(in); }
+__attribute__((noipa)) double pass_eigen_chosen(const std::vector<Coeffs>& in) { return pass_eigen(in); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--instructions") {
+      const Inputs& in = inputs();
+      const double s = pass_pavise_landing(in.landing) + pass_eigen_landing(in.landing) +
+                       pass_pavise_chosen(in.chosen) + pass_eigen_chosen(in.chosen);
+      std::printf("one pass of %zu solves per solver and input set done (checksum %.17g)\n", kInputs, s);
+      return 0;
+    }
+  }
   benchmark::Initialize(&argc, argv);
   inputs();
   RatioReporter reporter;

@@ -13,7 +13,8 @@
 //! - NaN or Inf coefficients give Status::kInvalidInput and no roots;
 //! - roots whose magnitude exceeds the double range cannot be represented: they are counted in `unrepresentable`,
 //!   not reported. Roots more than ~1e100 smaller than the largest root lose accuracy (their scaled coefficients
-//!   underflow).
+//!   underflow);
+//! - only +, -, *, / and sqrt are used (no libm transcendentals): the same bits on x86-64 and aarch64.
 
 #include <pavise/fixed_vector.hpp>
 #include <pavise/status.hpp>

@@ -95,3 +95,7 @@ endif()
 if(PAVISE_BUILD_HOST_TOOLS AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(host)
 endif()
+
+if(PAVISE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -7,3 +7,5 @@ option(PAVISE_ALLOC_TRAP         "Define EIGEN_RUNTIME_NO_MALLOC on the runtime 
 option(PAVISE_SANITIZE           "Build the runtime and tests with ASan + UBSan" OFF)
 option(PAVISE_INSTALL            "Generate install and export rules" ON)
 set(PAVISE_TEST_SCALE "1" CACHE STRING "Multiplier for the size of the seeded randomized suites run by ctest")
+option(PAVISE_WERROR             "Treat warnings as errors (the supported GCC builds); off for the clang fuzz build" ON)
+option(PAVISE_BUILD_FUZZERS      "Build the libFuzzer targets (clang) under tests/fuzz" OFF)

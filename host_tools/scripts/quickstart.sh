@@ -126,6 +126,7 @@ case "$mode" in
     stage native
     stage aarch64
     stage cortex-m7 --verbose  # verbose: the image check's size and stack report is the point of this stage
+    stage asan                 # runtime tests under ASan + UBSan (clang) and the libFuzzer smoke run
     log "summary ($((SECONDS - start)) s)"
     printf '%s\n' "${SUMMARIES[@]}"
     echo "$TOTAL_PASSED passed, $TOTAL_FAILED failed"

@@ -37,9 +37,10 @@ find_program(PAVISE_ARM_NM NAMES arm-none-eabi-nm HINTS ${_bin} REQUIRED)
 find_program(PAVISE_ARM_SIZE NAMES arm-none-eabi-size HINTS ${_bin} REQUIRED)
 
 set(_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_image.py
-    --nm ${PAVISE_ARM_NM} --size ${PAVISE_ARM_SIZE} --stack-reserve 32768)
+    --nm ${PAVISE_ARM_NM} --size ${PAVISE_ARM_SIZE} --stack-reserve 24576)
 add_test(NAME firmware_image_check
          COMMAND ${_check} --image $<TARGET_FILE:pavise_firmware> --library $<TARGET_FILE:pavise_runtime>
+                 --flash-budget 2097152 --ram-budget 32768
                  --su-dir ${PROJECT_BINARY_DIR}/src/CMakeFiles/pavise_runtime.dir
                  --su-dir ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/pavise_firmware.dir)
 add_test(NAME firmware_image_check_catches_planted_heap

@@ -97,6 +97,9 @@ def main():
     ap.add_argument("--library", action="append", default=[])
     ap.add_argument("--su-dir", action="append", default=[])
     ap.add_argument("--stack-reserve", type=int, default=0)
+    ap.add_argument("--flash-budget", type=int, default=0, help="fail if text + data exceed this [bytes]")
+    ap.add_argument("--ram-budget", type=int, default=0,
+                    help="fail if data + bss (static RAM plus the stack reserve) exceed this [bytes]")
     ap.add_argument("--top", type=int, default=15)
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args()
@@ -110,6 +113,17 @@ def main():
         for name, kind, _ in symbols(args.nm, lib):
             if forbidden(name):
                 failures.append(f"FORBIDDEN: {name} ({'referenced' if kind == 'U' else 'defined'}) in {lib}")
+
+    if args.flash_budget or args.ram_budget:
+        fields = run([args.size, "-B", args.image]).splitlines()[1].split()
+        text, data, bss = int(fields[0]), int(fields[1]), int(fields[2])
+        if not args.quiet:
+            print(f"== budgets == flash (text + data) {text + data} B of {args.flash_budget} B; "
+                  f"RAM (data + bss, stack reserve included) {data + bss} B of {args.ram_budget} B")
+        if args.flash_budget and text + data > args.flash_budget:
+            failures.append(f"flash {text + data} B exceeds the budget {args.flash_budget} B")
+        if args.ram_budget and data + bss > args.ram_budget:
+            failures.append(f"RAM {data + bss} B exceeds the budget {args.ram_budget} B")
 
     if not args.quiet:
         print("== size (arm-none-eabi-size, Berkeley: text = code + rodata in flash, data = initialised RAM "

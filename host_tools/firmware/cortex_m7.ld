@@ -13,7 +13,8 @@ MEMORY
 /* The main stack grows down from the top of RAM. The reservation below makes the link fail if .data + .bss leave
  * less than this; check_image.py compares it with the largest -fstack-usage frame. */
 _estack = ORIGIN(RAM) + LENGTH(RAM);
-_stack_reserve = 32K;
+_stack_reserve = 24K;  /* plan_block's frame is ~11.5 KiB, its callees < 2 KiB: 24 KiB + ~6.4 KiB of
+                           static RAM (the Plan) keeps stack + static within the 32 KiB budget */
 
 SECTIONS
 {

@@ -54,8 +54,16 @@ int main(int argc, char** argv) {
   first.choice = pavise::Choice::kFirstCandidate;
   std::vector<double> ta, tb, ta_planned;
   std::size_t planned = 0;
-  // Warm up caches and branch predictors on the same inputs, then interleave the two choices per throw so both
-  // see the same machine state.
+  // A real-time host prefaults what the planner reads (as firmware has it in flash): touch every page of the
+  // table once, so first-touch page faults are not counted as planning time. Then warm up caches and branch
+  // predictors on the same inputs, and interleave the two choices per throw so both see the same machine state.
+  {
+    volatile std::uint32_t sink = 0;
+    for (std::uint32_t k = 0; k < t->state_count; k += 512) sink = sink + t->position_code[k] + t->state_region[k];
+    for (std::uint32_t k = 0; k <= t->cell_count; k += 256) sink = sink + t->cell_begin[k];
+    for (std::uint32_t k = 0; k < t->region_count; k += 64) sink = sink + static_cast<std::uint32_t>(t->regions[k].attractor);
+    (void)sink;
+  }
   for (std::size_t i = 0; i < std::min<std::size_t>(n, 500); ++i) pavise::plan_block(*t, throws[i].start, earliest, &plan);
   for (const pavise_host::Throw& th : throws) {
     auto t0 = std::chrono::steady_clock::now();

@@ -15,7 +15,7 @@ extern const Table home_060;  //!< (0.60, 0, 0.90)
 extern const Table home_070;  //!< (0.70, 0, 0.90)
 }  // namespace tables
 
-//! The table the demo and the firmware image use (docs/tables.md says why this one).
+//! The table the demo and the firmware image use: home_070 (docs/tables.md says why).
 const Table& default_table() noexcept;
 
 //! Number of committed tables, and the i-th (in name order); nullptr past the end.

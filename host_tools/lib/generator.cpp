@@ -61,6 +61,43 @@ std::uint64_t splitmix(std::uint64_t& s) {
   return z ^ (z >> 31);
 }
 
+// f(k) for k in [0, n) on `threads` threads, interleaved: each index is computed by exactly one thread, into its
+// own slot, so results do not depend on the thread count. Small jobs stay on the calling thread.
+template <typename F>
+void parallel_for(std::size_t n, int threads, F f) {
+  threads = std::max(1, threads);
+  if (threads == 1 || n < 256) {
+    for (std::size_t k = 0; k < n; ++k) f(k);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t]() {
+      for (std::size_t k = static_cast<std::size_t>(t); k < n; k += static_cast<std::size_t>(threads)) f(k);
+    });
+  }
+  for (auto& th : pool) th.join();
+}
+
+// Counts finished jobs across threads and redraws a progress bar every `every` of them.
+class SharedProgress {
+ public:
+  SharedProgress(ProgressBar& bar, std::size_t every) : bar_(bar), every_(every) {}
+  void tick() {
+    const std::size_t n = done_.fetch_add(1) + 1;
+    if (n % every_ == 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      bar_.update(n);
+    }
+  }
+
+ private:
+  ProgressBar& bar_;
+  std::size_t every_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex mutex_;
+};
+
 // ---------------------------------------------------------------------------------------------------------------
 // The robot oracle. valid() and edge_ok() are pure functions of the states (IK is deterministic, the collision
 // world immutable), so batches can be split over threads without changing any answer.
@@ -122,18 +159,7 @@ class RobotOracle final : public CtmpOracle {
  private:
   template <typename F>
   void run_parallel(std::size_t n, F f) {
-    if (threads_ <= 1 || n < 256) {
-      for (std::size_t k = 0; k < n; ++k) f(k);
-      return;
-    }
-    // Interleaved split: each index is computed by exactly one thread, into its own slot.
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads_; ++t) {
-      pool.emplace_back([&, t]() {
-        for (std::size_t k = static_cast<std::size_t>(t); k < n; k += static_cast<std::size_t>(threads_)) f(k);
-      });
-    }
-    for (auto& th : pool) th.join();
+    parallel_for(n, threads_, f);
   }
 
   const pavise::LatticeSpec& spec_;
@@ -428,27 +454,15 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   std::vector<std::uint8_t> direct(covered_list.size(), 0);
   {
     ProgressBar direct_bar("direct " + c.name, covered_list.size(), show_progress);
-    std::atomic<std::size_t> done{0};
-    std::mutex m;
-    std::vector<std::thread> pool;
-    const int threads = std::max(1, c.threads);
-    for (int th = 0; th < threads; ++th) {
-      pool.emplace_back([&, th]() {
-        for (std::size_t k = static_cast<std::size_t>(th); k < covered_list.size(); k += static_cast<std::size_t>(threads)) {
-          JointVector q;
-          if (state_joints(out.spec, LatticeState::from_key(covered_list[k].first), &q) == Status::kOk &&
-              world.check_segment(out.home_q, unwrap_toward(out.home_q, q), false).valid) {
-            direct[k] = 1;
-          }
-          const std::size_t n = done.fetch_add(1) + 1;
-          if (n % 4096 == 0) {
-            std::lock_guard<std::mutex> lock(m);
-            direct_bar.update(n);
-          }
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
+    SharedProgress progress(direct_bar, 4096);
+    parallel_for(covered_list.size(), c.threads, [&](std::size_t k) {
+      JointVector q;
+      if (state_joints(out.spec, LatticeState::from_key(covered_list[k].first), &q) == Status::kOk &&
+          world.check_segment(out.home_q, unwrap_toward(out.home_q, q), false).valid) {
+        direct[k] = 1;
+      }
+      progress.tick();
+    });
   }
   std::map<std::uint64_t, bool> is_direct;
   std::size_t direct_count = 0;
@@ -515,10 +529,11 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   if (pavise::table_goal_region(view, &runtime_region) != Status::kOk) throw std::runtime_error("table goal region");
   const pavise::Heuristic runtime_h = pavise::table_heuristic(view);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> covered(result.region_of.begin(), result.region_of.end());
-  std::atomic<std::size_t> failures{0}, checked{0};
+  std::atomic<std::size_t> failures{0};
   std::mutex first_failure_mutex;
   std::string first_failure;
   ProgressBar verify_bar("verify " + c.name, covered.size(), show_progress);
+  SharedProgress verify_progress(verify_bar, 4096);
   auto verify = [&](std::size_t k) {
     const LatticeState s = LatticeState::from_key(covered[k].first);
     std::uint32_t reg = 0;
@@ -547,22 +562,9 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
         first_failure = why + " at key " + std::to_string(covered[k].first);
       }
     }
-    const std::size_t n = checked.fetch_add(1) + 1;
-    if (n % 4096 == 0) {
-      std::lock_guard<std::mutex> lock(first_failure_mutex);
-      verify_bar.update(n);
-    }
+    verify_progress.tick();
   };
-  {
-    std::vector<std::thread> pool;
-    const int threads = std::max(1, c.threads);
-    for (int t = 0; t < threads; ++t) {
-      pool.emplace_back([&, t]() {
-        for (std::size_t k = static_cast<std::size_t>(t); k < covered.size(); k += static_cast<std::size_t>(threads)) verify(k);
-      });
-    }
-    for (auto& th : pool) th.join();
-  }
+  parallel_for(covered.size(), c.threads, verify);
   verify_bar.finish();
   if (failures.load() != 0) {
     throw std::runtime_error("re-verification failed for " + std::to_string(failures.load()) +
@@ -608,8 +610,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
       }
     }
     ProgressBar cov_bar("coverage " + c.name, jobs.size(), show_progress);
-    std::atomic<std::size_t> done{0};
-    std::mutex bar_mutex;
+    SharedProgress cov_progress(cov_bar, 256);
     const pavise::LatticeAxis& fa_axis = out.spec.axis[pavise::kAxisFree];
     auto classify = [&](CoverageCell& cc) {
       // Covered: a candidate of the planner (the snapped orientation and its +-1 neighbours in yaw and pitch,
@@ -654,23 +655,10 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
       }
       cc.cls = any_ik ? CoverageClass::kInCollision : CoverageClass::kUnreachable;
     };
-    {
-      std::vector<std::thread> pool;
-      const int threads = std::max(1, c.threads);
-      for (int t = 0; t < threads; ++t) {
-        pool.emplace_back([&, t]() {
-          for (std::size_t k = static_cast<std::size_t>(t); k < jobs.size(); k += static_cast<std::size_t>(threads)) {
-            classify(jobs[k]);
-            const std::size_t n = done.fetch_add(1) + 1;
-            if (n % 256 == 0) {
-              std::lock_guard<std::mutex> lock(bar_mutex);
-              cov_bar.update(n);
-            }
-          }
-        });
-      }
-      for (auto& th : pool) th.join();
-    }
+    parallel_for(jobs.size(), c.threads, [&](std::size_t k) {
+      classify(jobs[k]);
+      cov_progress.tick();
+    });
     cov_bar.finish();
     out.coverage = std::move(jobs);
     std::size_t n_cls[4] = {0, 0, 0, 0};

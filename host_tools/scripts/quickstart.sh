@@ -12,7 +12,8 @@
 set -uo pipefail
 
 # Everything the project needs from Debian, in one place (host build, tests, benchmarks, host tools, both cross
-# toolchains, the emulator, the Python used by the source checks and kdl_parser's CMake package).
+# toolchains, the emulator, the Python used by the source checks and kdl_parser's CMake package, clang with its
+# sanitizer and libFuzzer runtimes for the asan stage).
 PAVISE_DEBIAN_PACKAGES=(
   cmake ninja-build g++ python3
   libeigen3-dev
@@ -21,6 +22,7 @@ PAVISE_DEBIAN_PACKAGES=(
   nlohmann-json3-dev libcli11-dev
   g++-aarch64-linux-gnu qemu-user
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  clang libclang-rt-14-dev
 )
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

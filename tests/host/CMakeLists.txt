@@ -19,3 +19,6 @@ pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise
 
 # ---- tables: the committed regression patch is what the generator makes now (any thread count) -------------------
 pavise_add_test(NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
+
+# ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
+pavise_add_test(NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)

@@ -85,16 +85,17 @@ const Inputs& inputs() {
   return in;
 }
 
-void BM_Pavise_LandingQuartic(benchmark::State& state) {
-  const auto& in = inputs().landing;
+// The same loop for either input set: pavise's solver, and Eigen's companion-matrix solver.
+template <typename Inputs>
+void run_pavise(benchmark::State& state, const Inputs& in) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Coeffs& c = in[i++ & (kInputs - 1)];
     benchmark::DoNotOptimize(pavise::solve_quartic(c[4], c[3], c[2], c[1], c[0]));
   }
 }
-void BM_Eigen_LandingQuartic(benchmark::State& state) {
-  const auto& in = inputs().landing;
+template <typename Inputs>
+void run_eigen(benchmark::State& state, const Inputs& in) {
   Eigen::PolynomialSolver<double, 4> solver;
   std::vector<double> real;
   real.reserve(4);
@@ -107,28 +108,10 @@ void BM_Eigen_LandingQuartic(benchmark::State& state) {
     benchmark::DoNotOptimize(real.data());
   }
 }
-void BM_Pavise_ChosenQuartic(benchmark::State& state) {
-  const auto& in = inputs().chosen;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Coeffs& c = in[i++ & (kInputs - 1)];
-    benchmark::DoNotOptimize(pavise::solve_quartic(c[4], c[3], c[2], c[1], c[0]));
-  }
-}
-void BM_Eigen_ChosenQuartic(benchmark::State& state) {
-  const auto& in = inputs().chosen;
-  Eigen::PolynomialSolver<double, 4> solver;
-  std::vector<double> real;
-  real.reserve(4);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Coeffs& c = in[i++ & (kInputs - 1)];
-    solver.compute(Eigen::Matrix<double, 5, 1>(c[0], c[1], c[2], c[3], c[4]));
-    real.clear();
-    solver.realRoots(real);
-    benchmark::DoNotOptimize(real.data());
-  }
-}
+void BM_Pavise_LandingQuartic(benchmark::State& state) { run_pavise(state, inputs().landing); }
+void BM_Eigen_LandingQuartic(benchmark::State& state) { run_eigen(state, inputs().landing); }
+void BM_Pavise_ChosenQuartic(benchmark::State& state) { run_pavise(state, inputs().chosen); }
+void BM_Eigen_ChosenQuartic(benchmark::State& state) { run_eigen(state, inputs().chosen); }
 void BM_Pavise_PredictLanding(benchmark::State& state) {
   const auto& in = inputs().throws;
   const pavise::SphericalCap surf = pavise::default_surface();

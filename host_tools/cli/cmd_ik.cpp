@@ -13,15 +13,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "json_out.hpp"
 
 namespace {
 
-// Lossless doubles (nlohmann prints the shortest round-trip form), in insertion order.
 template <typename Derived>
 nlohmann::ordered_json arr(const Eigen::MatrixBase<Derived>& v) {
-  nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
-  return a;
+  return pavise_host::to_json_array<nlohmann::ordered_json>(v);
 }
 
 struct IkArgs {

@@ -6,9 +6,11 @@
 
 namespace pavise_host {
 
-template <typename Derived>
-nlohmann::json to_json_array(const Eigen::MatrixBase<Derived>& v) {
-  nlohmann::json a = nlohmann::json::array();
+//! An Eigen vector as a JSON array of doubles (nlohmann prints the shortest round-trip form: lossless).
+//! Json = nlohmann::json, or nlohmann::ordered_json where the caller keeps insertion order.
+template <typename Json = nlohmann::json, typename Derived>
+Json to_json_array(const Eigen::MatrixBase<Derived>& v) {
+  Json a = Json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
   return a;
 }

@@ -1,85 +1,124 @@
-// Independent verification of plans, not by the planner's own checks: every plan for seeded §IV throws on the
-// default table is sampled densely in time and checked with FCL (the URDF's 1 cm padding reduced to 2.5 mm, i.e.
-// the real geometry with a small margin), against the joint position, velocity and acceleration limits, for
-// continuity, and for the block itself: the object's parabola crosses the final shield disc.
-#include <pavise/kinematics.hpp>
+// Independent verification of plans (host_tools/lib/plan_verify.*), not by the planner's own checks: every plan
+// for seeded §IV throws on the default table is sampled every 2 ms and checked with FCL (the URDF's 1 cm padding
+// reduced to 2.5 mm: the real geometry with a small margin), against the joint position, velocity and acceleration
+// limits, for continuity, and for the block itself (the object's parabola crosses the final shield disc). The
+// verifier is shown to fail on plans broken on purpose: a detour through a colliding configuration, a shield moved
+// off the object's path, a velocity beyond the limit.
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/tables.hpp>
+#include <pavise/trajectory.hpp>
 
 #include <gtest/gtest.h>
 
 #include "cases.hpp"
 #include "collision_world.hpp"
+#include "plan_verify.hpp"
 #include "throws.hpp"
 
-#include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace {
 
-constexpr double kSampleStep = 0.002;  // [s]: at <= 1.5 rad/s no joint moves more than 3 mrad between samples
+const pavise_host::CollisionWorld& world() {
+  static const pavise_host::CollisionWorld w(pavise_host::verification_world_options());
+  return w;
+}
 
-pavise::Vec3 object_at(const pavise::ObjectState& o, double t) {
-  return o.position + o.velocity * t - pavise::Vec3(0.0, 0.0, 0.5 * pavise::kGravity * t * t);
+// A planned throw of the default table (the first one of the seeded sequence that plans).
+struct Planned {
+  pavise_host::Throw th;
+  pavise::Plan plan;
+};
+const Planned& first_planned() {
+  static const Planned p = [] {
+    Planned out;
+    pavise_host::ThrowSampler sampler(1);
+    for (int i = 0; i < 1000; ++i) {
+      out.th = sampler.next();
+      pavise::plan_block(pavise::default_table(), out.th.start, pavise::PlanOptions{}, &out.plan);
+      if (out.plan.has_plan) break;
+    }
+    return out;
+  }();
+  return p;
 }
 
 TEST(PlanVerification, DefaultTablePlansAreCollisionFreeWithinLimitsAndBlock) {
-  pavise_host::CollisionWorldOptions opt;
-  opt.padding = -0.0075;  // [m] of the URDF's 0.01 padding
-  const pavise_host::CollisionWorld world(opt);
   const pavise::Table& table = pavise::default_table();
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity(), amax = pavise::robot::moveit_max_acceleration();
-  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
   pavise_host::ThrowSampler sampler(pavise_test::seed());
   const std::size_t n = pavise_test::cases(300);
   static pavise::Plan plan;
-  std::size_t verified = 0, samples = 0, blocked = 0;
+  std::size_t verified = 0, samples = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const pavise_host::Throw th = sampler.next();
     pavise::plan_block(table, th.start, pavise::PlanOptions{}, &plan);
     if (!plan.has_plan) continue;
-    const pavise::Trajectory& tr = plan.trajectory;
-    pavise::TrajectorySample prev, cur;
-    ASSERT_EQ(pavise::sample(tr, 0.0, prev), pavise::Status::kOk);
-    for (double t = 0.0;; t += kSampleStep) {
-      const double tt = std::fmin(t, tr.duration);
-      ASSERT_EQ(pavise::sample(tr, tt, cur), pavise::Status::kOk);
-      ++samples;
-      ASSERT_TRUE(world.is_valid(cur.position)) << "throw " << i << " collides at t = " << tt;
-      for (int j = 0; j < pavise::kArmJoints; ++j) {
-        if (!pavise::robot::is_continuous(j)) {
-          ASSERT_GE(cur.position(j), lo(j) - 1e-9);
-          ASSERT_LE(cur.position(j), hi(j) + 1e-9);
-        }
-        ASSERT_LE(std::fabs(cur.velocity(j)), vmax(j) * (1 + 1e-9));
-        ASSERT_LE(std::fabs(cur.acceleration(j)), amax(j) * (1 + 1e-9));
-        // Continuity: no joint moves further than its velocity limit allows between two samples.
-        ASSERT_LE(std::fabs(cur.position(j) - prev.position(j)), vmax(j) * kSampleStep * (1 + 1e-9) + 1e-12);
-      }
-      prev = cur;
-      if (tt >= tr.duration) break;
-    }
-    // The block: the final shield pose (FK of the executed end configuration) is where the object crosses.
-    pavise::Pose shield;
-    ASSERT_EQ(pavise::shield_pose(tr.waypoints.back(), shield), pavise::Status::kOk);
-    const pavise::Vec3 nrm = shield.rotation.col(0);
-    // Signed distance of the object to the disc plane; find its sign change nearest the landing time by bisection.
-    auto side = [&](double t) { return nrm.dot(object_at(th.start, t) - shield.position); };
-    double a = std::fmax(0.0, plan.landing.time - 0.3), b = plan.landing.time + 0.3;
-    ASSERT_LT(side(a) * side(b), 0.0) << "throw " << i << ": the object does not cross the shield plane near landing";
-    for (int k = 0; k < 200; ++k) {
-      const double m = 0.5 * (a + b);
-      (side(a) * side(m) <= 0.0 ? b : a) = m;
-    }
-    const double crossing = (object_at(th.start, 0.5 * (a + b)) - shield.position).norm();
-    EXPECT_LT(crossing, pavise::robot::kShieldRadius) << "throw " << i << " passes " << crossing << " m from the centre";
-    blocked += crossing < pavise::robot::kShieldRadius;
-    ++verified;
+    const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), th.start, plan);
+    EXPECT_TRUE(r.ok) << "throw " << i << ": " << r.failure;
+    EXPECT_GT(r.samples, 1u);
+    verified += r.ok;
+    samples += r.samples;
   }
-  std::printf("verified %zu plans of %zu throws (%zu trajectory samples checked with FCL); the disc is across the "
-              "object's path in %zu\n", verified, n, samples, blocked);
+  std::printf("verified %zu plans of %zu throws (%zu trajectory samples checked with FCL)\n", verified, n, samples);
   EXPECT_GT(verified, n / 2);
+}
+
+TEST(PlanVerification, FailsADetourThroughACollision) {
+  const Planned& p = first_planned();
+  ASSERT_TRUE(p.plan.has_plan);
+  // A colliding configuration from a seeded search, inserted as a waypoint between home and goal.
+  std::mt19937_64 rng(7);
+  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
+  pavise::JointVector bad = pavise::JointVector::Zero();
+  bool found = false;
+  for (int k = 0; k < 10000 && !found; ++k) {
+    for (int j = 0; j < pavise::kArmJoints; ++j) bad(j) = std::uniform_real_distribution<double>(lo(j), hi(j))(rng);
+    found = !world().is_valid(bad);
+  }
+  ASSERT_TRUE(found);
+  const pavise::JointVector w[3] = {p.plan.trajectory.waypoints[0], bad, p.plan.trajectory.waypoints.back()};
+  pavise::JointLimits limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
+  pavise::Plan broken = p.plan;
+  ASSERT_EQ(pavise::time_path(w, 3, limits, pavise::TimingOptions{}, broken.trajectory), pavise::Status::kOk);
+  const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), p.th.start, broken);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.collision_free) << r.failure;
+  EXPECT_TRUE(r.within_limits);
+}
+
+TEST(PlanVerification, FailsAShieldOffTheObjectsPath) {
+  const Planned& p = first_planned();
+  ASSERT_TRUE(p.plan.has_plan);
+  ASSERT_TRUE(pavise_host::verify_plan(world(), p.th.start, p.plan).blocks);
+  // The same plan against an object shifted 0.3 m sideways: the disc is no longer across its path.
+  pavise::ObjectState shifted = p.th.start;
+  shifted.position.y() += 0.3;
+  const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), shifted, p.plan);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.blocks) << r.failure;
+}
+
+TEST(PlanVerification, FailsATrajectoryTooFastForTheLimits) {
+  const Planned& p = first_planned();
+  ASSERT_TRUE(p.plan.has_plan);
+  // Timed with twice the MoveIt limits, checked against the MoveIt limits.
+  pavise::JointLimits fast{2.0 * pavise::robot::moveit_max_velocity(), 4.0 * pavise::robot::moveit_max_acceleration()};
+  pavise::Plan broken = p.plan;
+  const pavise::Trajectory& t = p.plan.trajectory;
+  ASSERT_EQ(pavise::time_path(t.waypoints.begin(), t.waypoints.size(), fast, pavise::TimingOptions{}, broken.trajectory),
+            pavise::Status::kOk);
+  const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), p.th.start, broken);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.within_limits) << r.failure;
+}
+
+TEST(PlanVerification, AnEmptyPlanFailsWithAReason) {
+  pavise::Plan none;
+  const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), first_planned().th.start, none);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.failure.empty());
 }
 
 }  // namespace

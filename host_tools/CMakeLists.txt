@@ -9,6 +9,10 @@ find_package(fcl REQUIRED)
 find_package(urdfdom REQUIRED)
 # Home -> attractor paths and the online baseline (lib/home_planner.cpp): OMPL 1.5 (Debian, config in /usr/share/ompl/cmake).
 find_package(ompl REQUIRED)
+# KDL's numeric IK, the goal-generation baseline of the evaluation (lib/kdl_ik.cpp). Debian's kdl_parser package
+# runs ament's Python helpers: configure with -DPython3_EXECUTABLE=/usr/bin/python3 (the presets do).
+find_package(orocos_kdl REQUIRED)
+find_package(kdl_parser REQUIRED)
 
 # The robot model and the constants emitter (pavise_emit, pavise_emit_constants, target regen_constants).
 add_subdirectory(robot)
@@ -23,6 +27,8 @@ target_compile_definitions(pavise_host PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURC
 target_link_libraries(pavise_host PUBLIC fcl urdfdom::urdfdom_model)
 target_include_directories(pavise_host SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(pavise_host PUBLIC ${OMPL_LIBRARIES})
+target_include_directories(pavise_host SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(pavise_host PUBLIC ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES})
 pavise_target_warnings(pavise_host)
 pavise_sanitize(pavise_host)
 

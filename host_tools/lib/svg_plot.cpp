@@ -1,0 +1,141 @@
+#include "svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace pavise_host {
+namespace {
+
+constexpr double kW = 760, kH = 420, kLeft = 70, kRight = 20, kTop = 40, kBottom = 60;
+
+std::string num(double v, int prec = 1) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+std::string tick_label(double v) {
+  char b[64];
+  if (v != 0.0 && (std::fabs(v) >= 1e5 || std::fabs(v) < 1e-2)) {
+    std::snprintf(b, sizeof b, "%.0e", v);
+  } else {
+    std::snprintf(b, sizeof b, "%g", v);
+  }
+  return b;
+}
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSeries>& series) {
+  auto usable = [&](double v) { return std::isfinite(v) && (!spec.log_x || v > 0.0); };
+  double lo = spec.x_min, hi = spec.x_max;
+  if (!(lo < hi)) {
+    lo = INFINITY;
+    hi = -INFINITY;
+    for (const PlotSeries& s : series)
+      for (double v : s.values)
+        if (usable(v)) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+    if (!(lo <= hi)) lo = hi = 1.0;
+    if (spec.log_x) {
+      lo = std::pow(10.0, std::floor(std::log10(lo)));
+      hi = std::pow(10.0, std::ceil(std::log10(hi)));
+      if (!(hi > lo)) hi = lo * 10.0;
+    } else {
+      const double pad = (hi - lo) * 0.05 + (hi == lo ? 1.0 : 0.0);
+      lo -= pad;
+      hi += pad;
+    }
+  }
+  const auto tx = [&](double v) { return spec.log_x ? std::log10(v) : v; };
+  const double a = tx(lo), b = tx(hi);
+  const int nb = std::max(1, spec.bins);
+  std::vector<std::vector<int>> counts(series.size(), std::vector<int>(static_cast<std::size_t>(nb), 0));
+  int ymax = 1;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    for (double v : series[k].values) {
+      if (!usable(v)) continue;
+      int i = static_cast<int>(std::floor((tx(v) - a) / (b - a) * nb));
+      i = std::min(std::max(i, 0), nb - 1);  // values on the axis ends go to the end bins
+      ymax = std::max(ymax, ++counts[k][static_cast<std::size_t>(i)]);
+    }
+  }
+  const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
+  const auto px = [&](double t) { return kLeft + (t - a) / (b - a) * pw; };
+  const auto py = [&](double c) { return kTop + ph - c / ymax * ph; };
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH << "\" viewBox=\"0 0 " << kW
+    << ' ' << kH << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << kW / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << escape(spec.title) << "</text>\n";
+  // axes and ticks
+  o << "<line x1=\"" << kLeft << "\" y1=\"" << kTop + ph << "\" x2=\"" << kLeft + pw << "\" y2=\"" << kTop + ph
+    << "\" stroke=\"black\"/>\n<line x1=\"" << kLeft << "\" y1=\"" << kTop << "\" x2=\"" << kLeft << "\" y2=\""
+    << kTop + ph << "\" stroke=\"black\"/>\n";
+  std::vector<double> ticks;
+  if (spec.log_x) {
+    for (double e = std::ceil(a - 1e-9); e <= b + 1e-9; e += 1.0) ticks.push_back(std::pow(10.0, e));
+  } else {
+    const double span = hi - lo, raw = span / 6.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+    for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * span; t += step) ticks.push_back(t);
+  }
+  for (double t : ticks) {
+    const double x = px(tx(t));
+    o << "<line x1=\"" << num(x) << "\" y1=\"" << kTop + ph << "\" x2=\"" << num(x) << "\" y2=\"" << kTop + ph + 5
+      << "\" stroke=\"black\"/><text x=\"" << num(x) << "\" y=\"" << kTop + ph + 18 << "\" text-anchor=\"middle\">"
+      << tick_label(t) << "</text>\n";
+  }
+  for (int k = 0; k <= 4; ++k) {
+    const double c = ymax * k / 4.0, y = py(c);
+    o << "<line x1=\"" << kLeft - 5 << "\" y1=\"" << num(y) << "\" x2=\"" << kLeft << "\" y2=\"" << num(y)
+      << "\" stroke=\"black\"/><text x=\"" << kLeft - 8 << "\" y=\"" << num(y + 4) << "\" text-anchor=\"end\">"
+      << num(c, c == std::floor(c) ? 0 : 1) << "</text>\n";
+  }
+  o << "<text x=\"" << kLeft + pw / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">" << escape(spec.x_label)
+    << "</text>\n<text transform=\"translate(18," << kTop + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << escape(spec.y_label) << "</text>\n";
+  // series as filled step outlines
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    std::ostringstream d;
+    d << "M" << num(px(a)) << ',' << num(py(0));
+    for (int i = 0; i < nb; ++i) {
+      const double x0 = px(a + (b - a) * i / nb), x1 = px(a + (b - a) * (i + 1) / nb);
+      const double y = py(counts[k][static_cast<std::size_t>(i)]);
+      d << " L" << num(x0) << ',' << num(y) << " L" << num(x1) << ',' << num(y);
+    }
+    d << " L" << num(px(b)) << ',' << num(py(0)) << " Z";
+    o << "<path d=\"" << d.str() << "\" fill=\"" << series[k].colour << "\" fill-opacity=\"0.25\" stroke=\""
+      << series[k].colour << "\" stroke-width=\"1.5\"/>\n";
+    const double ly = kTop + 16 + 18.0 * static_cast<double>(k);
+    o << "<rect x=\"" << kLeft + pw - 250 << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
+      << series[k].colour << "\"/><text x=\"" << kLeft + pw - 232 << "\" y=\"" << ly << "\">" << escape(series[k].name)
+      << "</text>\n";
+  }
+  for (const auto& m : spec.markers) {
+    if (!usable(m.first)) continue;
+    const double x = px(tx(m.first));
+    o << "<line x1=\"" << num(x) << "\" y1=\"" << kTop << "\" x2=\"" << num(x) << "\" y2=\"" << kTop + ph
+      << "\" stroke=\"#444\" stroke-dasharray=\"4 3\"/><text x=\"" << num(x + 3) << "\" y=\"" << kTop + 12
+      << "\" font-size=\"11\" fill=\"#444\">" << escape(m.second) << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+}  // namespace pavise_host

@@ -1,0 +1,27 @@
+#pragma once
+// Small self-contained SVG charts for the evaluation report (docs/results.md): overlaid histograms with a linear or
+// logarithmic x axis. Deterministic text output (fixed number formatting), no fonts or scripts needed. Host only.
+#include <string>
+#include <vector>
+
+namespace pavise_host {
+
+struct PlotSeries {
+  std::string name;            //!< legend text
+  std::string colour;          //!< CSS colour, e.g. "#1f77b4"
+  std::vector<double> values;  //!< samples (non-finite or, on a log axis, non-positive ones are dropped and counted)
+};
+
+struct HistogramSpec {
+  std::string title, x_label, y_label = "throws";
+  bool log_x = false;
+  int bins = 40;
+  double x_min = 0.0, x_max = 0.0;  //!< axis range; x_min >= x_max: from the data
+  //! Vertical marker lines (e.g. medians), each with a label.
+  std::vector<std::pair<double, std::string>> markers;
+};
+
+//! One SVG document: the series as step outlines over shared bins, with axes, ticks, legend and markers.
+std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSeries>& series);
+
+}  // namespace pavise_host

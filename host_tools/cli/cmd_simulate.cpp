@@ -1,85 +1,127 @@
-// `pavise simulate`: the paper's §IV protocol on every committed table (200 seeded throws each by default) and a
-// Table II-style summary. A first step of the evaluation: the independent FCL verification of every plan and the
-// baselines of issue 6 are not part of it yet.
+// `pavise simulate`: the paper's §IV protocol on the committed tables (200 seeded throws each by default), every
+// plan verified independently, the baselines side by side on the same throws (OMPL RRTConnect online, the paper's
+// first-candidate choice, KDL numeric IK), a Table II-style report, plots and a replay file for the 3D page.
+// docs/results.md shows its output and the command that made it; docs/protocol.md states every interpretation.
 #include <pavise/planner.hpp>
 #include <pavise/tables.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "evaluation.hpp"
+#include "replay_export.hpp"
 #include "throws.hpp"
 
 namespace {
 
 struct SimulateOptions {
-  std::size_t throws = 200;
-  std::uint64_t seed = 1;
+  pavise_host::EvaluationOptions eval;
+  std::vector<std::string> tables;  //!< names; empty = every committed table
+  bool no_baselines = false, no_verify = false, quiet = false;
+  std::string markdown_path, json_path, plots_dir;
+  std::string export_path;        //!< replay file (JSON) of the first export_throws planned throws per table
+  std::size_t export_throws = 3;
 };
 
-double path_length(const pavise::Trajectory& t) {
-  double l = 0.0;
-  for (std::size_t k = 1; k < t.waypoints.size(); ++k) l += (t.waypoints[k] - t.waypoints[k - 1]).norm();
-  return l;
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) {
+    std::fprintf(stderr, "pavise simulate: cannot write %s\n", path.c_str());
+    return false;
+  }
+  return true;
 }
 
-int run_simulate(const SimulateOptions& o) {
-  std::printf("pavise simulate: %zu throws of the §IV protocol per table (seed %llu)\n\n", o.throws,
-              static_cast<unsigned long long>(o.seed));
-  std::printf("| table | home x [m] | plan time [us] mean (max) | execution time [ms] mean (max) | extra path / path |"
-              " planned / on cap | in time / on cap | not covered / on cap | subregions |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  static pavise::Plan plan;
-  for (std::size_t ti = 0; ti < pavise::table_count(); ++ti) {
-    const pavise::Table& t = *pavise::table_at(ti);
-    pavise_host::ThrowSampler sampler(o.seed);  // the same throws for every table
-    std::vector<double> us, exec;
-    double extra_sum = 0.0, length_sum = 0.0;
-    std::size_t on_cap = 0, planned = 0, in_time = 0, not_covered = 0;
-    for (std::size_t i = 0; i < o.throws; ++i) {
-      const pavise_host::Throw th = sampler.next();
-      const auto t0 = std::chrono::steady_clock::now();
-      pavise::plan_block(t, th.start, pavise::PlanOptions{}, &plan);
-      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      if (!plan.landing.has_landing || !plan.landing.on_cap) continue;
-      ++on_cap;
-      if (plan.status == pavise::Status::kNotCovered) ++not_covered;
-      if (!plan.has_plan) continue;
-      ++planned;
-      in_time += plan.status == pavise::Status::kOk;
-      exec.push_back(plan.execution_time * 1e3);
-      // Extra path: the executed joint path against the straight home -> goal segment.
-      const double l = path_length(plan.trajectory);
-      const pavise::JointVector& home = plan.trajectory.waypoints[0];
-      extra_sum += l - (plan.goal_joints - home).norm();
-      length_sum += l;
+int run_simulate(SimulateOptions o) {
+  std::vector<const pavise::Table*> tables;
+  if (o.tables.empty()) {
+    for (std::size_t i = 0; i < pavise::table_count(); ++i) tables.push_back(pavise::table_at(i));
+  } else {
+    for (const std::string& name : o.tables) {
+      const pavise::Table* t = pavise::find_table(name.c_str());
+      if (t == nullptr) {
+        std::fprintf(stderr, "pavise simulate: no table named '%s' (see gen/)\n", name.c_str());
+        return 2;
+      }
+      tables.push_back(t);
     }
-    auto mean = [](const std::vector<double>& v) {
-      double s = 0;
-      for (double x : v) s += x;
-      return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-    };
-    auto mx = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
-    const double cap = on_cap > 0 ? static_cast<double>(on_cap) : 1.0;
-    std::printf("| %s | %.3f | %.1f (%.1f) | %.0f (%.0f) | %.3f | %.1f %% | %.1f %% | %.1f %% | %u |\n", t.name,
-                t.home_shield[0], mean(us), mx(us), mean(exec), mx(exec), length_sum > 0 ? extra_sum / length_sum : 0.0,
-                100.0 * static_cast<double>(planned) / cap, 100.0 * static_cast<double>(in_time) / cap,
-                100.0 * static_cast<double>(not_covered) / cap, t.region_count);
   }
-  std::printf("\nPaper (Table II, i7-7700HQ): query 0.79-0.87 ms, search 12-13 ms, execution 1000-1500 ms (max 1500-1900),"
-              " extra path 0.10-0.15, success 100 %%, 6534 subregions.\n");
+  if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = false;
+  if (o.no_verify) o.eval.verify = false;
+  o.eval.progress = !o.quiet;
+  std::printf("pavise simulate: %zu throws of the §IV protocol on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,
+              tables.size(), static_cast<unsigned long long>(o.eval.seed),
+              o.eval.verify ? ", every plan verified (FCL every 2 ms, limits, continuity, block)" : "",
+              o.no_baselines ? "" : ", baselines side by side");
+  std::fflush(stdout);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<pavise_host::TableEvaluation> ev = pavise_host::evaluate(tables, o.eval);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string md = pavise_host::evaluation_markdown(ev, o.eval);
+  std::printf("%s\n(%.1f s)\n", md.c_str(), seconds);
+  if (!o.markdown_path.empty() && !write_file(o.markdown_path, md)) return 1;
+  if (!o.json_path.empty() && !write_file(o.json_path, pavise_host::evaluation_json(ev, o.eval).dump(1) + "\n")) return 1;
+  if (!o.plots_dir.empty()) {
+    for (const std::string& p : pavise_host::write_evaluation_plots(ev, o.plots_dir)) std::printf("plot: %s\n", p.c_str());
+  }
+  if (!o.export_path.empty()) {
+    // Re-plans the first planned throws of each table (plan_block is deterministic) for the replay page.
+    std::vector<pavise_host::ReplayThrow> replay;
+    for (std::size_t k = 0; k < ev.size(); ++k) {
+      std::size_t taken = 0;
+      for (const pavise_host::ThrowRecord& r : ev[k].records) {
+        if (!r.planned || taken >= o.export_throws) continue;
+        pavise_host::ReplayThrow rt;
+        rt.table = tables[k];
+        rt.th = r.th;
+        pavise::plan_block(*tables[k], r.th.start, pavise::PlanOptions{}, &rt.plan);
+        rt.plan_us = r.plan_us;
+        replay.push_back(rt);
+        ++taken;
+      }
+    }
+    if (!write_file(o.export_path, pavise_host::replay_json(replay).dump() + "\n")) return 1;
+    std::printf("replay file: %s (%zu throws)\n", o.export_path.c_str(), replay.size());
+  }
+  // A failed verification is a failed run: the report says which throws.
+  for (const pavise_host::TableEvaluation& t : ev) {
+    for (const pavise_host::ThrowRecord& r : t.records) {
+      if (o.eval.verify && r.planned && !r.verified) {
+        std::fprintf(stderr, "pavise simulate: %s throw %llu failed verification: %s\n", t.table.c_str(),
+                     static_cast<unsigned long long>(r.index), r.verify_failure.c_str());
+        return 1;
+      }
+    }
+  }
   return 0;
 }
 
 const bool registered = pavise_cli::add([](CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* c = app.add_subcommand("simulate", "The paper's §IV protocol on every table: a Table II-style summary");
-  c->add_option("--throws", o->throws, "throws per table")->check(CLI::Range(1, 1000000));
-  c->add_option("--seed", o->seed, "seed of the throw sequence");
+  CLI::App* c = app.add_subcommand("simulate", "The paper's §IV protocol: Table II, verification, baselines, plots");
+  c->add_option("--throws", o->eval.throws, "throws per table")->check(CLI::Range(1, 1000000));
+  c->add_option("--seed", o->eval.seed, "seed of the throw sequence (the same throws for every table)");
+  c->add_option("--table", o->tables, "table name(s), e.g. home_070 (default: every committed table)");
+  c->add_option("--repeats", o->eval.timing_repeats, "timed runtime calls are repeated; the median is kept")
+      ->check(CLI::Range(1, 1000));
+  c->add_flag("--no-baselines", o->no_baselines, "skip OMPL, first-candidate and KDL baselines");
+  c->add_flag("--no-verify", o->no_verify, "skip the independent verification of the plans");
+  c->add_option("--ompl-time-cap", o->eval.ompl_time_cap, "wall-clock cap per OMPL RRTConnect call [s]")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--markdown", o->markdown_path, "also write the report tables to this file");
+  c->add_option("--json", o->json_path, "write every throw's measurements as JSON");
+  c->add_option("--plots", o->plots_dir, "write latency.svg and execution.svg into this directory");
+  c->add_option("--export", o->export_path, "write a replay file (JSON) for the 3D replay page");
+  c->add_option("--export-throws", o->export_throws, "planned throws per table in the replay file")
+      ->check(CLI::Range(1, 1000));
+  c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run_simulate(*o); });
 });
 

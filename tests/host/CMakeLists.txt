@@ -22,3 +22,21 @@ pavise_add_test(NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_h
 
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
 pavise_add_test(NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)
+
+# ---- the 3D replay page in headless Chromium: export -> page -> screenshot not blank (node, npm ci in host_tools/replay)
+find_program(PAVISE_NODE node)
+if(PAVISE_NODE)
+  add_test(NAME test_replay_page
+           COMMAND ${PAVISE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test_replay_page.mjs --pavise $<TARGET_FILE:pavise>
+                   --replay ${PROJECT_SOURCE_DIR}/host_tools/replay --work ${CMAKE_CURRENT_BINARY_DIR}/replay_page)
+else()
+  add_test(NAME test_replay_page COMMAND sh -c "echo 'test_replay_page: node not found (apt-get install -y nodejs npm)' >&2; exit 1")
+endif()
+set_tests_properties(test_replay_page PROPERTIES LABELS host TIMEOUT 300)
+
+# ---- the evaluation end to end: a short `pavise simulate` on the default table with every baseline; it exits
+# non-zero if any plan fails the independent verification or a report file cannot be written.
+add_test(NAME cli_simulate_short
+         COMMAND pavise simulate --throws 12 --table home_070 --quiet --markdown ${CMAKE_CURRENT_BINARY_DIR}/simulate.md
+                 --json ${CMAKE_CURRENT_BINARY_DIR}/simulate.json --plots ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_simulate_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\| home_070 \\(0\\.700\\) \\| [0-9]+ \\|")

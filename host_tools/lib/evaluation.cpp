@@ -1,0 +1,417 @@
+#include "evaluation.hpp"
+
+#include <pavise/greedy_search.hpp>
+#include <pavise/ik.hpp>
+#include <pavise/lattice.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/trajectory.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "collision_world.hpp"
+#include "home_planner.hpp"
+#include "kdl_ik.hpp"
+#include "plan_verify.hpp"
+#include "progress.hpp"
+#include "svg_plot.hpp"
+
+namespace pavise_host {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+volatile std::uint64_t g_sink = 0;  // keeps timed calls from being optimised away
+
+template <class F>
+double median_us(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < std::max(1, repeats); ++r) {
+    const Clock::time_point t0 = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+double joint_path_length(const pavise::Trajectory& t) {
+  double l = 0.0;
+  for (std::size_t k = 1; k < t.waypoints.size(); ++k) l += (t.waypoints[k] - t.waypoints[k - 1]).norm();
+  return l;
+}
+
+pavise::JointLimits moveit_limits() {
+  return pavise::JointLimits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
+}
+
+pavise::JointVector home_of(const pavise::Table& t) {
+  pavise::JointVector q;
+  for (int j = 0; j < pavise::kArmJoints; ++j) q(j) = t.home_joints[j];
+  return q;
+}
+
+void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& planning_world,
+                   const CollisionWorld& verify_world, const KdlIk* kdl, ThrowRecord& r) {
+  static pavise::Plan plan, fc;  // ~10 KiB each: off the stack, as a controller would keep them
+  const pavise::ObjectState& obj = r.th.start;
+  r.plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, pavise::PlanOptions{}, &plan); });
+  r.status = plan.status;
+  r.on_cap = plan.landing.has_landing && plan.landing.on_cap;
+  r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered;
+  r.planned = plan.has_plan;
+  r.in_time = plan.status == pavise::Status::kOk;
+  r.arrival_s = plan.landing.time;
+
+  // Query: what finds the subregions (landing prediction, candidates, lookups), through the public API.
+  pavise::CapGoalRegion region;
+  if (pavise::table_goal_region(table, &region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
+  r.query_us = median_us(o.timing_repeats, [&] {
+    const pavise::LandingPrediction l = pavise::predict_landing(obj, region.params.surface);
+    pavise::LatticeState st[pavise::kMaxCandidates];
+    const std::size_t n = pavise::goal_candidates(table, l, st, pavise::kMaxCandidates);
+    std::uint64_t acc = n;
+    for (std::size_t k = 0; k < n; ++k) {
+      std::uint32_t reg = 0;
+      acc += pavise::table_lookup(table, st[k], &reg) == pavise::Status::kOk ? reg : 0u;
+    }
+    g_sink = g_sink + acc;
+  });
+  if (!plan.has_plan) return;
+
+  r.direct = plan.direct;
+  r.candidate = plan.candidate;
+  r.greedy_steps = static_cast<std::uint32_t>(plan.chain.size() - 1);
+  r.execution_s = plan.execution_time;
+  r.path_length = joint_path_length(plan.trajectory);
+  r.extra_length = r.path_length - (plan.goal_joints - plan.trajectory.waypoints[0]).norm();
+  // Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
+  const pavise::Heuristic h = pavise::table_heuristic(table);
+  const pavise::GoalPredicate goal = region.predicate();
+  const pavise::TableRegion& reg = table.regions[plan.region];
+  const pavise::JointLimits limits = moveit_limits();
+  r.search_us = median_us(o.timing_repeats, [&] {
+    static pavise::GreedyChain chain;
+    static pavise::Trajectory timed;
+    if (!plan.direct) {
+      pavise::greedy_walk(table.spec, h, goal, plan.goal_state, pavise::LatticeState::from_key(reg.attractor),
+                          reg.chain_bound, &chain);
+    }
+    pavise::time_path(plan.trajectory.waypoints.begin(), plan.trajectory.waypoints.size(), limits,
+                      pavise::TimingOptions{}, timed);
+    g_sink = g_sink + chain.size();
+  });
+
+  if (o.verify) {
+    const VerifyResult v = verify_plan(verify_world, obj, plan);
+    r.verified = v.ok;
+    r.verify_failure = v.failure;
+    r.crossing_m = v.crossing;
+  }
+  if (o.first_candidate) {
+    pavise::PlanOptions po;
+    po.choice = pavise::Choice::kFirstCandidate;
+    r.fc_plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, po, &fc); });
+    r.fc_status = fc.status;
+    r.fc_planned = fc.has_plan;
+    r.fc_in_time = fc.status == pavise::Status::kOk;
+    r.fc_execution_s = fc.execution_time;
+  }
+  if (o.ompl) {
+    PlannerOptions po;
+    po.seed = static_cast<std::uint32_t>(r.index + 1);
+    po.time_cap = o.ompl_time_cap;
+    const BaselineResult b = rrt_connect_baseline(planning_world, home_of(table), plan.goal_joints, po);
+    r.ompl_run = true;
+    r.ompl_solved = b.status == HomePathStatus::kOk;
+    r.ompl_first_us = b.first_solution_us;
+    r.ompl_shortcut_us = b.with_shortcut_us;
+    r.ompl_length = b.simplified_length;
+  }
+  if (kdl != nullptr) {
+    // Goal generation: the joint configuration of every candidate pose of this landing.
+    pavise::LatticeState st[pavise::kMaxCandidates];
+    const std::size_t n = pavise::goal_candidates(table, plan.landing, st, pavise::kMaxCandidates);
+    std::vector<pavise::Pose> poses(n);
+    std::vector<double> free(n);
+    for (std::size_t k = 0; k < n; ++k) pavise::state_to_pose(table.spec, st[k], &poses[k], &free[k]);
+    r.ik_candidates = static_cast<std::uint32_t>(n);
+    std::uint32_t solved = 0;
+    r.analytic_us = median_us(o.timing_repeats, [&] {
+      solved = 0;
+      pavise::JointVector q;
+      for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], q) == pavise::Status::kOk;
+    });
+    r.analytic_solved = solved;
+    const pavise::JointVector seed = home_of(table);
+    for (std::size_t k = 0; k < n; ++k) {
+      const KdlIk::Result kr = kdl->solve(poses[k], seed, 1e-5, o.kdl_timeout);
+      r.kdl_us += kr.cpu_us;
+      r.kdl_solved += kr.solved;
+    }
+  }
+}
+
+// ---- statistics -------------------------------------------------------------------------------------------------
+struct Stat {
+  double mean = 0.0, median = 0.0, max = 0.0;
+  std::size_t n = 0;
+};
+Stat stat_of(std::vector<double> v) {
+  Stat s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / static_cast<double>(v.size());
+  s.median = v[v.size() / 2];
+  s.max = v.back();
+  return s;
+}
+template <class F>
+std::vector<double> collect(const std::vector<ThrowRecord>& rs, F&& f) {
+  std::vector<double> out;
+  for (const ThrowRecord& r : rs) f(r, out);
+  return out;
+}
+std::string pct(std::size_t a, std::size_t b) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %%", b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0);
+  return buf;
+}
+std::string f1(double v, int prec = 1) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+std::string mean_max(const Stat& s, int prec = 1) { return f1(s.mean, prec) + " (" + f1(s.max, prec) + ")"; }
+
+struct Summary {
+  std::size_t throws = 0, on_cap = 0, covered = 0, planned = 0, in_time = 0, verified = 0, not_covered = 0;
+  std::size_t fc_planned = 0, fc_in_time = 0, ompl_run = 0, ompl_solved = 0;
+  std::size_t ik_cands = 0, analytic_solved = 0, kdl_solved = 0, kdl_throws = 0, kdl_any = 0, analytic_any = 0;
+  Stat plan_us, query_us, search_us, exec_ms, fc_exec_ms, fc_plan_us, ompl_first_us, ompl_shortcut_us, analytic_us, kdl_us;
+  Stat both_exec_ms, both_fc_exec_ms;  // throws both choices planned
+  double extra = 0.0, length = 0.0;
+};
+
+Summary summarise(const std::vector<ThrowRecord>& rs) {
+  Summary s;
+  s.throws = rs.size();
+  for (const ThrowRecord& r : rs) {
+    s.on_cap += r.on_cap;
+    s.covered += r.covered;
+    s.not_covered += r.on_cap && !r.covered;
+    s.planned += r.planned;
+    s.in_time += r.in_time;
+    s.verified += r.verified;
+    s.fc_planned += r.fc_planned;
+    s.fc_in_time += r.fc_in_time;
+    s.ompl_run += r.ompl_run;
+    s.ompl_solved += r.ompl_solved;
+    if (r.ik_candidates > 0) {
+      ++s.kdl_throws;
+      s.ik_cands += r.ik_candidates;
+      s.analytic_solved += r.analytic_solved;
+      s.kdl_solved += r.kdl_solved;
+      s.kdl_any += r.kdl_solved > 0;
+      s.analytic_any += r.analytic_solved > 0;
+    }
+    if (r.planned) {
+      s.extra += r.extra_length;
+      s.length += r.path_length;
+    }
+  }
+  s.plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); }));
+  s.query_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); }));
+  s.search_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.search_us); }));
+  s.exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.execution_s * 1e3); }));
+  s.fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
+  s.fc_plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.fc_planned) v.push_back(r.fc_plan_us); }));
+  s.both_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); }));
+  s.both_fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
+  s.ompl_first_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); }));
+  s.ompl_shortcut_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); }));
+  s.analytic_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ik_candidates) v.push_back(r.analytic_us); }));
+  s.kdl_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ik_candidates) v.push_back(r.kdl_us); }));
+  return s;
+}
+
+std::vector<ThrowRecord> all_records(const std::vector<TableEvaluation>& ev) {
+  std::vector<ThrowRecord> all;
+  for (const TableEvaluation& t : ev) all.insert(all.end(), t.records.begin(), t.records.end());
+  return all;
+}
+
+}  // namespace
+
+std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& tables, const EvaluationOptions& o) {
+  // The planning world is the one the tables were made in (1 cm padding); the verification world is the real
+  // geometry with 2.5 mm to spare (plan_verify.hpp).
+  const CollisionWorld planning_world;
+  const CollisionWorld verify_world(verification_world_options());
+  std::unique_ptr<KdlIk> kdl;
+  if (o.kdl) kdl = std::make_unique<KdlIk>();
+  std::vector<TableEvaluation> out;
+  std::size_t total = 0;
+  for (const pavise::Table* t : tables) total += t != nullptr ? o.throws : 0;
+  ProgressBar bar("simulate", total, o.progress);
+  std::size_t done = 0;
+  for (const pavise::Table* t : tables) {
+    if (t == nullptr) continue;
+    TableEvaluation te;
+    te.table = t->name;
+    te.home_x = t->home_shield[0];
+    te.regions = t->region_count;
+    ThrowSampler sampler(o.seed);  // the same throws for every table
+    for (std::size_t i = 0; i < o.throws; ++i) {
+      ThrowRecord r;
+      r.th = sampler.next();
+      r.index = r.th.index;
+      measure_throw(*t, o, planning_world, verify_world, kdl.get(), r);
+      te.records.push_back(std::move(r));
+      bar.update(++done);
+    }
+    out.push_back(std::move(te));
+  }
+  bar.finish();
+  return out;
+}
+
+std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
+  std::ostringstream m;
+  m << "### Table II, measured (" << o.throws << " throws of the §IV protocol per home, seed " << o.seed
+    << "; times: median of " << o.timing_repeats << " repeats per throw, then mean (max) over throws)\n\n";
+  m << "| home (x m) | subregions | query time [us] | search time [us] | plan time [us] | execution time [ms] |"
+       " extra path / path | success: planned / covered | planned / on cap | in time / on cap | not covered / on cap |"
+       " verified / planned |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const TableEvaluation& t : ev) {
+    const Summary s = summarise(t.records);
+    m << "| " << t.table << " (" << f1(t.home_x, 3) << ") | " << t.regions << " | " << mean_max(s.query_us) << " | "
+      << mean_max(s.search_us) << " | " << mean_max(s.plan_us) << " | " << mean_max(s.exec_ms, 0) << " | "
+      << f1(s.length > 0 ? s.extra / s.length : 0.0, 3) << " | " << pct(s.planned, s.covered) << " | "
+      << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap)
+      << " | " << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
+  }
+  m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there):\n\n"
+       "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success |\n"
+       "|---|---|---|---|---|---|---|\n"
+       "| 0.40, 0, 0.90 | 6534 | 0.82 (1.34) | 12 (19) | 1500 (1900) | 0.101 | 100 % |\n"
+       "| 0.50, 0, 0.90 | 6534 | 0.87 (1.47) | 12 (21) | 1200 (1800) | 0.124 | 100 % |\n"
+       "| 0.60, 0, 0.90 | 6534 | 0.82 (1.52) | 13 (21) | 1000 (1500) | 0.150 | 100 % |\n"
+       "| 0.70, 0, 0.90 | 6534 | 0.79 (1.44) | 13 (21) | 1100 (1800) | 0.143 | 100 % |\n\n";
+
+  m << "### Baselines, same throws, same run\n\n"
+       "| home | pavise plan [us] median | OMPL RRTConnect first solution [us] median (solved) | with shortcutting [us]"
+       " median | OMPL / pavise (medians) | execution [ms] mean: earliest arrival vs first candidate | in time / on cap:"
+       " earliest vs first | goal IK per throw [us] median: analytic (solved) | KDL NR_JL (solved) | KDL / analytic |\n"
+       "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const TableEvaluation& t : ev) {
+    const Summary s = summarise(t.records);
+    const double gain = s.both_fc_exec_ms.mean > 0 ? 1.0 - s.both_exec_ms.mean / s.both_fc_exec_ms.mean : 0.0;
+    m << "| " << t.table << " | " << f1(s.plan_us.median) << " | "
+      << (o.ompl ? f1(s.ompl_first_us.median, 0) + " (" + pct(s.ompl_solved, s.ompl_run) + ")" : "not run") << " | "
+      << (o.ompl ? f1(s.ompl_shortcut_us.median, 0) : "") << " | "
+      << (o.ompl && s.plan_us.median > 0 ? f1(s.ompl_first_us.median / s.plan_us.median, 0) + "x" : "") << " | "
+      << f1(s.both_exec_ms.mean, 0) << " vs " << f1(s.both_fc_exec_ms.mean, 0) << " (" << f1(100.0 * gain) << " % lower) | "
+      << pct(s.in_time, s.on_cap) << " vs " << pct(s.fc_in_time, s.on_cap) << " | "
+      << (o.kdl ? f1(s.analytic_us.median, 2) + " (" + pct(s.analytic_solved, s.ik_cands) + ")" : "not run") << " | "
+      << (o.kdl ? f1(s.kdl_us.median, 0) + " (" + pct(s.kdl_solved, s.ik_cands) + ")" : "") << " | "
+      << (o.kdl && s.analytic_us.median > 0 ? f1(s.kdl_us.median / s.analytic_us.median, 0) + "x" : "") << " |\n";
+  }
+  const Summary all = summarise(all_records(ev));
+  const double ratio = all.plan_us.median > 0 ? all.ompl_first_us.median / all.plan_us.median : 0.0;
+  const double gain = all.both_fc_exec_ms.mean > 0 ? 1.0 - all.both_exec_ms.mean / all.both_fc_exec_ms.mean : 0.0;
+  auto verdict = [](bool met) { return met ? "met" : "MISSED"; };
+  m << "\n### Bars (issue 6), all homes together\n\n| bar | measured | |\n|---|---|---|\n";
+  if (o.ompl) {
+    m << "| median planning time >= 1000x below OMPL RRTConnect's | " << f1(all.plan_us.median) << " us vs "
+      << f1(all.ompl_first_us.median, 0) << " us: " << f1(ratio, 0) << "x | " << verdict(ratio >= 1000.0) << " |\n";
+  }
+  if (o.first_candidate) {
+    m << "| mean execution time >= 20 % below the first-candidate choice | " << f1(all.both_exec_ms.mean, 0) << " vs "
+      << f1(all.both_fc_exec_ms.mean, 0) << " ms: " << f1(100.0 * gain) << " % | " << verdict(gain >= 0.2) << " |\n";
+  }
+  if (o.verify) {
+    m << "| 100 % of throws whose landing is covered get a verified plan | " << all.verified << " of " << all.covered
+      << " (" << pct(all.verified, all.covered) << ") | " << verdict(all.verified == all.covered) << " |\n";
+  }
+  return m.str();
+}
+
+nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
+  nlohmann::json j;
+  j["throws_per_table"] = o.throws;
+  j["seed"] = o.seed;
+  j["timing_repeats"] = o.timing_repeats;
+  j["tables"] = nlohmann::json::array();
+  for (const TableEvaluation& t : ev) {
+    nlohmann::json jt = {{"table", t.table}, {"home_x", t.home_x}, {"regions", t.regions}};
+    jt["throws"] = nlohmann::json::array();
+    for (const ThrowRecord& r : t.records) {
+      jt["throws"].push_back({{"index", r.index}, {"status", pavise::status_name(r.status)}, {"on_cap", r.on_cap},
+                              {"covered", r.covered}, {"planned", r.planned}, {"in_time", r.in_time},
+                              {"direct", r.direct}, {"greedy_steps", r.greedy_steps}, {"plan_us", r.plan_us},
+                              {"query_us", r.query_us}, {"search_us", r.search_us}, {"execution_s", r.execution_s},
+                              {"arrival_s", r.arrival_s}, {"path_length", r.path_length},
+                              {"extra_length", r.extra_length}, {"verified", r.verified},
+                              {"verify_failure", r.verify_failure}, {"crossing_m", r.crossing_m},
+                              {"fc_status", pavise::status_name(r.fc_status)}, {"fc_execution_s", r.fc_execution_s},
+                              {"fc_in_time", r.fc_in_time}, {"ompl_solved", r.ompl_solved},
+                              {"ompl_first_us", r.ompl_first_us}, {"ompl_shortcut_us", r.ompl_shortcut_us},
+                              {"ik_candidates", r.ik_candidates}, {"analytic_us", r.analytic_us},
+                              {"analytic_solved", r.analytic_solved}, {"kdl_us", r.kdl_us},
+                              {"kdl_solved", r.kdl_solved}});
+    }
+    j["tables"].push_back(jt);
+  }
+  return j;
+}
+
+std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluation>& ev, const std::string& dir) {
+  const std::vector<ThrowRecord> all = all_records(ev);
+  const Summary s = summarise(all);
+  std::vector<std::string> written;
+  auto write = [&](const std::string& name, const std::string& svg) {
+    const std::string path = dir + "/" + name;
+    std::ofstream f(path);
+    f << svg;
+    if (!f) throw std::runtime_error("cannot write " + path);
+    written.push_back(path);
+  };
+  {
+    HistogramSpec h;
+    h.title = "Planning time per throw, all homes (" + std::to_string(all.size()) + " throws)";
+    h.x_label = "time [us] (log scale)";
+    h.log_x = true;
+    h.bins = 60;
+    h.markers = {{s.plan_us.median, "pavise median " + f1(s.plan_us.median) + " us"}};
+    if (s.ompl_first_us.n > 0) h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 1) + " ms"});
+    write("latency.svg",
+          histogram_svg(h, {{"pavise plan_block", "#1f77b4", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); })},
+                            {"pavise query (landing + lookups)", "#2ca02c", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); })},
+                            {"OMPL RRTConnect, first solution", "#d62728", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); })},
+                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); })}}));
+  }
+  {
+    HistogramSpec h;
+    h.title = "Execution time of the planned motions vs the object's arrival, all homes";
+    h.x_label = "time after the throw starts [ms]";
+    h.bins = 50;
+    h.markers = {{s.both_exec_ms.mean, "earliest mean " + f1(s.both_exec_ms.mean, 0)},
+                 {s.both_fc_exec_ms.mean, "first-candidate mean " + f1(s.both_fc_exec_ms.mean, 0)}};
+    write("execution.svg",
+          histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); })},
+                            {"paper: first candidate", "#ff7f0e", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); })},
+                            {"object arrival (planned throws)", "#7f7f7f", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.arrival_s * 1e3); })}}));
+  }
+  return written;
+}
+
+}  // namespace pavise_host

@@ -1,0 +1,79 @@
+#pragma once
+// The evaluation of issue 6 (docs/results.md, docs/protocol.md): the paper's §IV protocol on a table, every plan
+// verified independently (plan_verify.hpp), and the baselines side by side on the same throws in the same run:
+// OMPL RRTConnect online to the same goal configuration, the paper's first-candidate choice, and KDL's numeric IK
+// for goal generation. Host only; single-threaded so that the timings do not compete with each other.
+#include <pavise/planner.hpp>
+#include <pavise/table.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "throws.hpp"
+
+namespace pavise_host {
+
+struct EvaluationOptions {
+  std::size_t throws = 200;        //!< per table (the paper: 200)
+  std::uint64_t seed = 1;          //!< of the throw sequence (the same throws for every table)
+  int timing_repeats = 5;          //!< each timed runtime call is repeated; the median is reported
+  bool verify = true;              //!< independent verification of every plan
+  bool ompl = true;                //!< baseline 1
+  double ompl_time_cap = 2.0;      //!< [s] per RRTConnect call
+  bool first_candidate = true;     //!< baseline 2
+  bool kdl = true;                 //!< baseline 3
+  double kdl_timeout = 5e-3;       //!< [s] per KDL solve (TRAC-IK's methodology)
+  bool progress = true;
+};
+
+//! Everything measured for one throw on one table. Times in microseconds [us] or seconds [s] as named.
+struct ThrowRecord {
+  std::uint64_t index = 0;
+  Throw th;
+  pavise::Status status = pavise::Status::kInvalidInput;  //!< pavise (earliest arrival)
+  bool on_cap = false;        //!< the object reaches the cap: something to block
+  bool covered = false;       //!< on the cap and a candidate of its landing is covered by the table
+  bool planned = false, in_time = false, direct = false;
+  std::uint32_t greedy_steps = 0, candidate = 0;
+  double plan_us = 0.0;       //!< plan_block, landing to timed trajectory (median of the repeats)
+  double query_us = 0.0;      //!< landing prediction + goal candidates + their table lookups
+  double search_us = 0.0;     //!< greedy walk of the chosen goal to its attractor + timing the joined path
+  double execution_s = 0.0, arrival_s = 0.0;
+  double path_length = 0.0, extra_length = 0.0;  //!< joint-space [rad]; extra = path - straight home -> goal
+  // verification
+  bool verified = false;
+  std::string verify_failure;
+  double crossing_m = 0.0;
+  // baseline 2: the paper's choice
+  pavise::Status fc_status = pavise::Status::kInvalidInput;
+  bool fc_planned = false, fc_in_time = false;
+  double fc_execution_s = 0.0, fc_plan_us = 0.0;
+  // baseline 1: OMPL RRTConnect home -> the same goal configuration
+  bool ompl_run = false, ompl_solved = false;
+  double ompl_first_us = 0.0, ompl_shortcut_us = 0.0, ompl_length = 0.0;
+  // baseline 3: goal generation (IK of every candidate pose of the landing)
+  std::uint32_t ik_candidates = 0, analytic_solved = 0, kdl_solved = 0;
+  double analytic_us = 0.0, kdl_us = 0.0;  //!< total over the candidates (analytic: median of the repeats)
+};
+
+struct TableEvaluation {
+  std::string table;
+  double home_x = 0.0;
+  std::uint32_t regions = 0;
+  std::vector<ThrowRecord> records;
+};
+
+//! Runs the protocol on each table given (nullptr entries are skipped).
+std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& tables, const EvaluationOptions& o);
+
+//! Markdown: the Table II-style table (with the paper's rows), the baselines table and the bars.
+std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o);
+//! Every record as JSON (for plots elsewhere and for diffing runs).
+nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o);
+//! Writes the SVG plots into dir: latency.svg, execution.svg (returns the file names written).
+std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluation>& ev, const std::string& dir);
+
+}  // namespace pavise_host

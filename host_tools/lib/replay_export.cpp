@@ -1,0 +1,255 @@
+#include "replay_export.hpp"
+
+#include <pavise/kinematics.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/status.hpp>
+#include <pavise/tables.hpp>
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include "collision_world.hpp"
+
+namespace pavise_host {
+namespace {
+
+using nlohmann::json;
+
+// Rounded to kReplayQuantum: k / 1e5 with k integral is the double nearest k * 1e-5, which nlohmann prints in its
+// short form. "+ 0.0" turns -0 into 0.
+double rounded(double x) {
+  const double scale = std::round(1.0 / kReplayQuantum);
+  return std::round(x * scale) / scale + 0.0;
+}
+
+template <typename Derived>
+void append(json& a, const Eigen::MatrixBase<Derived>& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(rounded(v(i)));
+}
+
+template <typename Derived>
+json array_of(const Eigen::MatrixBase<Derived>& v) {
+  json a = json::array();
+  append(a, v);
+  return a;
+}
+
+json quaternion_of(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q(r);
+  return json::array({rounded(q.x()), rounded(q.y()), rounded(q.z()), rounded(q.w())});
+}
+
+Eigen::Isometry3d to_iso(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+//! The 9 ArmFrame origins as 27 numbers, or an empty array if FK refuses q.
+json frame_origins(const pavise::JointVector& q) {
+  pavise::ArmPoses poses;
+  json a = json::array();
+  if (pavise::arm_poses(q, poses) != pavise::Status::kOk) return a;
+  for (const pavise::Pose& f : poses.frames) append(a, f.position);
+  return a;
+}
+
+json table_json(const pavise::Table& t) {
+  json j;
+  const pavise::TableGoalRegion& g = t.goal;
+  j["surface"] = {{"centre", array_of(Eigen::Vector3d(g.centre[0], g.centre[1], g.centre[2]))},
+                  {"radius", rounded(g.radius)},
+                  {"axis", array_of(Eigen::Vector3d(g.axis[0], g.axis[1], g.axis[2]))},
+                  {"half_angle", rounded(g.half_angle)}};
+  j["right_half"] = g.right_half != 0;
+  pavise::JointVector home;
+  for (int i = 0; i < pavise::kArmJoints; ++i) home(i) = t.home_joints[static_cast<std::size_t>(i)];
+  pavise::Pose shield;
+  json h;
+  h["joints"] = array_of(home);
+  h["xyzrpy"] = json::array();
+  for (double v : t.home_shield) h["xyzrpy"].push_back(rounded(v));
+  if (pavise::shield_pose(home, shield) == pavise::Status::kOk)
+    h["shield"] = {{"p", array_of(shield.position)}, {"normal", array_of(pavise::shield_normal(shield))}};
+  h["origins"] = frame_origins(home);
+  j["home"] = h;
+  return j;
+}
+
+json throw_json(const ReplayThrow& r, double dt) {
+  const pavise::Plan& p = r.plan;
+  const Throw& th = r.th;
+  json j;
+  j["table"] = r.table->name;
+  j["status"] = pavise::status_name(p.status);
+  j["message"] = pavise::to_string(p.status);
+  j["index"] = th.index;
+  j["throw"] = {{"p0", array_of(th.start.position)}, {"v0", array_of(th.start.velocity)},
+                {"azimuth", rounded(th.azimuth)},    {"speed", rounded(th.speed)},
+                {"height", rounded(th.height)},      {"pitch", rounded(th.pitch)},
+                {"aimed_point", array_of(th.aimed_point)}, {"aimed_time", rounded(th.aimed_time)}};
+  if (p.landing.has_landing) {
+    j["landing"] = {{"t", rounded(p.landing.time)}, {"p", array_of(p.landing.point)},
+                    {"v", array_of(p.landing.velocity)}, {"on_cap", p.landing.on_cap},
+                    {"angle", rounded(p.landing.angle)}};
+  } else {
+    j["landing"] = nullptr;
+  }
+  j["has_plan"] = p.has_plan;
+  j["in_time"] = p.status == pavise::Status::kOk;
+  j["arrival_time"] = rounded(p.arrival_time);
+  j["execution_time"] = p.has_plan ? json(rounded(p.execution_time)) : json(nullptr);
+  j["margin"] = p.has_plan ? json(rounded(p.margin)) : json(nullptr);
+  j["plan_us"] = rounded(r.plan_us);
+  j["dt"] = dt;
+  if (p.has_plan) {
+    j["goal"] = {{"p", array_of(p.goal_pose.position)}, {"normal", array_of(pavise::shield_normal(p.goal_pose))},
+                 {"joints", array_of(p.goal_joints)}};
+  } else {
+    j["goal"] = nullptr;
+  }
+
+  // The object's flight: p(t) = p0 + v0 t - g/2 t^2 e_z (the planner's own model, landing.hpp).
+  const double execution = p.has_plan ? p.execution_time : 0.0;
+  const double t_end = std::max(p.landing.has_landing ? p.arrival_time : 0.0, execution) + kReplayTail;
+  json object = json::array();
+  const long n_object = static_cast<long>(std::ceil(t_end / dt));
+  for (long k = 0; k <= n_object; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const pavise::Vec3 x = th.start.position + th.start.velocity * t - 0.5 * pavise::kGravity * t * t * pavise::Vec3::UnitZ();
+    object.push_back(array_of(x));
+  }
+  j["object"] = object;
+
+  // The arm: every dt over [0, execution_time], the last sample exactly at execution_time (the shield at the goal).
+  json arm = json::array(), shield = json::array();
+  if (p.has_plan && p.trajectory.waypoints.size() > 0) {
+    const double duration = p.trajectory.duration;
+    const long n_arm = static_cast<long>(std::ceil(duration / dt - 1e-9));
+    for (long k = 0; k <= n_arm; ++k) {
+      const double t = std::min(static_cast<double>(k) * dt, duration);
+      pavise::TrajectorySample s;
+      if (pavise::sample(p.trajectory, t, s) != pavise::Status::kOk) break;
+      pavise::ArmPoses poses;
+      if (pavise::arm_poses(s.position, poses) != pavise::Status::kOk) break;
+      json o = json::array();
+      for (const pavise::Pose& f : poses.frames) append(o, f.position);
+      arm.push_back(o);
+      const pavise::Pose& d = poses[pavise::ArmFrame::kShield];
+      json c = json::array();
+      append(c, d.position);
+      append(c, pavise::shield_normal(d));
+      shield.push_back(c);
+    }
+  }
+  j["arm"] = arm;
+  j["shield"] = shield;
+  return j;
+}
+
+}  // namespace
+
+json replay_body_json(const std::string& urdf_path) {
+  const std::string path = urdf_path.empty() ? default_urdf_path() : urdf_path;
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+  if (!model || !model->getRoot()) throw std::runtime_error("replay: cannot parse URDF " + path);
+  json body = json::array();
+  // Walk from the root; the torso at the runtime's height, every other movable joint ends the walk (the right arm,
+  // drawn from FK per sample; this URDF fixes head and left arm).
+  std::function<void(const urdf::LinkConstSharedPtr&, const Eigen::Isometry3d&)> walk =
+      [&](const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& pose) {
+        for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+          if (!c || !c->geometry) continue;
+          const Eigen::Isometry3d w = pose * to_iso(c->origin);
+          json e;
+          e["link"] = link->name;
+          e["p"] = array_of(Eigen::Vector3d(w.translation()));
+          e["q"] = quaternion_of(w.linear());
+          switch (c->geometry->type) {
+            case urdf::Geometry::BOX: {
+              const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+              e["type"] = "box";
+              e["size"] = array_of(Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z));
+              break;
+            }
+            case urdf::Geometry::CYLINDER: {
+              const auto& y = static_cast<const urdf::Cylinder&>(*c->geometry);
+              e["type"] = "cylinder";
+              e["radius"] = rounded(y.radius);
+              e["length"] = rounded(y.length);
+              break;
+            }
+            case urdf::Geometry::SPHERE: {
+              e["type"] = "sphere";
+              e["radius"] = rounded(static_cast<const urdf::Sphere&>(*c->geometry).radius);
+              break;
+            }
+            default:
+              continue;  // meshes: this URDF has none
+          }
+          body.push_back(e);
+        }
+        for (const urdf::JointSharedPtr& jt : link->child_joints) {
+          Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+          if (jt->name == "torso_lift_joint") {
+            motion.translation() = pavise::robot::kTorsoLift * Eigen::Vector3d(jt->axis.x, jt->axis.y, jt->axis.z);
+          } else if (jt->type != urdf::Joint::FIXED) {
+            continue;
+          }
+          const urdf::LinkConstSharedPtr child = model->getLink(jt->child_link_name);
+          if (child) walk(child, pose * to_iso(jt->parent_to_joint_origin_transform) * motion);
+        }
+      };
+  walk(model->getRoot(), Eigen::Isometry3d::Identity());
+  return body;
+}
+
+nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::runtime_error("replay: dt must be positive");
+  json j;
+  j["schema"] = "pavise-replay";
+  j["version"] = 1;
+  j["dt"] = dt;
+  j["gravity"] = pavise::kGravity;
+
+  json robot;
+  robot["shield_radius"] = pavise::robot::kShieldRadius;
+  const pavise::Pose torso = pavise::torso_pose();
+  robot["torso_pose"] = {{"p", array_of(torso.position)}, {"q", quaternion_of(torso.rotation)}};
+  robot["torso_lift"] = pavise::robot::kTorsoLift;
+  robot["frames"] = json::array();
+  for (int f = 0; f < pavise::kArmFrames; ++f) robot["frames"].push_back(pavise::arm_frame_link(f));
+  robot["body"] = replay_body_json();
+  j["robot"] = robot;
+
+  json tables = json::object();
+  for (const ReplayThrow& r : throws)
+    if (r.table != nullptr && !tables.contains(r.table->name)) tables[r.table->name] = table_json(*r.table);
+  if (throws.empty()) {
+    // Still a drawable document: the surface and home of the first registered table.
+    if (pavise::table_count() > 0) tables[pavise::table_at(0)->name] = table_json(*pavise::table_at(0));
+  }
+  j["tables"] = tables;
+  const std::string first = throws.empty() ? (tables.empty() ? std::string() : tables.begin().key())
+                                           : std::string(throws.front().table->name);
+  j["surface"] = first.empty() ? json(nullptr) : tables[first]["surface"];
+  j["default_table"] = first;
+
+  j["throws"] = json::array();
+  for (const ReplayThrow& r : throws) {
+    if (r.table == nullptr) continue;
+    j["throws"].push_back(throw_json(r, dt));
+  }
+  return j;
+}
+
+}  // namespace pavise_host

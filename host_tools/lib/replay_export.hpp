@@ -1,0 +1,52 @@
+#pragma once
+// The replay file of `pavise simulate --export FILE`: everything the 3D replay page (host_tools/replay/) draws for
+// a few throws, in plain numbers (docs/results.md, "Replay"). Host only.
+//
+// Document (schema "pavise-replay", version 1), all in base_footprint [m], [rad], [s]; numbers rounded to
+// kReplayQuantum (a picture, not data):
+//   robot:  shield_radius, torso_pose {p, q}, frames (ArmFrame link names), body: static collision primitives of
+//           the URDF (every link not moved by the right arm, torso at robot::kTorsoLift) as
+//           {link, type box|cylinder|sphere, size [x,y,z] | radius (+ length, along local z), p, q [x,y,z,w]}
+//   tables: name -> {surface {centre, radius, axis, half_angle}, right_half, home {joints, shield {p, normal},
+//           origins (9 x [x,y,z])}}
+//   surface: the first table's (the page draws the throw's own table's)
+//   throws: [{table, status, message, index, throw {p0, v0, azimuth, speed, height, pitch, aimed_point, aimed_time},
+//            landing {t, p, v, on_cap, angle}, arrival_time, execution_time, margin, in_time, plan_us,
+//            goal {p, normal, joints}, dt, object [[x,y,z] at t = k dt, k = 0 .. until max(arrival, execution) + 0.3],
+//            arm [[27 numbers: the 9 frame origins] at t = k dt over [0, execution_time], last sample at execution_time],
+//            shield [[centre x,y,z, normal x,y,z] per arm sample]}]
+#include <pavise/planner.hpp>
+#include <pavise/table.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "throws.hpp"
+
+namespace pavise_host {
+
+//! Rounding step of every exported number [m], [s], [rad] (the page draws; 10 um is far below a pixel).
+inline constexpr double kReplayQuantum = 1e-5;
+//! How long the object is shown after the later of arrival and execution [s].
+inline constexpr double kReplayTail = 0.3;
+
+//! One throw to replay: the table it was planned on, the throw and the plan (any status).
+struct ReplayThrow {
+  const pavise::Table* table = nullptr;
+  Throw th;
+  pavise::Plan plan;
+  double plan_us = 0.0;  //!< measured planning time [us]
+};
+
+//! The export document (schema "pavise-replay", version 1): surface, robot geometry, and per throw the object's
+//! flight and the arm's motion sampled every `dt` seconds [s]. Throws std::runtime_error if the URDF cannot be read
+//! or dt is not positive.
+nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt = 0.01);
+
+//! The static robot body (see above) from a URDF (empty path: default_urdf_path()). Throws std::runtime_error if
+//! the file cannot be parsed.
+nlohmann::json replay_body_json(const std::string& urdf_path = "");
+
+}  // namespace pavise_host

@@ -2,7 +2,9 @@
 # The two README commands. On a fresh Debian 12 machine, as root, each installs whatever Debian packages are
 # missing, configures and builds; nothing is interactive.
 #
-#   bash host_tools/scripts/quickstart.sh demo   build the pavise CLI (native preset) and run `pavise demo`
+#   bash host_tools/scripts/quickstart.sh demo   build the pavise CLI (native preset) and run a short `pavise simulate`:
+#                                                 50 throws of the paper's protocol on the default table, verified,
+#                                                 with the baselines (arguments, if any, replace the defaults)
 #   bash host_tools/scripts/quickstart.sh test   build and ctest the native, aarch64 (qemu) and cortex-m7 presets,
 #                                                 then print one line "N passed, N failed" over all three runs;
 #                                                 the exit status is non-zero if anything failed
@@ -23,7 +25,11 @@ PAVISE_DEBIAN_PACKAGES=(
   g++-aarch64-linux-gnu qemu-user
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   clang libclang-rt-14-dev
+  chromium
 )
+# Node.js and npm build the 3D replay page (three.js from npm). Installed from Debian only when no node is on PATH:
+# a machine may already carry a newer Node.js that Debian's nodejs package would conflict with.
+PAVISE_NODE_PACKAGES=(nodejs npm)
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BUILD_ROOT="${PAVISE_BUILD_ROOT:-$REPO/build}"
@@ -37,6 +43,9 @@ ensure_packages() {
     status="$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)"
     [ "$status" = "installed" ] || missing+=("$p")
   done
+  if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    missing+=("${PAVISE_NODE_PACKAGES[@]}")
+  fi
   if [ "${#missing[@]}" -eq 0 ]; then
     log "Debian packages: all ${#PAVISE_DEBIAN_PACKAGES[@]} present, apt skipped"
     return 0
@@ -116,8 +125,12 @@ case "$mode" in
   demo)
     ensure_packages || exit 1
     configure_and_build native --target pavise || exit 1
-    log "pavise demo"
-    exec "$BUILD_ROOT/native/host_tools/pavise" demo "${@:2}"
+    if [ "$#" -gt 1 ]; then
+      log "pavise simulate ${*:2}"
+      exec "$BUILD_ROOT/native/host_tools/pavise" simulate "${@:2}"
+    fi
+    log "pavise simulate --throws 50 --table home_070"
+    exec "$BUILD_ROOT/native/host_tools/pavise" simulate --throws 50 --table home_070
     ;;
   test)
     start=$SECONDS
@@ -125,6 +138,10 @@ case "$mode" in
       echo "0 passed, 1 failed"
       exit 1
     fi
+    # three.js for the replay page's browser test, pinned by host_tools/replay/package-lock.json.
+    log "npm ci (host_tools/replay)"
+    (cd "$REPO/host_tools/replay" && npm ci --no-audit --no-fund) ||
+      echo "quickstart: npm ci failed; test_replay_page will fail" >&2
     stage native
     stage aarch64
     stage cortex-m7 --verbose  # verbose: the image check's size and stack report is the point of this stage

@@ -53,7 +53,7 @@ int run_simulate(SimulateOptions o) {
       tables.push_back(t);
     }
   }
-  if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = false;
+  if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = false;
   if (o.no_verify) o.eval.verify = false;
   o.eval.progress = !o.quiet;
   std::printf("pavise simulate: %zu throws of the §IV protocol on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,

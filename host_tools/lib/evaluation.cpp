@@ -132,6 +132,49 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
     r.ompl_first_us = b.first_solution_us;
     r.ompl_shortcut_us = b.with_shortcut_us;
     r.ompl_length = b.simplified_length;
+    r.ompl_setup_us = b.setup_us;
+  }
+  if (o.ceiling) {
+    // Every (orientation, roll, free angle) of the landing's cell with an IK solution, fastest first; the first one
+    // whose goal and straight segment from home are collision free is the ceiling.
+    const pavise::JointVector home = home_of(table);
+    pavise::LatticeState st[pavise::kMaxCandidates];
+    const std::size_t n = pavise::goal_candidates(table, plan.landing, st, pavise::kMaxCandidates);
+    std::vector<std::pair<double, pavise::JointVector>> options;
+    std::vector<std::uint64_t> seen;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint64_t orientation = (static_cast<std::uint64_t>(st[k].i[pavise::kAxisYaw]) << 8) |
+                                        static_cast<std::uint64_t>(st[k].i[pavise::kAxisPitch]);
+      if (std::find(seen.begin(), seen.end(), orientation) != seen.end()) continue;
+      seen.push_back(orientation);
+      for (std::int16_t roll = 0; roll < static_cast<std::int16_t>(table.spec.axis[pavise::kAxisRoll].count); ++roll) {
+        for (std::int16_t fa = 0; fa < static_cast<std::int16_t>(table.spec.axis[pavise::kAxisFree].count); ++fa) {
+          pavise::LatticeState x = st[k];
+          x.i[pavise::kAxisRoll] = roll;
+          x.i[pavise::kAxisFree] = fa;
+          pavise::Pose pose;
+          double free_angle = 0.0;
+          pavise::JointVector q;
+          if (pavise::state_to_pose(table.spec, x, &pose, &free_angle) != pavise::Status::kOk ||
+              pavise::ik_selected(pose, free_angle, q) != pavise::Status::kOk) {
+            continue;
+          }
+          q = pavise::robot::unwrap_toward(home, q);
+          const pavise::JointVector w[2] = {home, q};
+          static pavise::Trajectory timed;
+          if (pavise::time_path(w, 2, limits, pavise::TimingOptions{}, timed) != pavise::Status::kOk) continue;
+          options.emplace_back(timed.duration, q);
+        }
+      }
+    }
+    std::sort(options.begin(), options.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& c : options) {
+      if (planning_world.is_valid(c.second) && planning_world.is_segment_valid(home, c.second)) {
+        r.ceiling_found = true;
+        r.ceiling_execution_s = c.first;
+        break;
+      }
+    }
   }
   if (kdl != nullptr) {
     // Goal generation: the joint configuration of every candidate pose of this landing.
@@ -198,6 +241,8 @@ struct Summary {
   std::size_t ik_cands = 0, analytic_solved = 0, kdl_solved = 0, kdl_throws = 0, kdl_any = 0, analytic_any = 0;
   Stat plan_us, query_us, search_us, exec_ms, fc_exec_ms, fc_plan_us, ompl_first_us, ompl_shortcut_us, analytic_us, kdl_us;
   Stat both_exec_ms, both_fc_exec_ms;  // throws both choices planned
+  Stat ceil_exec_ms, ceil_fc_exec_ms;  // throws with a ceiling and a first-candidate plan
+  Stat ompl_setup_us;
   double extra = 0.0, length = 0.0;
 };
 
@@ -236,6 +281,9 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
   s.fc_plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.fc_planned) v.push_back(r.fc_plan_us); }));
   s.both_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); }));
   s.both_fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
+  s.ceil_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); }));
+  s.ceil_fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
+  s.ompl_setup_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_setup_us); }));
   s.ompl_first_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); }));
   s.ompl_shortcut_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); }));
   s.analytic_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ik_candidates) v.push_back(r.analytic_us); }));
@@ -332,11 +380,18 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
   m << "\n### Bars (issue 6), all homes together\n\n| bar | measured | |\n|---|---|---|\n";
   if (o.ompl) {
     m << "| median planning time >= 1000x below OMPL RRTConnect's | " << f1(all.plan_us.median) << " us vs "
-      << f1(all.ompl_first_us.median, 0) << " us: " << f1(ratio, 0) << "x | " << verdict(ratio >= 1000.0) << " |\n";
+      << f1(all.ompl_first_us.median, 0) << " us (of which setup " << f1(all.ompl_setup_us.median, 0)
+      << " us): " << f1(ratio, 0) << "x | " << verdict(ratio >= 1000.0) << " |\n";
   }
   if (o.first_candidate) {
     m << "| mean execution time >= 20 % below the first-candidate choice | " << f1(all.both_exec_ms.mean, 0) << " vs "
       << f1(all.both_fc_exec_ms.mean, 0) << " ms: " << f1(100.0 * gain) << " % | " << verdict(gain >= 0.2) << " |\n";
+    if (o.ceiling && all.ceil_fc_exec_ms.mean > 0) {
+      const double ceil_gain = 1.0 - all.ceil_exec_ms.mean / all.ceil_fc_exec_ms.mean;
+      m << "| (ceiling: the fastest collision-free direct segment over every orientation candidate x 36 rolls x "
+           "102 free angles) | " << f1(all.ceil_exec_ms.mean, 0) << " vs " << f1(all.ceil_fc_exec_ms.mean, 0)
+        << " ms: " << f1(100.0 * ceil_gain) << " % | what any goal choice could give |\n";
+    }
   }
   if (o.verify) {
     m << "| 100 % of throws whose landing is covered get a verified plan | " << all.verified << " of " << all.covered
@@ -364,7 +419,8 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
                               {"verify_failure", r.verify_failure}, {"crossing_m", r.crossing_m},
                               {"fc_status", pavise::status_name(r.fc_status)}, {"fc_execution_s", r.fc_execution_s},
                               {"fc_in_time", r.fc_in_time}, {"ompl_solved", r.ompl_solved},
-                              {"ompl_first_us", r.ompl_first_us}, {"ompl_shortcut_us", r.ompl_shortcut_us},
+                              {"ompl_first_us", r.ompl_first_us}, {"ompl_setup_us", r.ompl_setup_us},
+                              {"ceiling_found", r.ceiling_found}, {"ceiling_execution_s", r.ceiling_execution_s}, {"ompl_shortcut_us", r.ompl_shortcut_us},
                               {"ik_candidates", r.ik_candidates}, {"analytic_us", r.analytic_us},
                               {"analytic_solved", r.analytic_solved}, {"kdl_us", r.kdl_us},
                               {"kdl_solved", r.kdl_solved}});
@@ -401,14 +457,17 @@ std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluatio
   }
   {
     HistogramSpec h;
-    h.title = "Execution time of the planned motions vs the object's arrival, all homes";
+    h.title = "Execution time of the planned motions vs the object's arrival, all homes (cumulative)";
     h.x_label = "time after the throw starts [ms]";
-    h.bins = 50;
+    h.y_label = "share of planned throws";
+    h.cumulative = true;
+    h.bins = 200;
     h.markers = {{s.both_exec_ms.mean, "earliest mean " + f1(s.both_exec_ms.mean, 0)},
                  {s.both_fc_exec_ms.mean, "first-candidate mean " + f1(s.both_fc_exec_ms.mean, 0)}};
     write("execution.svg",
           histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); })},
                             {"paper: first candidate", "#ff7f0e", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); })},
+                            {"ceiling: any orientation x roll x free angle", "#2ca02c", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); })},
                             {"object arrival (planned throws)", "#7f7f7f", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.arrival_s * 1e3); })}}));
   }
   return written;

@@ -26,6 +26,9 @@ struct EvaluationOptions {
   bool first_candidate = true;     //!< baseline 2
   bool kdl = true;                 //!< baseline 3
   double kdl_timeout = 5e-3;       //!< [s] per KDL solve (TRAC-IK's methodology)
+  //! The ceiling of any goal choice: per planned throw, the fastest verified direct segment home -> goal over
+  //! the 9 orientations x all 36 rolls x all free angles of the lattice (what a table holding every one could give).
+  bool ceiling = true;
   bool progress = true;
 };
 
@@ -53,7 +56,10 @@ struct ThrowRecord {
   double fc_execution_s = 0.0, fc_plan_us = 0.0;
   // baseline 1: OMPL RRTConnect home -> the same goal configuration
   bool ompl_run = false, ompl_solved = false;
-  double ompl_first_us = 0.0, ompl_shortcut_us = 0.0, ompl_length = 0.0;
+  double ompl_first_us = 0.0, ompl_shortcut_us = 0.0, ompl_length = 0.0, ompl_setup_us = 0.0;
+  // the ceiling (see EvaluationOptions::ceiling)
+  bool ceiling_found = false;
+  double ceiling_execution_s = 0.0;
   // baseline 3: goal generation (IK of every candidate pose of the landing)
   std::uint32_t ik_candidates = 0, analytic_solved = 0, kdl_solved = 0;
   double analytic_us = 0.0, kdl_us = 0.0;  //!< total over the candidates (analytic: median of the repeats)

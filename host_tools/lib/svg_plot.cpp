@@ -8,7 +8,7 @@
 namespace pavise_host {
 namespace {
 
-constexpr double kW = 760, kH = 420, kLeft = 70, kRight = 20, kTop = 40, kBottom = 60;
+constexpr double kW = 760, kH = 440, kLeft = 70, kRight = 20, kBottom = 60;
 
 std::string num(double v, int prec = 1) {
   char b[64];
@@ -75,9 +75,23 @@ std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSerie
       ymax = std::max(ymax, ++counts[k][static_cast<std::size_t>(i)]);
     }
   }
+  // Cumulative: shares of each series' own usable samples.
+  std::vector<std::vector<double>> height(series.size(), std::vector<double>(static_cast<std::size_t>(nb), 0.0));
+  double ytop = ymax;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    double total = 0.0, run = 0.0;
+    for (int c : counts[k]) total += c;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(nb); ++i) {
+      run += counts[k][i];
+      height[k][i] = spec.cumulative ? (total > 0 ? run / total : 0.0) : counts[k][i];
+    }
+  }
+  if (spec.cumulative) ytop = 1.0;
+  // The legend sits between the title and the plot, one line per series, so it never covers data.
+  const double kTop = 44 + 16.0 * static_cast<double>(series.size());
   const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;
   const auto px = [&](double t) { return kLeft + (t - a) / (b - a) * pw; };
-  const auto py = [&](double c) { return kTop + ph - c / ymax * ph; };
+  const auto py = [&](double c) { return kTop + ph - c / ytop * ph; };
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH << "\" viewBox=\"0 0 " << kW
     << ' ' << kH << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
@@ -102,10 +116,10 @@ std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSerie
       << tick_label(t) << "</text>\n";
   }
   for (int k = 0; k <= 4; ++k) {
-    const double c = ymax * k / 4.0, y = py(c);
+    const double c = ytop * k / 4.0, y = py(c);
     o << "<line x1=\"" << kLeft - 5 << "\" y1=\"" << num(y) << "\" x2=\"" << kLeft << "\" y2=\"" << num(y)
       << "\" stroke=\"black\"/><text x=\"" << kLeft - 8 << "\" y=\"" << num(y + 4) << "\" text-anchor=\"end\">"
-      << num(c, c == std::floor(c) ? 0 : 1) << "</text>\n";
+      << num(c, spec.cumulative ? 2 : (c == std::floor(c) ? 0 : 1)) << "</text>\n";
   }
   o << "<text x=\"" << kLeft + pw / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">" << escape(spec.x_label)
     << "</text>\n<text transform=\"translate(18," << kTop + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
@@ -116,23 +130,28 @@ std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSerie
     d << "M" << num(px(a)) << ',' << num(py(0));
     for (int i = 0; i < nb; ++i) {
       const double x0 = px(a + (b - a) * i / nb), x1 = px(a + (b - a) * (i + 1) / nb);
-      const double y = py(counts[k][static_cast<std::size_t>(i)]);
+      const double y = py(height[k][static_cast<std::size_t>(i)]);
       d << " L" << num(x0) << ',' << num(y) << " L" << num(x1) << ',' << num(y);
     }
-    d << " L" << num(px(b)) << ',' << num(py(0)) << " Z";
-    o << "<path d=\"" << d.str() << "\" fill=\"" << series[k].colour << "\" fill-opacity=\"0.25\" stroke=\""
-      << series[k].colour << "\" stroke-width=\"1.5\"/>\n";
-    const double ly = kTop + 16 + 18.0 * static_cast<double>(k);
-    o << "<rect x=\"" << kLeft + pw - 250 << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
-      << series[k].colour << "\"/><text x=\"" << kLeft + pw - 232 << "\" y=\"" << ly << "\">" << escape(series[k].name)
+    if (!spec.cumulative) d << " L" << num(px(b)) << ',' << num(py(0)) << " Z";
+    o << "<path d=\"" << d.str() << "\" fill=\"" << (spec.cumulative ? std::string("none") : series[k].colour)
+      << "\" fill-opacity=\"0.25\" stroke=\"" << series[k].colour << "\" stroke-width=\"" << (spec.cumulative ? 2 : 1.5)
+      << "\"/>\n";
+    const double ly = 44 + 16.0 * static_cast<double>(k);
+    o << "<rect x=\"" << kLeft << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
+      << series[k].colour << "\"/><text x=\"" << kLeft + 18 << "\" y=\"" << ly << "\">" << escape(series[k].name)
       << "</text>\n";
   }
-  for (const auto& m : spec.markers) {
+  for (std::size_t k = 0; k < spec.markers.size(); ++k) {
+    const auto& m = spec.markers[k];
     if (!usable(m.first)) continue;
     const double x = px(tx(m.first));
+    // Labels stacked down the plot, right of their line (left of it past the middle), so they do not overlap.
+    const bool left = x > kLeft + 0.6 * pw;
     o << "<line x1=\"" << num(x) << "\" y1=\"" << kTop << "\" x2=\"" << num(x) << "\" y2=\"" << kTop + ph
-      << "\" stroke=\"#444\" stroke-dasharray=\"4 3\"/><text x=\"" << num(x + 3) << "\" y=\"" << kTop + 12
-      << "\" font-size=\"11\" fill=\"#444\">" << escape(m.second) << "</text>\n";
+      << "\" stroke=\"#444\" stroke-dasharray=\"4 3\"/><text x=\"" << num(left ? x - 3 : x + 3) << "\" y=\""
+      << num(kTop + 12 + 14.0 * static_cast<double>(k)) << "\" font-size=\"11\" fill=\"#444\" text-anchor=\""
+      << (left ? "end" : "start") << "\">" << escape(m.second) << "</text>\n";
   }
   o << "</svg>\n";
   return o.str();

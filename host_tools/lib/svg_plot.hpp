@@ -16,6 +16,8 @@ struct HistogramSpec {
   std::string title, x_label, y_label = "throws";
   bool log_x = false;
   int bins = 40;
+  //! Draw each series' cumulative share (0..1) as a step line instead of its counts.
+  bool cumulative = false;
   double x_min = 0.0, x_max = 0.0;  //!< axis range; x_min >= x_max: from the data
   //! Vertical marker lines (e.g. medians), each with a label.
   std::vector<std::pair<double, std::string>> markers;

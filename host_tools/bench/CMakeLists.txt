@@ -23,7 +23,7 @@ pavise_add_benchmark(NAME bench_collision SOURCES bench_collision.cpp LIBS fcl)
 # Analytic IK vs KDL NR_JL (TRAC-IK methodology) + Google Benchmarks of FK/IK. Full run: bench_ik (10,000 poses).
 find_package(orocos_kdl REQUIRED)
 find_package(kdl_parser REQUIRED)
-pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
+pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
                      SMOKE_ARGS --poses=50 --benchmark_min_time=0.001)
 target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 # plan_block latency p50/p99/max on the default table (a harness, not Google Benchmark: percentiles over throws).

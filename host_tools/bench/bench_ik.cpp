@@ -9,10 +9,9 @@
 #include <pavise/robot.hpp>
 
 #include <benchmark/benchmark.h>
+#include "kdl_ik.hpp"
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainiksolverpos_nr_jl.hpp>
-#include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
@@ -27,13 +26,9 @@
 
 namespace {
 
-// Thread CPU time: the machine is shared, and wall time would charge other processes' load to whichever solver
-// happens to run (and make KDL's 5 ms budget hold fewer iterations).
-double cpu_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+// Thread CPU time (pavise_host::thread_cpu_seconds): the machine is shared, and wall time would charge other
+// processes' load to whichever solver happens to run (and make KDL's 5 ms budget hold fewer iterations).
+using pavise_host::thread_cpu_seconds;
 using pavise::JointVector;
 using pavise::Pose;
 
@@ -105,11 +100,11 @@ void trac_ik_style_comparison() {
   // ---- analytic: each solve timed in a tight batch (per-call clock reads would dominate a sub-microsecond solve)
   std::vector<pavise::IkSolutions> results(samples.size());
   constexpr int kPasses = 20;
-  const double t0 = cpu_seconds();
+  const double t0 = thread_cpu_seconds();
   for (int pass = 0; pass < kPasses; ++pass)
     for (std::size_t i = 0; i < samples.size(); ++i)
       pavise::solve_ik(samples[i].pose, samples[i].q(2), results[i]);
-  const double analytic_total = cpu_seconds() - t0;
+  const double analytic_total = thread_cpu_seconds() - t0;
   const double analytic_mean = analytic_total / (kPasses * static_cast<double>(samples.size()));
   std::size_t analytic_ok = 0;
   std::size_t solutions = 0;
@@ -120,34 +115,16 @@ void trac_ik_style_comparison() {
     if (reaches(fk, r.solutions[r.selected], samples[i].frame)) ++analytic_ok;
   }
 
-  // ---- KDL NR_JL: one Newton iteration per call, restarted from its own result until it converges or 5 ms pass.
-  KDL::JntArray lower(pavise::kArmJoints), upper(pavise::kArmJoints), seed(pavise::kArmJoints);
-  for (int i = 0; i < pavise::kArmJoints; ++i) {
-    lower(static_cast<unsigned>(i)) = pavise::pr2::kSoftLower[i];
-    upper(static_cast<unsigned>(i)) = pavise::pr2::kSoftUpper[i];
-    seed(static_cast<unsigned>(i)) = 0.5 * (pavise::pr2::kSoftLower[i] + pavise::pr2::kSoftUpper[i]);
-  }
-  KDL::ChainIkSolverVel_pinv vel(chain);
-  KDL::ChainIkSolverPos_NR_JL kdl(chain, lower, upper, fk, vel, 1, kEps);
+  // ---- KDL NR_JL (host_tools/lib/kdl_ik.hpp): one Newton iteration per call, restarted from its own result until it
+  // converges or 5 ms pass.
+  const pavise_host::KdlIk kdl;
+  const JointVector seed = pavise_host::KdlIk::mid_limits();
   std::size_t kdl_ok = 0;
   double kdl_total = 0.0;
-  KDL::JntArray q(pavise::kArmJoints), result(pavise::kArmJoints);
   for (const Sample& s : samples) {
-    result = seed;
-    int rc = -1;
-    const double start = cpu_seconds();
-    double elapsed = 0.0;
-    do {
-      q = result;
-      rc = kdl.CartToJnt(q, s.frame, result);
-      elapsed = cpu_seconds() - start;
-    } while (rc < 0 && elapsed < kTimeout);
-    if (rc >= 0) {
-      ++kdl_ok;
-      kdl_total += elapsed;
-    } else {
-      kdl_total += std::max(elapsed, kTimeout);  // failures count at their full time
-    }
+    const pavise_host::KdlIk::Result r = kdl.solve(s.pose, seed, kEps, kTimeout);
+    kdl_ok += r.solved;
+    kdl_total += r.solved ? r.cpu_us * 1e-6 : std::max(r.cpu_us * 1e-6, kTimeout);  // failures at their full time
   }
   const double kdl_mean = kdl_total / static_cast<double>(samples.size());
   const double n = static_cast<double>(samples.size());

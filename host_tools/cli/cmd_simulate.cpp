@@ -117,7 +117,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   c->add_option("--markdown", o->markdown_path, "also write the report tables to this file");
   c->add_option("--json", o->json_path, "write every throw's measurements as JSON");
-  c->add_option("--plots", o->plots_dir, "write latency.svg and execution.svg into this directory");
+  c->add_option("--plots", o->plots_dir, "write the SVG plots (latency, execution; all homes and per table) into this directory");
   c->add_option("--export", o->export_path, "write a replay file (JSON) for the 3D replay page");
   c->add_option("--export-throws", o->export_throws, "planned throws per table in the replay file")
       ->check(CLI::Range(1, 1000));

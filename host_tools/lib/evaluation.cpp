@@ -430,12 +430,13 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
   return j;
 }
 
-std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluation>& ev, const std::string& dir) {
-  const std::vector<ThrowRecord> all = all_records(ev);
-  const Summary s = summarise(all);
-  std::vector<std::string> written;
+namespace {
+
+void plot_pair(const std::vector<ThrowRecord>& rs, const std::string& scope, const std::string& dir,
+               const std::string& suffix, std::vector<std::string>& written) {
+  const Summary s = summarise(rs);
   auto write = [&](const std::string& name, const std::string& svg) {
-    const std::string path = dir + "/" + name;
+    const std::string path = dir + "/" + name + suffix + ".svg";
     std::ofstream f(path);
     f << svg;
     if (!f) throw std::runtime_error("cannot write " + path);
@@ -443,32 +444,42 @@ std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluatio
   };
   {
     HistogramSpec h;
-    h.title = "Planning time per throw, all homes (" + std::to_string(all.size()) + " throws)";
+    h.title = "Planning time per throw, " + scope + " (" + std::to_string(rs.size()) + " throws)";
     h.x_label = "time [us] (log scale)";
     h.log_x = true;
     h.bins = 60;
     h.markers = {{s.plan_us.median, "pavise median " + f1(s.plan_us.median) + " us"}};
-    if (s.ompl_first_us.n > 0) h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 1) + " ms"});
-    write("latency.svg",
-          histogram_svg(h, {{"pavise plan_block", "#1f77b4", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); })},
-                            {"pavise query (landing + lookups)", "#2ca02c", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); })},
-                            {"OMPL RRTConnect, first solution", "#d62728", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); })},
-                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); })}}));
+    if (s.ompl_first_us.n > 0) h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 2) + " ms"});
+    write("latency",
+          histogram_svg(h, {{"pavise plan_block", "#1f77b4", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); })},
+                            {"pavise query (landing + lookups)", "#2ca02c", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); })},
+                            {"OMPL RRTConnect, first solution", "#d62728", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); })},
+                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); })}}));
   }
   {
     HistogramSpec h;
-    h.title = "Execution time of the planned motions vs the object's arrival, all homes (cumulative)";
+    h.title = "Execution time of the planned motions vs the object's arrival, " + scope + " (cumulative)";
     h.x_label = "time after the throw starts [ms]";
     h.y_label = "share of planned throws";
     h.cumulative = true;
     h.bins = 200;
     h.markers = {{s.both_exec_ms.mean, "earliest mean " + f1(s.both_exec_ms.mean, 0)},
                  {s.both_fc_exec_ms.mean, "first-candidate mean " + f1(s.both_fc_exec_ms.mean, 0)}};
-    write("execution.svg",
-          histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); })},
-                            {"paper: first candidate", "#ff7f0e", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); })},
-                            {"ceiling: any orientation x roll x free angle", "#2ca02c", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); })},
-                            {"object arrival (planned throws)", "#7f7f7f", collect(all, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.arrival_s * 1e3); })}}));
+    write("execution",
+          histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); })},
+                            {"paper: first candidate", "#ff7f0e", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); })},
+                            {"ceiling: any orientation x roll x free angle", "#2ca02c", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); })},
+                            {"object arrival (planned throws)", "#7f7f7f", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.arrival_s * 1e3); })}}));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluation>& ev, const std::string& dir) {
+  std::vector<std::string> written;
+  plot_pair(all_records(ev), "all homes", dir, "", written);
+  if (ev.size() > 1) {
+    for (const TableEvaluation& t : ev) plot_pair(t.records, t.table, dir, "_" + t.table, written);
   }
   return written;
 }

@@ -79,7 +79,8 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
 std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o);
 //! Every record as JSON (for plots elsewhere and for diffing runs).
 nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o);
-//! Writes the SVG plots into dir: latency.svg, execution.svg (returns the file names written).
+//! Writes the SVG plots into dir: latency.svg and execution.svg over all tables, and latency_<table>.svg and
+//! execution_<table>.svg per table when there are several (returns the paths written).
 std::vector<std::string> write_evaluation_plots(const std::vector<TableEvaluation>& ev, const std::string& dir);
 
 }  // namespace pavise_host

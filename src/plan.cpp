@@ -1,11 +1,12 @@
 // BlockObject (paper Algorithm 1) on a generated table (docs/planner.md).
 //
 // Per call: one landing prediction; up to kMaxCandidates goal candidates (snapped orientation and its lattice
-// neighbours x the table's rolls x free angles); for each, one table lookup and, when covered, one IK call for the
-// goal's joints, from which a lower bound on the execution time follows (every joint must travel from home to the
-// goal from rest to rest within its limits). Candidates are then examined in order of that bound: greedy walk to
-// the attractor, IK of the chain, the joined path timed; the search stops once the bound of the next candidate
-// cannot beat the best plan. The result is the earliest-arriving plan among all candidates, exactly.
+// neighbours x (the table's rolls x free angles + its extra goal states of that cell and orientation)); for each,
+// one table lookup and, when covered, one IK call for the goal's joints, from which a lower bound on the execution
+// time follows (every joint must travel from home to the goal from rest to rest within its limits). Candidates are
+// then examined in order of that bound: greedy walk to the attractor, IK of the chain, the joined path timed; the
+// search stops once the bound of the next candidate cannot beat the best plan.
+// The result is the earliest-arriving plan among all candidates, exactly.
 #include <pavise/ik.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
@@ -167,7 +168,10 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
     }
   }
   std::size_t count = 0;
-  for (std::size_t k = 0; k < no; ++k) {  // bounded: 9 x 64 rolls x free range, and by capacity
+  for (std::size_t k = 0; k < no; ++k) {  // bounded: 9 x (64 rolls x free range + kMaxExtraPerPose), and by capacity
+    LatticeState pose_state = base;
+    pose_state.i[kAxisYaw] = static_cast<std::int16_t>(o[k].yaw);
+    pose_state.i[kAxisPitch] = static_cast<std::int16_t>(o[k].pitch);
     for (std::int32_t roll = 0; roll < 64; ++roll) {
       if (((t.goal.roll_mask >> roll) & 1u) == 0) continue;
       for (std::int32_t fa = t.goal.free_min; fa <= t.goal.free_max; ++fa) {
@@ -181,6 +185,17 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
         out[count++] = s;
       }
     }
+    // Then this orientation's extra goal states (free angles outside the window), in key order.
+    std::uint32_t first = 0;
+    const std::uint32_t n_extra = table_extra_states(t, pose_state, &first);
+    for (std::uint32_t e = 0; e < n_extra; ++e) {  // bounded: kMaxExtraPerPose
+      if (count >= capacity) return count;
+      const std::uint64_t k7 = t.extra_key[first + e];
+      LatticeState s = pose_state;
+      s.i[kAxisRoll] = static_cast<std::int16_t>((k7 >> 8) & 0x3Fu);
+      s.i[kAxisFree] = static_cast<std::int16_t>(k7 & 0xFFu);
+      out[count++] = s;
+    }
   }
   return count;
 }
@@ -191,9 +206,9 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
   Plan& plan = *out;
   if (validate_table(table) != Status::kOk) return plan.status = Status::kTableMismatch;
 
-  CapGoalRegion region;
-  if (table_goal_region(table, &region) != Status::kOk) return plan.status = Status::kTableMismatch;
-  plan.landing = predict_landing(object, region.params.surface);
+  TableGoal region;
+  if (table_goal(table, &region) != Status::kOk) return plan.status = Status::kTableMismatch;
+  plan.landing = predict_landing(object, region.cap.params.surface);
   if (plan.landing.status != Status::kOk) return plan.status = plan.landing.status;
   plan.arrival_time = plan.landing.time;
 

@@ -33,7 +33,47 @@ std::int32_t roll_count(std::uint64_t mask) noexcept {
   return n;
 }
 
+// First index in [0, n) whose key is >= k (n if none). n <= kMaxExtraStates, so kTableMaxSearchSteps halvings
+// always finish.
+std::uint32_t lower_bound_key(const std::uint64_t* keys, std::uint32_t n, std::uint64_t k) noexcept {
+  std::uint32_t lo = 0, hi = n;
+  for (int step = 0; step < kTableMaxSearchSteps + 1 && lo < hi; ++step) {
+    const std::uint32_t mid = lo + (hi - lo) / 2;
+    if (keys[mid] < k) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+bool goal_contains_fn(const void* context, const LatticeState& s) noexcept {
+  return table_goal_contains(*static_cast<const TableGoal*>(context), s);
+}
+
 }  // namespace
+
+std::uint64_t extra_order_key(const LatticeState& s) noexcept {
+  const auto u = [](std::int32_t v, std::uint32_t bits) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & ((1u << bits) - 1u));
+  };
+  return (u(s.i[kAxisYaw], 6) << 50) | (u(s.i[kAxisPitch], 6) << 44) | (u(s.i[kAxisX] + kKeyPositionBias, 10) << 34) |
+         (u(s.i[kAxisY] + kKeyPositionBias, 10) << 24) | (u(s.i[kAxisZ] + kKeyPositionBias, 10) << 14) |
+         (u(s.i[kAxisRoll], 6) << 8) | u(s.i[kAxisFree], 8);
+}
+
+GoalPredicate TableGoal::predicate() const noexcept {
+  GoalPredicate p;
+  p.contains = &goal_contains_fn;
+  p.context = this;
+  return p;
+}
+
+bool table_goal_contains(const TableGoal& g, const LatticeState& s) noexcept {
+  if (cap_goal_contains(g.cap, s)) return true;
+  if (g.extra_count == 0 || g.extra_key == nullptr || !state_in_spec(g.cap.spec, s)) return false;
+  const std::uint64_t k = extra_order_key(s);
+  const std::uint32_t i = lower_bound_key(g.extra_key, g.extra_count, k);
+  return i < g.extra_count && g.extra_key[i] == k;
+}
 
 Status validate_table(const Table& t) noexcept {
   if (t.schema_version != kTableSchemaVersion) return Status::kTableMismatch;
@@ -50,8 +90,12 @@ Status validate_table(const Table& t) noexcept {
     return Status::kTableMismatch;
   }
   if (t.max_chain > kMaxGreedySteps || t.region_count > kMaxTableRegions) return Status::kTableMismatch;
+  if (t.extra_count > kMaxExtraStates || t.max_extra_per_pose > kMaxExtraPerPose ||
+      (t.extra_count > 0 && (t.extra_key == nullptr || t.extra_region == nullptr))) {
+    return Status::kTableMismatch;
+  }
   // The planner's fixed capacities must hold whatever this table can produce.
-  if (static_cast<std::int64_t>(kOrientationCandidates) * roll_count(g.roll_mask) * free >
+  if (static_cast<std::int64_t>(kOrientationCandidates) * (roll_count(g.roll_mask) * free + t.max_extra_per_pose) >
       static_cast<std::int64_t>(kMaxCandidates)) {
     return Status::kTableMismatch;
   }
@@ -83,6 +127,15 @@ Status table_goal_region(const Table& t, CapGoalRegion* out) noexcept {
   p.free_min = t.goal.free_min;
   p.free_max = t.goal.free_max;
   return make_cap_goal_region(t.spec, p, out);
+}
+
+Status table_goal(const Table& t, TableGoal* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  const Status st = table_goal_region(t, &out->cap);
+  if (st != Status::kOk) return st;
+  out->extra_key = t.extra_key;
+  out->extra_count = t.extra_key == nullptr ? 0u : t.extra_count;
+  return Status::kOk;
 }
 
 Heuristic table_heuristic(const Table& t) noexcept {
@@ -117,7 +170,18 @@ std::int32_t table_cell(const Table& t, const LatticeState& s) noexcept {
 Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region, bool* direct) noexcept {
   if (region == nullptr || !state_in_spec(t.spec, s)) return Status::kInvalidInput;
   const std::int32_t cell = table_cell(t, s);
-  if (cell < 0 || static_cast<std::uint32_t>(cell) >= t.cell_count) return Status::kNotCovered;
+  if (cell < 0) {
+    // Outside the window: one of the extra goal states, or not covered.
+    if (t.extra_count == 0 || t.extra_key == nullptr) return Status::kNotCovered;
+    const std::uint64_t k = extra_order_key(s);
+    const std::uint32_t i = lower_bound_key(t.extra_key, t.extra_count, k);
+    if (i >= t.extra_count || t.extra_key[i] != k || t.extra_region[i] == kExtraNotCovered) return Status::kNotCovered;
+    const std::uint16_t v = t.extra_region[i];
+    *region = v & static_cast<std::uint16_t>(~kDirectHomePath);
+    if (direct != nullptr) *direct = (v & kDirectHomePath) != 0;
+    return Status::kOk;
+  }
+  if (static_cast<std::uint32_t>(cell) >= t.cell_count) return Status::kNotCovered;
   const LatticeAxis& ax = t.spec.axis[kAxisX];
   const LatticeAxis& ay = t.spec.axis[kAxisY];
   const LatticeAxis& az = t.spec.axis[kAxisZ];
@@ -138,6 +202,23 @@ Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region
     else hi = mid;
   }
   return Status::kNotCovered;
+}
+
+std::uint32_t table_extra_states(const Table& t, const LatticeState& s, std::uint32_t* first) noexcept {
+  if (first == nullptr) return 0;
+  *first = 0;
+  if (t.extra_count == 0 || t.extra_key == nullptr || !state_in_spec(t.spec, s)) return 0;
+  LatticeState lo = s;
+  lo.i[kAxisRoll] = 0;
+  lo.i[kAxisFree] = 0;
+  const std::uint64_t prefix = extra_order_key(lo) >> 14;
+  const std::uint32_t i = lower_bound_key(t.extra_key, t.extra_count, extra_order_key(lo));
+  std::uint32_t n = 0;
+  for (; n < t.max_extra_per_pose && n < kMaxExtraPerPose && i + n < t.extra_count; ++n) {  // bounded: kMaxExtraPerPose
+    if ((t.extra_key[i + n] >> 14) != prefix) break;
+  }
+  *first = i;
+  return n;
 }
 
 }  // namespace pavise

@@ -44,6 +44,22 @@ struct ThrowGen {
   }
 };
 
+// Inverse of pavise::extra_order_key (yaw 6 | pitch 6 | x 10 | y 10 | z 10 | roll 6 | free 8), restated here.
+pavise::LatticeState from_extra_key(std::uint64_t e) {
+  const auto position = [e](int shift) {
+    return static_cast<std::int16_t>(static_cast<std::int32_t>((e >> shift) & 0x3FF) - pavise::kKeyPositionBias);
+  };
+  pavise::LatticeState s;
+  s.i[pavise::kAxisYaw] = static_cast<std::int16_t>((e >> 50) & 0x3F);
+  s.i[pavise::kAxisPitch] = static_cast<std::int16_t>((e >> 44) & 0x3F);
+  s.i[pavise::kAxisX] = position(34);
+  s.i[pavise::kAxisY] = position(24);
+  s.i[pavise::kAxisZ] = position(14);
+  s.i[pavise::kAxisRoll] = static_cast<std::int16_t>((e >> 8) & 0x3F);
+  s.i[pavise::kAxisFree] = static_cast<std::int16_t>(e & 0xFF);
+  return s;
+}
+
 // The worst case of one plan_block call, from the table's proven bounds and the compile-time capacities.
 struct Bound {
   std::uint32_t lookups, ik_calls, greedy_steps, timings, heuristic_evals;
@@ -79,8 +95,8 @@ TEST(Planner, DefaultTableValidates) {
 // that bound within the table's.
 TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
   const pavise::Table& t = pavise::default_table();
-  pavise::CapGoalRegion region;
-  ASSERT_EQ(pavise::table_goal_region(t, &region), Status::kOk);
+  pavise::TableGoal region;
+  ASSERT_EQ(pavise::table_goal(t, &region), Status::kOk);
   const pavise::Heuristic h = pavise::table_heuristic(t);
   const std::int32_t n_pitch = t.goal.pitch_max - t.goal.pitch_min + 1, n_free = t.goal.free_max - t.goal.free_min + 1;
   const pavise::LatticeAxis& ay = t.spec.axis[pavise::kAxisY];
@@ -119,8 +135,87 @@ TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
       ++walked;
     }
   }
+  // The extra goal states (free angles outside the window): every covered one walks the same way.
+  std::size_t extra_walked = 0;
+  for (std::uint32_t k = 0; k < t.extra_count; ++k) {
+    const pavise::LatticeState s = from_extra_key(t.extra_key[k]);
+    ASSERT_EQ(pavise::extra_order_key(s), t.extra_key[k]);
+    ASSERT_LT(pavise::table_cell(t, s), 0) << "an extra goal state lies outside the window";
+    std::uint32_t r = 0, first = 0;
+    Status found, walk = Status::kOk;
+    std::uint32_t n_pose = 0;
+    {
+      pavise_test::NoHeapScope no_heap;
+      EXPECT_TRUE(pavise::table_goal_contains(region, s));
+      n_pose = pavise::table_extra_states(t, s, &first);
+      found = pavise::table_lookup(t, s, &r);
+      if (found == Status::kOk) {
+        walk = pavise::greedy_walk(t.spec, h, region.predicate(), s,
+                                   pavise::LatticeState::from_key(t.regions[r].attractor), t.regions[r].chain_bound,
+                                   &chain);
+      }
+    }
+    // table_extra_states of its own pose lists it.
+    ASSERT_GE(n_pose, 1u);
+    ASSERT_LE(n_pose, t.max_extra_per_pose);
+    ASSERT_TRUE(k >= first && k < first + n_pose);
+    if (t.extra_region[k] == pavise::kExtraNotCovered) {
+      EXPECT_EQ(found, Status::kNotCovered);
+      continue;
+    }
+    ASSERT_EQ(found, Status::kOk);
+    ASSERT_EQ(walk, Status::kOk);
+    ASSERT_LE(chain.size() - 1, t.regions[r].chain_bound);
+    longest = std::max(longest, chain.size() - 1);
+    ++extra_walked;
+  }
+  std::printf("walked %zu window states and %zu extra goal states (of %u)\n", walked, extra_walked, t.extra_count);
   EXPECT_EQ(walked, t.state_count);
   EXPECT_EQ(longest, t.max_chain);
+}
+
+// The planner tries the extra goal states: for each one, a throw landing in its cell from its direction gets it
+// among the candidates, and the candidate count stays within kMaxCandidates.
+TEST(Planner, ExtraGoalStatesAreCandidates) {
+  const pavise::Table& t = pavise::default_table();
+  pavise::TableGoal goal;
+  ASSERT_EQ(pavise::table_goal(t, &goal), Status::kOk);
+  for (std::uint32_t k = 0; k < t.extra_count; ++k) {
+    const pavise::LatticeState s = from_extra_key(t.extra_key[k]);
+    // Its free-angle neighbours belong to G_S only if they are in the window or listed themselves.
+    for (int df = -1; df <= 1; df += 2) {
+      pavise::LatticeState o = s;
+      o.i[pavise::kAxisFree] = static_cast<std::int16_t>(o.i[pavise::kAxisFree] + df);
+      if (!pavise::state_in_spec(t.spec, o)) continue;
+      bool listed = false;
+      for (std::uint32_t j = 0; j < t.extra_count; ++j) listed = listed || t.extra_key[j] == pavise::extra_order_key(o);
+      const bool window = pavise::table_cell(t, o) >= 0 && pavise::cap_goal_contains(goal.cap, o);
+      EXPECT_EQ(pavise::table_goal_contains(goal, o), listed || window);
+      std::uint32_t r = 0;
+      if (!listed && !window) {
+        EXPECT_EQ(pavise::table_lookup(t, o, &r), Status::kNotCovered);
+      }
+    }
+    pavise::Pose pose;
+    double fa = 0.0;
+    ASSERT_EQ(pavise::state_to_pose(t.spec, s, &pose, &fa), Status::kOk);
+    pavise::LandingPrediction l;
+    l.status = Status::kOk;
+    l.has_landing = true;
+    l.on_cap = true;
+    l.point = pose.position;
+    l.velocity = -pose.rotation.col(0);
+    pavise::LatticeState cand[pavise::kMaxCandidates];
+    std::size_t n = 0;
+    {
+      pavise_test::NoHeapScope no_heap;
+      n = pavise::goal_candidates(t, l, cand, pavise::kMaxCandidates);
+    }
+    ASSERT_LE(n, pavise::kMaxCandidates);
+    bool listed = false;
+    for (std::size_t i = 0; i < n; ++i) listed = listed || cand[i] == s;
+    EXPECT_TRUE(listed) << "extra goal state " << k << " is not among the candidates of its own landing";
+  }
 }
 
 TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {

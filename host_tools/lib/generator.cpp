@@ -5,6 +5,7 @@
 #include <pavise/greedy_search.hpp>
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
+#include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 
 #include "collision_world.hpp"
@@ -145,7 +146,24 @@ class RobotOracle final : public CtmpOracle {
 
   void valid_batch(const std::vector<LatticeState>& states, std::vector<std::uint8_t>* out) override {
     out->assign(states.size(), 0);
-    run_parallel(states.size(), [&](std::size_t k) { (*out)[k] = valid(states[k]) ? 1 : 0; });
+    run_parallel(states.size(), [&](std::size_t k) {
+      if (cache_keys_ != nullptr) {
+        const std::uint64_t key = states[k].key();
+        const auto it = std::lower_bound(cache_keys_->begin(), cache_keys_->end(), key);
+        if (it != cache_keys_->end() && *it == key) {
+          (*out)[k] = (*cache_valid_)[static_cast<std::size_t>(it - cache_keys_->begin())];
+          return;
+        }
+      }
+      (*out)[k] = valid(states[k]) ? 1 : 0;
+    });
+  }
+
+  //! valid() of these states (keys ascending), computed before the preprocessing: valid_batch answers from it
+  //! (valid() itself always asks FCL afresh, as the re-verification wants).
+  void set_validity_cache(const std::vector<std::uint64_t>* keys, const std::vector<std::uint8_t>* valid) {
+    cache_keys_ = keys;
+    cache_valid_ = valid;
   }
 
   void edge_batch(const std::vector<std::pair<LatticeState, LatticeState>>& edges,
@@ -167,6 +185,8 @@ class RobotOracle final : public CtmpOracle {
   JointVector home_;
   int threads_;
   HomePlannerHook planner_;
+  const std::vector<std::uint64_t>* cache_keys_ = nullptr;
+  const std::vector<std::uint8_t>* cache_valid_ = nullptr;
 };
 
 struct ProgressContext {
@@ -232,6 +252,70 @@ std::uint64_t hash_inputs(const GeneratorConfig& c) {
   return fnv1a64(all);
 }
 
+// The task-space coverage grid (issue 4): every 2 cm cell of the right half of the cap that holds a point of the
+// surface (sampled densely), "right half" by the same rule as G_S (cell centre y < 0), in index order.
+std::vector<std::array<int, 3>> surface_cells(const pavise::CapGoalParams& goal, const pavise::LatticeSpec& spec) {
+  std::set<std::array<int, 3>> cells;
+  const pavise::SphericalCap cap = goal.surface;
+  for (int a = 0; a <= 800; ++a) {  // polar angle about the axis, 0 .. half_angle
+    const double th = cap.half_angle * a / 800.0;
+    const int n_az = std::max(1, static_cast<int>(2400 * std::sin(th)));
+    for (int b = 0; b < n_az; ++b) {
+      const double ph = 2.0 * kPi * b / n_az;
+      const pavise::Vec3 p =
+          cap.centre + cap.radius * pavise::Vec3(std::cos(th), std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph));
+      std::array<int, 3> idx;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {
+        const pavise::LatticeAxis& axk = spec.axis[static_cast<std::size_t>(k)];
+        idx[static_cast<std::size_t>(k)] = static_cast<int>(std::floor((p(k) - axk.origin) / axk.res));
+        if (idx[static_cast<std::size_t>(k)] < axk.min_index || idx[static_cast<std::size_t>(k)] >= axk.min_index + axk.count) {
+          inside = false;
+        }
+      }
+      if (!inside) continue;
+      if (goal.right_half && !(pavise::axis_value(spec.axis[pavise::kAxisY], idx[1]) < 0.0)) continue;
+      cells.insert(idx);
+    }
+  }
+  return std::vector<std::array<int, 3>>(cells.begin(), cells.end());
+}
+
+// (cell, direction) pairs: the §IV directions on a 10 deg grid (yaw 0, -10, -20; pitch -50 .. 50), cells in order.
+std::vector<CoverageCell> coverage_pairs(const std::vector<std::array<int, 3>>& cells) {
+  std::vector<CoverageCell> jobs;
+  for (const auto& cell : cells) {
+    for (int yaw = 0; yaw >= -20; yaw -= 10) {
+      for (int pitch = -50; pitch <= 50; pitch += 10) {
+        CoverageCell cc;
+        cc.ix = cell[0];
+        cc.iy = cell[1];
+        cc.iz = cell[2];
+        cc.yaw_deg = yaw;
+        cc.pitch_deg = pitch;
+        jobs.push_back(cc);
+      }
+    }
+  }
+  return jobs;
+}
+
+// The landing the planner would see for a pair: the cell centre, the object moving against the normal of the
+// direction. goal_candidates() of it are exactly the planner's candidates for any throw landing in that cell from
+// a direction that snaps to that lattice orientation.
+pavise::LandingPrediction pair_landing(const pavise::LatticeSpec& spec, const CoverageCell& cc) {
+  pavise::LandingPrediction l;
+  l.status = Status::kOk;
+  l.has_landing = true;
+  l.on_cap = true;
+  l.point = pavise::Vec3(pavise::axis_value(spec.axis[pavise::kAxisX], cc.ix),
+                         pavise::axis_value(spec.axis[pavise::kAxisY], cc.iy),
+                         pavise::axis_value(spec.axis[pavise::kAxisZ], cc.iz));
+  const pavise::Mat3 r = pavise::rotation_zyx(0.0, cc.pitch_deg * kDeg, cc.yaw_deg * kDeg);
+  l.velocity = -r.col(0);
+  return l;
+}
+
 }  // namespace
 
 double free_angle_of_index(int index) {
@@ -244,7 +328,7 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   const std::set<std::string> known = {"name", "home_shield", "metric", "weights", "r_max", "tie_tolerance", "shell",
                                        "angle_margin", "yaw_deg", "pitch_deg", "roll_indices", "free_angle_indices",
                                        "patch", "seed", "threads", "planner_seed", "planner_max_iterations",
-                                       "coverage", "comment"};
+                                       "coverage", "extra_goal_states", "comment"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (known.count(it.key()) == 0) throw std::runtime_error("unknown generator config key: " + it.key());
   }
@@ -275,6 +359,7 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   c.planner_seed = j.value("planner_seed", c.planner_seed);
   c.planner_max_iterations = j.value("planner_max_iterations", c.planner_max_iterations);
   c.coverage = j.value("coverage", c.coverage);
+  c.extra_goal_states = j.value("extra_goal_states", c.extra_goal_states);
   return c;
 }
 
@@ -298,6 +383,7 @@ nlohmann::json GeneratorConfig::to_json() const {
   j["planner_seed"] = planner_seed;
   j["planner_max_iterations"] = planner_max_iterations;
   j["coverage"] = coverage;
+  j["extra_goal_states"] = extra_goal_states;
   return j;
 }
 
@@ -341,6 +427,10 @@ pavise::Table GeneratedTable::view() const {
   t.region_count = static_cast<std::uint32_t>(regions.size());
   t.waypoints = waypoints.data();
   t.waypoint_count = static_cast<std::uint32_t>(waypoints.size() / pavise::kArmJoints);
+  t.extra_key = extra_key.data();
+  t.extra_region = extra_region.data();
+  t.extra_count = static_cast<std::uint32_t>(extra_key.size());
+  t.max_extra_per_pose = max_extra_per_pose;
   t.max_chain = max_chain;
   t.max_path_count = max_path_count;
   t.max_cell_states = max_cell_states;
@@ -409,7 +499,130 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
 
   // G_S, and the proof that no membership decision hinges on the last bits of sqrt/cos on any platform: every
   // state of G_S and every lattice neighbour of one is at least kMembershipMargin from both thresholds.
-  const std::vector<LatticeState> goal_states = enumerate_cap_goal_states(region);
+  const std::vector<LatticeState> window_states = enumerate_cap_goal_states(region);  // key order
+  RobotOracle oracle(out.spec, world, out.home_q, c.threads, make_home_planner(c.planner_seed, c.planner_max_iterations));
+
+  // Validity of the window, computed once here (the extra-state search needs it) and handed to the
+  // preprocessing's prefetch.
+  std::vector<std::uint64_t> window_keys(window_states.size());
+  for (std::size_t k = 0; k < window_states.size(); ++k) window_keys[k] = window_states[k].key();
+  std::vector<std::uint8_t> window_valid(window_states.size(), 0);
+  {
+    ProgressBar valid_bar("validity " + c.name, window_states.size(), show_progress);
+    SharedProgress progress(valid_bar, 4096);
+    parallel_for(window_states.size(), c.threads, [&](std::size_t k) {
+      window_valid[k] = oracle.valid(window_states[k]) ? 1 : 0;
+      progress.tick();
+    });
+    valid_bar.finish();
+  }
+  oracle.set_validity_cache(&window_keys, &window_valid);
+
+  // ---- extra goal states E --------------------------------------------------------------------------------
+  // For every (surface cell, direction) pair whose planner candidates in the window are all invalid: the valid
+  // lattice state nearest the window among the same candidate orientations (free angles free_min - d and
+  // free_max + d for d = 1, 2, ..., orientations in the planner's order, rolls of the mask ascending), unless an
+  // extra state chosen for an earlier pair is already among this pair's candidates. At most kMaxExtraPerPose per
+  // (cell, yaw, pitch). Deterministic: pairs in index order; the parallel pass only lists each pair's options.
+  std::vector<std::uint64_t> extra_keys;        // canonical keys, ascending
+  std::size_t extra_pairs_needing = 0, extra_pairs_shared = 0, extra_pairs_unrescued = 0;
+  std::map<int, std::size_t> extra_distance_hist;  // free-angle distance from the window -> extra states
+  if (c.extra_goal_states) {
+    const pavise::Table geometry = out.view();  // spec and window only: the candidates' geometry
+    std::vector<CoverageCell> pairs = coverage_pairs(surface_cells(out.goal, out.spec));
+    auto in_window_valid = [&](const LatticeState& s) {
+      const auto it = std::lower_bound(window_keys.begin(), window_keys.end(), s.key());
+      return it != window_keys.end() && *it == s.key() && window_valid[static_cast<std::size_t>(it - window_keys.begin())] != 0;
+    };
+    struct PairOptions {
+      bool needs = false;
+      std::vector<std::array<std::int16_t, 2>> orientations;  // (yaw, pitch) in candidate order
+      std::vector<LatticeState> options;                      // valid extra states, nearest first
+    };
+    constexpr std::size_t kOptionsPerPair = 4;  // kMaxExtraPerPose + 1: enough when every earlier pose is full
+    std::vector<PairOptions> opt(pairs.size());
+    const pavise::LatticeAxis& fa_axis = out.spec.axis[pavise::kAxisFree];
+    parallel_for(pairs.size(), c.threads, [&](std::size_t k) {
+      PairOptions& po = opt[k];
+      const pavise::LandingPrediction l = pair_landing(out.spec, pairs[k]);
+      LatticeState cand[pavise::kMaxCandidates];
+      const std::size_t n = pavise::goal_candidates(geometry, l, cand, pavise::kMaxCandidates);
+      if (n == 0 || !pavise::cap_goal_contains(region, cand[0])) return;  // outside the window or the shell
+      for (std::size_t i = 0; i < n; ++i) {
+        if (in_window_valid(cand[i])) return;
+        const std::array<std::int16_t, 2> o{cand[i].i[pavise::kAxisYaw], cand[i].i[pavise::kAxisPitch]};
+        if (std::find(po.orientations.begin(), po.orientations.end(), o) == po.orientations.end()) {
+          po.orientations.push_back(o);
+        }
+      }
+      po.needs = true;
+      for (int d = 1; d < fa_axis.count && po.options.size() < kOptionsPerPair; ++d) {
+        for (const auto& o : po.orientations) {
+          for (int f : {c.free_min - d, c.free_max + d}) {
+            if (f < 0 || f >= fa_axis.count) continue;
+            for (int r = 0; r < 36 && po.options.size() < kOptionsPerPair; ++r) {
+              if (((out.goal.roll_mask >> r) & 1u) == 0) continue;
+              LatticeState s = cand[0];
+              s.i[pavise::kAxisYaw] = o[0];
+              s.i[pavise::kAxisPitch] = o[1];
+              s.i[pavise::kAxisRoll] = static_cast<std::int16_t>(r);
+              s.i[pavise::kAxisFree] = static_cast<std::int16_t>(f);
+              if (oracle.valid(s)) po.options.push_back(s);
+            }
+          }
+        }
+      }
+    });
+    std::map<std::uint64_t, std::uint32_t> per_pose;  // extra_order_key >> 14 -> extra states there
+    std::set<std::uint64_t> chosen;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const PairOptions& po = opt[k];
+      if (!po.needs) continue;
+      ++extra_pairs_needing;
+      bool shared = false;
+      for (const auto& o : po.orientations) {
+        LatticeState s;
+        s.i = {static_cast<std::int16_t>(pairs[k].ix), static_cast<std::int16_t>(pairs[k].iy),
+               static_cast<std::int16_t>(pairs[k].iz), 0, o[1], o[0], 0};
+        if (per_pose.count(pavise::extra_order_key(s) >> 14) != 0) shared = true;
+      }
+      if (shared) {
+        ++extra_pairs_shared;
+        continue;
+      }
+      bool added = false;
+      for (const LatticeState& s : po.options) {
+        std::uint32_t& n = per_pose[pavise::extra_order_key(s) >> 14];
+        if (n >= pavise::kMaxExtraPerPose) continue;
+        ++n;
+        chosen.insert(s.key());
+        const int fi = s.i[pavise::kAxisFree];
+        extra_distance_hist[fi < c.free_min ? c.free_min - fi : fi - c.free_max]++;
+        added = true;
+        break;
+      }
+      if (!added) ++extra_pairs_unrescued;
+    }
+    extra_keys.assign(chosen.begin(), chosen.end());
+  }
+  // The extra states in the runtime's order, for the shared G_S predicate.
+  std::vector<std::uint64_t> extra_order;
+  for (std::uint64_t k : extra_keys) extra_order.push_back(pavise::extra_order_key(LatticeState::from_key(k)));
+  std::sort(extra_order.begin(), extra_order.end());
+  pavise::TableGoal table_goal;
+  table_goal.cap = region;
+  table_goal.extra_key = extra_order.data();
+  table_goal.extra_count = static_cast<std::uint32_t>(extra_order.size());
+  if (extra_order.size() > pavise::kMaxExtraStates) throw std::runtime_error("too many extra goal states");
+
+  // G_S = window + E, in key order.
+  std::vector<LatticeState> goal_states = window_states;
+  for (std::uint64_t k : extra_keys) goal_states.push_back(LatticeState::from_key(k));
+  std::sort(goal_states.begin(), goal_states.end());
+
+  // The proof that no membership decision hinges on the last bits of sqrt/cos on any platform: every state of
+  // G_S and every lattice neighbour of one is at least kMembershipMargin from both thresholds. (E membership is
+  // an exact key comparison.)
   constexpr double kMembershipMargin = 1e-9;  // [m]
   std::size_t margin_checks = 0;
   for (const LatticeState& s : goal_states) {
@@ -424,23 +637,23 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     }
   }
 
-  RobotOracle oracle(out.spec, world, out.home_q, c.threads, make_home_planner(c.planner_seed, c.planner_max_iterations));
   CtmpParams params;
   params.r_max = c.r_max;
   params.goal_states = goal_states;
   params.prefetch_validity = true;
   params.batch_edges = true;
-  // Component seeds: G_S in a seeded random order (Fisher-Yates over SplitMix64).
-  params.seeds = goal_states;
+  // Component seeds: the window in a seeded random order (Fisher-Yates over SplitMix64), then E in key order.
+  params.seeds = window_states;
   std::uint64_t rng = c.seed;
   for (std::size_t k = params.seeds.size(); k > 1; --k) {
     std::swap(params.seeds[k - 1], params.seeds[splitmix(rng) % k]);
   }
+  for (std::uint64_t k : extra_keys) params.seeds.push_back(LatticeState::from_key(k));
   ProgressBar bar("generate " + c.name, goal_states.size(), show_progress);
   ProgressContext pc{&bar, 0};
   params.progress = &on_progress;
   params.progress_context = &pc;
-  const CtmpResult result = ctmp_preprocess(out.spec, h, region.predicate(), oracle, params);
+  const CtmpResult result = ctmp_preprocess(out.spec, h, table_goal.predicate(), oracle, params);
   bar.set_total(result.stats.covered_states);
   bar.finish();
 
@@ -502,7 +715,12 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   for (const auto& [key, reg] : result.region_of) {
     const LatticeState s = LatticeState::from_key(key);
     const std::int32_t cell = pavise::table_cell(empty_view, s);
-    if (cell < 0) throw std::runtime_error("a covered state lies outside the table window");
+    if (cell < 0) {
+      if (!std::binary_search(extra_keys.begin(), extra_keys.end(), key)) {
+        throw std::runtime_error("a covered state lies outside the table window and is no extra goal state");
+      }
+      continue;  // indexed below
+    }
     const int code = ((s.i[0] - ax.min_index) * ay.count + (s.i[1] - ay.min_index)) * az.count + (s.i[2] - az.min_index);
     const std::uint16_t flag = is_direct.at(key) ? pavise::kDirectHomePath : std::uint16_t{0};
     per_cell[static_cast<std::size_t>(cell)].emplace_back(static_cast<std::uint16_t>(code),
@@ -518,6 +736,28 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     out.max_cell_states = std::max<std::uint32_t>(out.max_cell_states, static_cast<std::uint32_t>(v.size()));
     out.cell_begin.push_back(static_cast<std::uint32_t>(out.position_code.size()));
   }
+  // The extra states, all of them (membership of G_S must be the preprocessing's), in extra_order_key order.
+  {
+    std::vector<std::pair<std::uint64_t, std::uint16_t>> ex;
+    std::map<std::uint64_t, std::uint32_t> per_pose;
+    for (std::uint64_t key : extra_keys) {
+      const LatticeState s = LatticeState::from_key(key);
+      if (pavise::table_cell(empty_view, s) >= 0) throw std::runtime_error("an extra goal state lies in the window");
+      const auto it = result.region_of.find(key);
+      std::uint16_t v = pavise::kExtraNotCovered;
+      if (it != result.region_of.end()) {
+        v = static_cast<std::uint16_t>(it->second | (is_direct.at(key) ? pavise::kDirectHomePath : std::uint16_t{0}));
+      }
+      ex.emplace_back(pavise::extra_order_key(s), v);
+      out.max_extra_per_pose = std::max(out.max_extra_per_pose, ++per_pose[pavise::extra_order_key(s) >> 14]);
+    }
+    std::sort(ex.begin(), ex.end());
+    for (const auto& [k, v] : ex) {
+      out.extra_key.push_back(k);
+      out.extra_region.push_back(v);
+    }
+    if (out.extra_key != extra_order) throw std::runtime_error("extra goal state order");
+  }
 
   // ---- end-to-end re-verification through the runtime's own code ------------------------------------------
   // For every covered state: the runtime lookup returns its region, the runtime greedy walk reaches the region's
@@ -525,8 +765,8 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   // oracle: FCL, not the preprocessing's memo). The walk is the plan the runtime will execute.
   const pavise::Table view = out.view();
   if (pavise::validate_table(view) != Status::kOk) throw std::runtime_error("the emitted table fails validate_table");
-  pavise::CapGoalRegion runtime_region;
-  if (pavise::table_goal_region(view, &runtime_region) != Status::kOk) throw std::runtime_error("table goal region");
+  pavise::TableGoal runtime_region;
+  if (pavise::table_goal(view, &runtime_region) != Status::kOk) throw std::runtime_error("table goal region");
   const pavise::Heuristic runtime_h = pavise::table_heuristic(view);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> covered(result.region_of.begin(), result.region_of.end());
   std::atomic<std::size_t> failures{0};
@@ -573,68 +813,27 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
 
   // ---- task-space coverage, measured independently of the search -----------------------------------------
   // Every 2 cm cell of the right half of the cap that holds a point of the surface, and every incoming direction
-  // of the §IV protocol on a 10 deg grid: is there a collision-free goal state at all (exhaustive IK over roll and
-  // free angle, every branch), and does the table cover one of the planner's candidates for it?
+  // of the §IV protocol on a 10 deg grid: is there a collision-free goal state at all (a lattice state: exhaustive
+  // over roll and free angle, each mapped to its one configuration by the IK rule), and does the table cover one
+  // of the planner's candidates for it (goal_candidates() of the runtime, extra states included)? Not reachable
+  // by the rule: whether another IK branch would be collision free is counted too (it never can be covered).
   if (c.coverage) {
-    std::set<std::array<int, 3>> surface_cells;
-    const pavise::SphericalCap cap = out.goal.surface;
-    for (int a = 0; a <= 800; ++a) {      // polar angle about the axis, 0 .. half_angle
-      const double th = cap.half_angle * a / 800.0;
-      const int n_az = std::max(1, static_cast<int>(2400 * std::sin(th)));
-      for (int b = 0; b < n_az; ++b) {
-        const double ph = 2.0 * kPi * b / n_az;
-        const pavise::Vec3 p = cap.centre + cap.radius * pavise::Vec3(std::cos(th), std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph));
-        if (p.y() > 0.0) continue;
-        std::array<int, 3> idx;
-        bool inside = true;
-        for (int k = 0; k < 3; ++k) {
-          const pavise::LatticeAxis& axk = out.spec.axis[static_cast<std::size_t>(k)];
-          idx[static_cast<std::size_t>(k)] = static_cast<int>(std::floor((p(k) - axk.origin) / axk.res));
-          if (idx[static_cast<std::size_t>(k)] < axk.min_index || idx[static_cast<std::size_t>(k)] >= axk.min_index + axk.count) inside = false;
-        }
-        if (inside) surface_cells.insert(idx);
-      }
-    }
-    std::vector<CoverageCell> jobs;
-    for (const auto& cell : surface_cells) {
-      for (int yaw = 0; yaw >= -20; yaw -= 10) {
-        for (int pitch = -50; pitch <= 50; pitch += 10) {
-          CoverageCell cc;
-          cc.ix = cell[0];
-          cc.iy = cell[1];
-          cc.iz = cell[2];
-          cc.yaw_deg = yaw;
-          cc.pitch_deg = pitch;
-          jobs.push_back(cc);
-        }
-      }
-    }
+    const std::vector<std::array<int, 3>> cells_list = surface_cells(out.goal, out.spec);
+    std::vector<CoverageCell> jobs = coverage_pairs(cells_list);
     ProgressBar cov_bar("coverage " + c.name, jobs.size(), show_progress);
     SharedProgress cov_progress(cov_bar, 256);
     const pavise::LatticeAxis& fa_axis = out.spec.axis[pavise::kAxisFree];
     auto classify = [&](CoverageCell& cc) {
-      // Covered: a candidate of the planner (the snapped orientation and its +-1 neighbours in yaw and pitch,
-      // every roll and free angle of the table) is covered.
-      bool is_covered = false;
-      const int yaw_c = yaw_index(static_cast<int>(std::lround(cc.yaw_deg / 10.0)) * 10);
-      const int pitch_c = pitch_index(static_cast<int>(std::lround(cc.pitch_deg / 10.0)) * 10);
-      for (int dy = -1; dy <= 1 && !is_covered; ++dy) {
-        for (int dp = -1; dp <= 1 && !is_covered; ++dp) {
-          for (int r : c.roll_indices) {
-            for (int f = c.free_min; f <= c.free_max && !is_covered; ++f) {
-              LatticeState s;
-              s.i = {static_cast<std::int16_t>(cc.ix), static_cast<std::int16_t>(cc.iy), static_cast<std::int16_t>(cc.iz),
-                     static_cast<std::int16_t>(r), static_cast<std::int16_t>(pitch_c + dp),
-                     static_cast<std::int16_t>(((yaw_c + dy) % 36 + 36) % 36), static_cast<std::int16_t>(f)};
-              std::uint32_t reg;
-              if (pavise::state_in_spec(view.spec, s) && pavise::table_lookup(view, s, &reg) == Status::kOk) is_covered = true;
-            }
+      {
+        LatticeState cand[pavise::kMaxCandidates];
+        const std::size_t n = pavise::goal_candidates(view, pair_landing(out.spec, cc), cand, pavise::kMaxCandidates);
+        for (std::size_t i = 0; i < n; ++i) {
+          std::uint32_t reg;
+          if (pavise::table_lookup(view, cand[i], &reg) == Status::kOk) {
+            cc.cls = CoverageClass::kCovered;
+            return;
           }
         }
-      }
-      if (is_covered) {
-        cc.cls = CoverageClass::kCovered;
-        return;
       }
       pavise::Pose pose;
       pose.position = pavise::Vec3(pavise::axis_value(ax, cc.ix), pavise::axis_value(ay, cc.iy), pavise::axis_value(az, cc.iz));
@@ -645,15 +844,26 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
           pavise::IkSolutions sol;
           if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), sol) != Status::kOk) continue;
           any_ik = true;
-          for (const JointVector& q : sol.solutions) {
-            if (world.is_valid(q)) {
-              cc.cls = CoverageClass::kReachableOnly;
-              return;
-            }
+          if (world.is_valid(sol.solutions[sol.selected])) {
+            cc.cls = CoverageClass::kReachableOnly;
+            return;
           }
         }
       }
       cc.cls = any_ik ? CoverageClass::kInCollision : CoverageClass::kUnreachable;
+      for (int r = 0; r < 36 && any_ik && !cc.other_branch; ++r) {
+        pose.rotation = pavise::rotation_zyx(r * 10.0 * kDeg, cc.pitch_deg * kDeg, cc.yaw_deg * kDeg);
+        for (int f = 0; f < fa_axis.count && !cc.other_branch; ++f) {
+          pavise::IkSolutions sol;
+          if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), sol) != Status::kOk) continue;
+          for (const JointVector& q : sol.solutions) {
+            if (world.is_valid(q)) {
+              cc.other_branch = true;
+              break;
+            }
+          }
+        }
+      }
     };
     parallel_for(jobs.size(), c.threads, [&](std::size_t k) {
       classify(jobs[k]);
@@ -661,17 +871,19 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     });
     cov_bar.finish();
     out.coverage = std::move(jobs);
-    std::size_t n_cls[4] = {0, 0, 0, 0};
+    std::size_t n_cls[4] = {0, 0, 0, 0}, n_other_branch = 0;
     std::set<std::array<int, 3>> cells_with_goal, cells_covered;
     for (const CoverageCell& cc : out.coverage) {
       n_cls[static_cast<int>(cc.cls)]++;
+      n_other_branch += cc.other_branch ? 1 : 0;
       const std::array<int, 3> key{cc.ix, cc.iy, cc.iz};
       if (cc.cls == CoverageClass::kCovered || cc.cls == CoverageClass::kReachableOnly) cells_with_goal.insert(key);
       if (cc.cls == CoverageClass::kCovered) cells_covered.insert(key);
     }
     const double reach = static_cast<double>(n_cls[0] + n_cls[1]);
     out.stats["coverage"] = {
-        {"surface_cells", surface_cells.size()},
+        {"surface_cells", cells_list.size()},
+        {"collision_free_on_another_ik_branch_only", n_other_branch},
         {"directions", 33},
         {"cell_directions", out.coverage.size()},
         {"covered", n_cls[0]},
@@ -703,6 +915,17 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   s["reverified_states"] = covered.size();
   s["direct_home_path_states"] = direct_count;
   s["home_clearance_m"] = out.home_clearance;
+  {
+    std::size_t extra_covered = 0;
+    for (std::uint16_t v : out.extra_region) extra_covered += v != pavise::kExtraNotCovered ? 1 : 0;
+    s["extra"] = {{"states", out.extra_key.size()},
+                  {"covered", extra_covered},
+                  {"pairs_needing", extra_pairs_needing},
+                  {"pairs_sharing", extra_pairs_shared},
+                  {"pairs_without", extra_pairs_unrescued},
+                  {"max_per_pose", out.max_extra_per_pose},
+                  {"free_distance_histogram", extra_distance_hist}};
+  }
   std::map<std::uint32_t, std::size_t> path_hist;
   double path_len_sum = 0.0;
   for (std::size_t r = 0; r < out.regions.size(); ++r) {
@@ -724,7 +947,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   s["stored_waypoints_histogram"] = path_hist;
   s["mean_home_path_length_rad"] = out.regions.empty() ? 0.0 : path_len_sum / static_cast<double>(out.regions.size());
   const std::size_t bytes = out.cell_begin.size() * 4 + out.position_code.size() * 4 + out.regions.size() * 16 +
-                            out.waypoints.size() * 8 + sizeof(pavise::Table);
+                            out.waypoints.size() * 8 + out.extra_key.size() * 10 + sizeof(pavise::Table);
   s["table_bytes"] = bytes;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
@@ -803,6 +1026,8 @@ std::string emit_table_source(const GeneratedTable& t, const std::string& config
              },
              3);
   emit_array(o, "double", "kWaypoints", t.waypoints, [](double x) { return num(x); }, 7);
+  emit_array(o, "std::uint64_t", "kExtraKey", t.extra_key, [](std::uint64_t x) { return hex64(x); }, 4);
+  emit_array(o, "std::uint16_t", "kExtraRegion", t.extra_region, [](std::uint16_t x) { return std::to_string(x); }, 20);
   o << "\n}  // namespace\n\n"
     << "extern const Table " << t.config.name << ";\n"
     << "const Table " << t.config.name << " = {\n"
@@ -833,7 +1058,9 @@ std::string emit_table_source(const GeneratedTable& t, const std::string& config
     << "    kPositionCode, kStateRegion, " << v.state_count << ",\n"
     << "    kRegions, " << v.region_count << ",\n"
     << "    kWaypoints, " << v.waypoint_count << ",\n"
-    << "    " << v.max_chain << ", " << v.max_path_count << ", " << v.max_cell_states << ",\n"
+    << "    kExtraKey, kExtraRegion, " << v.extra_count << ",\n"
+    << "    " << v.max_chain << ", " << v.max_path_count << ", " << v.max_cell_states << ", " << v.max_extra_per_pose
+    << ",\n"
     << "};\n\n}  // namespace tables\n}  // namespace pavise\n";
   return o.str();
 }
@@ -859,6 +1086,13 @@ std::string emit_report(const GeneratedTable& t, const std::string& config_path)
   o << "| home clearance [m] | " << s.value("home_clearance_m", 0.0) << " |\n"
     << "| G_S states | " << s.value("goal_states", 0) << " |\n"
     << "| valid states (IK + collision free) | " << s.value("valid_states", 0) << " |\n"
+    << "| extra goal states (free angle outside the window) / covered | " << s["extra"].value("states", 0) << " / "
+    << s["extra"].value("covered", 0) << " |\n"
+    << "| (cell, direction) pairs with no valid window candidate / sharing an earlier pair's extra state / "
+       "left without one | "
+    << s["extra"].value("pairs_needing", 0) << " / " << s["extra"].value("pairs_sharing", 0) << " / "
+    << s["extra"].value("pairs_without", 0) << " |\n"
+    << "| most extra states per (cell, yaw, pitch) | " << s["extra"].value("max_per_pose", 0) << " |\n"
     << "| covered states (verified) | " << s.value("covered_states", 0) << " |\n"
     << "| valid but not covered | " << s.value("uncovered_valid_states", 0) << " |\n"
     << "| subregions | " << s.value("regions", 0) << " |\n"
@@ -891,20 +1125,27 @@ std::string emit_report(const GeneratedTable& t, const std::string& config_path)
   histogram(s["radius_histogram"]);
   o << "\n\nStored waypoints after home → subregions: ";
   histogram(s["stored_waypoints_histogram"]);
+  o << "\n\nExtra goal states: free-angle distance from the window [steps of 2.5°] → states: ";
+  histogram(s["extra"]["free_distance_histogram"]);
   o << "\n\n";
   if (s.contains("coverage")) {
     const nlohmann::json& c = s["coverage"];
     o << "## Task-space coverage\n\n"
       << "Every 2 cm cell of the right half of the cap that holds a surface point (" << c.value("surface_cells", 0)
       << " cells) × the 33 incoming directions of the §IV protocol on a 10° grid (yaw 0, −10, −20°; pitch −50 … 50°), "
-      << "measured independently of the search: exhaustive IK over 36 rolls × all free angles, every branch, FCL.\n\n"
+      << "measured independently of the search. Reachable: some lattice state of the cell with that orientation, "
+      << "over all 36 rolls × all 102 free angles, is collision free (FCL), each state mapped to its one "
+      << "configuration by the IK rule. Covered: the table covers one of the planner's goal candidates "
+      << "(goal_candidates(), extra goal states included).\n\n"
       << "| class | (cell, direction) pairs |\n|---|---|\n"
       << "| covered | " << c.value("covered", 0) << " |\n"
       << "| reachable, not covered | " << c.value("reachable_not_covered", 0) << " |\n"
       << "| unreachable | " << c.value("unreachable", 0) << " |\n"
       << "| in collision | " << c.value("in_collision", 0) << " |\n"
       << "| reachable fraction of the cap | " << c.value("reachable_fraction", 0.0) << " |\n"
-      << "| covered / reachable | " << c.value("covered_of_reachable", 0.0) << " |\n\n"
+      << "| covered / reachable | " << c.value("covered_of_reachable", 0.0) << " |\n"
+      << "| not reachable by the IK rule, collision free on another IK branch (never coverable) | "
+      << c.value("collision_free_on_another_ik_branch_only", 0) << " |\n\n"
       << "Map: `table_" << t.config.name << ".coverage.svg` (rows pitch, columns yaw; each square a cell seen "
       << "from the front, y left to right, z up).\n\n";
   }

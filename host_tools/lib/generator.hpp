@@ -41,6 +41,9 @@ struct GeneratorConfig {
   std::uint64_t planner_seed = 1;
   std::uint32_t planner_max_iterations = 20000;
   bool coverage = true;                             //!< compute the task-space coverage map for the report
+  //! Add extra goal states (free angles outside the window) for the (surface cell, direction) pairs whose window
+  //! states are all invalid (table.hpp, docs/tables.md).
+  bool extra_goal_states = true;
 
   static GeneratorConfig from_json(const nlohmann::json& j);
   nlohmann::json to_json() const;
@@ -48,16 +51,18 @@ struct GeneratorConfig {
 
 //! Task-space coverage of one (surface cell, incoming direction), measured independently of the search.
 enum class CoverageClass : std::uint8_t {
-  kCovered = 0,          //!< the table covers a candidate goal state for it
-  kReachableOnly = 1,    //!< a collision-free goal state exists (exhaustive IK), none covered
+  kCovered = 0,          //!< the table covers one of the planner's candidate goal states for it
+  //! a collision-free goal state exists (a lattice state: any roll and free angle, the IK rule), none covered
+  kReachableOnly = 1,
   kUnreachable = 2,      //!< no IK solution for any roll and free angle
-  kInCollision = 3,      //!< IK solutions exist, all in collision
+  kInCollision = 3,      //!< IK solutions exist, the rule's configuration is in collision for every one
 };
 
 struct CoverageCell {
   int iy = 0, iz = 0, ix = 0;    //!< position indices of the surface cell
   int yaw_deg = 0, pitch_deg = 0;
   CoverageClass cls = CoverageClass::kUnreachable;
+  bool other_branch = false;     //!< not reachable by the IK rule, but a non-selected IK branch is collision free
 };
 
 //! The table in memory, ready to emit, plus everything the report needs.
@@ -73,7 +78,9 @@ struct GeneratedTable {
   std::vector<std::uint16_t> position_code, state_region;
   std::vector<pavise::TableRegion> regions;
   std::vector<double> waypoints;
-  std::uint32_t max_chain = 0, max_path_count = 0, max_cell_states = 0;
+  std::vector<std::uint64_t> extra_key;              //!< extra goal states, ascending extra_order_key
+  std::vector<std::uint16_t> extra_region;
+  std::uint32_t max_chain = 0, max_path_count = 0, max_cell_states = 0, max_extra_per_pose = 0;
   // report
   nlohmann::json stats;
   std::vector<CoverageCell> coverage;

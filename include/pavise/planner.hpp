@@ -22,8 +22,8 @@ namespace pavise {
 
 //! Orientation candidates per landing: the snapped best orientation and its +-1 lattice neighbours in yaw and pitch.
 inline constexpr std::size_t kOrientationCandidates = 9;
-//! Goal candidates examined per call (orientations x the table's rolls x its free angles); validate_table and
-//! plan_block refuse tables whose window would exceed it.
+//! Goal candidates examined per call (orientations x (the table's rolls x its free angles + its extra goal states
+//! per orientation, <= max_extra_per_pose)); validate_table and plan_block refuse tables that would exceed it.
 inline constexpr std::size_t kMaxCandidates = 54;
 
 //! How the candidate is chosen among those that plan.

@@ -10,6 +10,13 @@
 //! holding the covered position cells sorted by a 16-bit position code. Lookup = one directory read plus a binary
 //! search of at most kTableMaxSearchSteps steps. Footprint: 4 bytes per covered state, 4 per orientation cell,
 //! 16 per region, 56 per stored waypoint.
+//!
+//! Extra goal states E: G_S = the cap window above OR one of a short, explicit list of states of the same
+//! position/orientation window at free angles outside the window (roll in the mask), chosen by the generator for
+//! the (surface cell, incoming direction) pairs whose window states are all in collision or out of reach
+//! (docs/tables.md). They are sorted by extra_order_key (orientation, position, then roll and free angle), so the
+//! planner finds the extra states of one landing cell and orientation with one bounded binary search. 10 bytes
+//! per extra state.
 
 #include <pavise/lattice.hpp>
 #include <pavise/greedy_search.hpp>
@@ -21,14 +28,20 @@
 namespace pavise {
 
 //! Version of the layout below. A generated table static_asserts it equals the one it was written for.
-inline constexpr std::uint32_t kTableSchemaVersion = 1;
+inline constexpr std::uint32_t kTableSchemaVersion = 2;
 //! Binary search steps that cover the largest possible cell (65536 position codes).
 inline constexpr int kTableMaxSearchSteps = 17;
 
 //! state_region bit: the plan may be the single verified segment home -> goal (no stored path, no greedy chain).
 inline constexpr std::uint16_t kDirectHomePath = 0x8000u;
-//! Regions a table can index next to that bit.
-inline constexpr std::uint32_t kMaxTableRegions = 0x8000u;
+//! Regions a table can index next to that bit (region index 0x7FFF is kExtraNotCovered).
+inline constexpr std::uint32_t kMaxTableRegions = 0x7FFFu;
+//! extra_region value of an extra goal state that belongs to G_S but is not covered (its home plan failed).
+inline constexpr std::uint16_t kExtraNotCovered = 0x7FFFu;
+//! Extra goal states of one (position cell, yaw, pitch): the planner tries at most this many per orientation.
+inline constexpr std::uint32_t kMaxExtraPerPose = 3;
+//! Extra goal states a table can hold (kTableMaxSearchSteps probes find any of them).
+inline constexpr std::uint32_t kMaxExtraStates = 65536;
 
 //! One subregion. Footprint: 16 bytes.
 struct TableRegion {
@@ -82,17 +95,43 @@ struct Table {
   std::uint32_t region_count;
   const double* waypoints;           //!< kArmJoints doubles per waypoint [rad], continuous joints unwrapped
   std::uint32_t waypoint_count;
+  // Extra goal states E (see above): extra_key ascending (extra_order_key), extra_region parallel to it (format of
+  // state_region, or kExtraNotCovered).
+  const std::uint64_t* extra_key;
+  const std::uint16_t* extra_region;
+  std::uint32_t extra_count;
   // Proven bounds, checked by the generator over every state the table answers for.
   std::uint32_t max_chain;           //!< <= kMaxGreedySteps
   std::uint32_t max_path_count;      //!< longest stored intermediate path
   std::uint32_t max_cell_states;     //!< largest cell (binary search length)
+  std::uint32_t max_extra_per_pose;  //!< most extra states sharing one (position, yaw, pitch), <= kMaxExtraPerPose
 };
+
+//! Sort key of an extra goal state, most significant first: yaw 6 | pitch 6 | x+512 10 | y+512 10 | z+512 10 |
+//! roll 6 | free angle 8 (56 bits). The states of one (position, yaw, pitch) are contiguous.
+std::uint64_t extra_order_key(const LatticeState& s) noexcept;
+
+//! G_S of a table: its cap window plus its extra goal states. The generator's preprocessing and the runtime's
+//! query use this one predicate. Footprint: ~460 bytes.
+struct TableGoal {
+  CapGoalRegion cap{};
+  const std::uint64_t* extra_key = nullptr;  //!< ascending extra_order_key values
+  std::uint32_t extra_count = 0;
+  //! The predicate view (context = this; the object must outlive it).
+  GoalPredicate predicate() const noexcept;
+};
+
+//! Membership of G_S: cap_goal_contains, or s is one of the extra states (a bounded binary search).
+bool table_goal_contains(const TableGoal& goal, const LatticeState& s) noexcept;
 
 //! Checks a table against this build: schema, robot model hashes, array sizes and bounds. kTableMismatch or kOk.
 Status validate_table(const Table& table) noexcept;
 
 //! The G_S of a table, rebuilt from its plain numbers (kInvalidInput if they are malformed).
 Status table_goal_region(const Table& table, CapGoalRegion* out) noexcept;
+
+//! The full G_S of a table (cap window + extra states): kOk, or kInvalidInput if the table is malformed.
+Status table_goal(const Table& table, TableGoal* out) noexcept;
 
 //! The heuristic of a table. The kJoint metric maps states with the runtime IK rule (ik_selected).
 Heuristic table_heuristic(const Table& table) noexcept;
@@ -102,7 +141,12 @@ std::int32_t table_cell(const Table& table, const LatticeState& s) noexcept;
 
 //! The subregion that verified state s: kOk with *region set (and *direct, if given, telling whether the straight
 //! segment home -> s was verified), kNotCovered if the table does not cover s, or kInvalidInput for a state
-//! outside the lattice. At most kTableMaxSearchSteps probes.
+//! outside the lattice. At most kTableMaxSearchSteps probes (the window index, or the extra states for a state
+//! outside the window).
 Status table_lookup(const Table& table, const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) noexcept;
+
+//! The extra goal states with the position, yaw and pitch of s (any roll and free angle): returns how many there
+//! are (<= kMaxExtraPerPose) and sets *first to the index of the first one in extra_key. One bounded binary search.
+std::uint32_t table_extra_states(const Table& table, const LatticeState& s, std::uint32_t* first) noexcept;
 
 }  // namespace pavise

@@ -69,10 +69,11 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   r.arrival_s = plan.landing.time;
 
   // Query: what finds the subregions (landing prediction, candidates, lookups), through the public API.
-  pavise::CapGoalRegion region;
-  if (pavise::table_goal_region(table, &region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
+  // G_S of the table (cap window + extra goal states): the predicate plan_block's greedy walk uses.
+  pavise::TableGoal region;
+  if (pavise::table_goal(table, &region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
   r.query_us = median_us(o.timing_repeats, [&] {
-    const pavise::LandingPrediction l = pavise::predict_landing(obj, region.params.surface);
+    const pavise::LandingPrediction l = pavise::predict_landing(obj, region.cap.params.surface);
     pavise::LatticeState st[pavise::kMaxCandidates];
     const std::size_t n = pavise::goal_candidates(table, l, st, pavise::kMaxCandidates);
     std::uint64_t acc = n;

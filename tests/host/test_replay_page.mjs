@@ -87,7 +87,9 @@ function screenshotStats(path) {
       const key = ((r >> 3) << 10) | ((g >> 3) << 5) | (b >> 3);
       counts.set(key, (counts.get(key) || 0) + 1);
       ++total;
-      if (r > 170 && g > 80 && g < 200 && b < 90 && r - g > 40) ++orange;  // the shield (#ff9f1c, lit)
+      // The shield (#ff9f1c): lit directly, or seen through the translucent cap, it stays a warm hue (red over
+      // green over blue, well apart); the cap, body, grid and background are blue-grey or grey, the object red.
+      if (r > 120 && r > g && g > b && r - b > 60) ++orange;
     }
   }
   let bgKey = 0, bgCount = -1;

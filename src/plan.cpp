@@ -270,7 +270,7 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
     const TableRegion& r = table.regions[c.region];
     Status built;
     std::size_t count = 0;
-    if (c.direct) {
+    if (c.direct && options.direct_segments) {
       // The generator verified home -> goal as one straight segment: no stored path, no greedy chain.
       chain.clear();
       chain.push_back(c.state);
@@ -312,7 +312,7 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
       plan.region = c.region;
       plan.candidate = c.index;
       plan.goal_joints = waypoints[count - 1];
-      plan.direct = c.direct;
+      plan.direct = c.direct && options.direct_segments;
     }
     if (options.choice == Choice::kFirstCandidate) break;
   }

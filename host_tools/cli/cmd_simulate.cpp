@@ -53,7 +53,7 @@ int run_simulate(SimulateOptions o) {
       tables.push_back(t);
     }
   }
-  if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = false;
+  if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = o.eval.paper_method = false;
   if (o.no_verify) o.eval.verify = false;
   o.eval.progress = !o.quiet;
   std::printf("pavise simulate: %zu throws of the §IV protocol on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,
@@ -96,6 +96,11 @@ int run_simulate(SimulateOptions o) {
       if (o.eval.verify && r.planned && !r.verified) {
         std::fprintf(stderr, "pavise simulate: %s throw %llu failed verification: %s\n", t.table.c_str(),
                      static_cast<unsigned long long>(r.index), r.verify_failure.c_str());
+        return 1;
+      }
+      if (o.eval.verify && r.pm_planned && !r.pm_verified) {
+        std::fprintf(stderr, "pavise simulate: %s throw %llu: the paper's-method plan failed verification\n",
+                     t.table.c_str(), static_cast<unsigned long long>(r.index));
         return 1;
       }
     }

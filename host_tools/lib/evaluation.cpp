@@ -94,20 +94,40 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   // Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
   const pavise::Heuristic h = pavise::table_heuristic(table);
   const pavise::GoalPredicate goal = region.predicate();
-  const pavise::TableRegion& reg = table.regions[plan.region];
   const pavise::JointLimits limits = moveit_limits();
-  r.search_us = median_us(o.timing_repeats, [&] {
-    static pavise::GreedyChain chain;
-    static pavise::Trajectory timed;
-    if (!plan.direct) {
-      pavise::greedy_walk(table.spec, h, goal, plan.goal_state, pavise::LatticeState::from_key(reg.attractor),
-                          reg.chain_bound, &chain);
-    }
-    pavise::time_path(plan.trajectory.waypoints.begin(), plan.trajectory.waypoints.size(), limits,
-                      pavise::TimingOptions{}, timed);
-    g_sink = g_sink + chain.size();
-  });
+  const auto search_time = [&](const pavise::Plan& p) {
+    const pavise::TableRegion& reg = table.regions[p.region];
+    return median_us(o.timing_repeats, [&] {
+      static pavise::GreedyChain chain;
+      static pavise::Trajectory timed;
+      if (!p.direct) {
+        pavise::greedy_walk(table.spec, h, goal, p.goal_state, pavise::LatticeState::from_key(reg.attractor),
+                            reg.chain_bound, &chain);
+      }
+      pavise::time_path(p.trajectory.waypoints.begin(), p.trajectory.waypoints.size(), limits,
+                        pavise::TimingOptions{}, timed);
+      g_sink = g_sink + chain.size();
+    });
+  };
+  r.search_us = search_time(plan);
 
+  if (o.paper_method) {
+    static pavise::Plan pm;
+    pavise::PlanOptions po;
+    po.choice = pavise::Choice::kFirstCandidate;
+    po.direct_segments = false;
+    r.pm_plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, po, &pm); });
+    r.pm_planned = pm.has_plan;
+    if (pm.has_plan) {
+      r.pm_in_time = pm.status == pavise::Status::kOk;
+      r.pm_greedy_steps = static_cast<std::uint32_t>(pm.chain.size() - 1);
+      r.pm_search_us = search_time(pm);
+      r.pm_execution_s = pm.execution_time;
+      r.pm_path_length = joint_path_length(pm.trajectory);
+      r.pm_extra_length = r.pm_path_length - (pm.goal_joints - pm.trajectory.waypoints[0]).norm();
+      if (o.verify) r.pm_verified = verify_plan(verify_world, obj, pm).ok;
+    }
+  }
   if (o.verify) {
     const VerifyResult v = verify_plan(verify_world, obj, plan);
     r.verified = v.ok;
@@ -244,6 +264,9 @@ struct Summary {
   Stat both_exec_ms, both_fc_exec_ms;  // throws both choices planned
   Stat ceil_exec_ms, ceil_fc_exec_ms;  // throws with a ceiling and a first-candidate plan
   Stat ompl_setup_us;
+  std::size_t pm_planned = 0, pm_in_time = 0, pm_verified = 0, pm_walked = 0;
+  Stat pm_plan_us, pm_search_us, pm_exec_ms;
+  double pm_extra = 0.0, pm_length = 0.0;
   double extra = 0.0, length = 0.0;
 };
 
@@ -273,7 +296,18 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
       s.extra += r.extra_length;
       s.length += r.path_length;
     }
+    if (r.pm_planned) {
+      ++s.pm_planned;
+      s.pm_in_time += r.pm_in_time;
+      s.pm_verified += r.pm_verified;
+      s.pm_walked += r.pm_greedy_steps > 0;
+      s.pm_extra += r.pm_extra_length;
+      s.pm_length += r.pm_path_length;
+    }
   }
+  s.pm_plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_plan_us); }));
+  s.pm_search_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_search_us); }));
+  s.pm_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_execution_s * 1e3); }));
   s.plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); }));
   s.query_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); }));
   s.search_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.search_us); }));
@@ -348,6 +382,19 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
       << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap)
       << " | " << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
   }
+  if (o.paper_method) {
+    m << "\nThe paper's method on the same tables and throws (the first candidate that plans; always the greedy walk "
+         "to its attractor joined to the stored home path, no direct segments):\n\n"
+         "| home | plan time [us] | search time [us] | execution time [ms] | extra path / path | planned / covered |"
+         " in time / on cap | with a greedy walk | verified / planned |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const TableEvaluation& t : ev) {
+      const Summary s = summarise(t.records);
+      m << "| " << t.table << " | " << mean_max(s.pm_plan_us) << " | " << mean_max(s.pm_search_us) << " | "
+        << mean_max(s.pm_exec_ms, 0) << " | " << f1(s.pm_length > 0 ? s.pm_extra / s.pm_length : 0.0, 3) << " | "
+        << pct(s.pm_planned, s.covered) << " | " << pct(s.pm_in_time, s.on_cap) << " | " << pct(s.pm_walked, s.pm_planned)
+        << " | " << (o.verify ? pct(s.pm_verified, s.pm_planned) : std::string("not run")) << " |\n";
+    }
+  }
   m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there):\n\n"
        "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success |\n"
        "|---|---|---|---|---|---|---|\n"
@@ -421,7 +468,11 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
                               {"fc_status", pavise::status_name(r.fc_status)}, {"fc_execution_s", r.fc_execution_s},
                               {"fc_in_time", r.fc_in_time}, {"ompl_solved", r.ompl_solved},
                               {"ompl_first_us", r.ompl_first_us}, {"ompl_setup_us", r.ompl_setup_us},
-                              {"ceiling_found", r.ceiling_found}, {"ceiling_execution_s", r.ceiling_execution_s}, {"ompl_shortcut_us", r.ompl_shortcut_us},
+                              {"ceiling_found", r.ceiling_found}, {"pm_planned", r.pm_planned}, {"pm_in_time", r.pm_in_time},
+                              {"pm_verified", r.pm_verified}, {"pm_greedy_steps", r.pm_greedy_steps},
+                              {"pm_plan_us", r.pm_plan_us}, {"pm_search_us", r.pm_search_us},
+                              {"pm_execution_s", r.pm_execution_s}, {"pm_extra_length", r.pm_extra_length},
+                              {"pm_path_length", r.pm_path_length}, {"ceiling_execution_s", r.ceiling_execution_s}, {"ompl_shortcut_us", r.ompl_shortcut_us},
                               {"ik_candidates", r.ik_candidates}, {"analytic_us", r.analytic_us},
                               {"analytic_solved", r.analytic_solved}, {"kdl_us", r.kdl_us},
                               {"kdl_solved", r.kdl_solved}});

@@ -24,6 +24,7 @@ struct EvaluationOptions {
   bool ompl = true;                //!< baseline 1
   double ompl_time_cap = 2.0;      //!< [s] per RRTConnect call
   bool first_candidate = true;     //!< baseline 2
+  bool paper_method = true;        //!< also plan each throw the paper's way (first candidate, walk + stored path)
   bool kdl = true;                 //!< baseline 3
   double kdl_timeout = 5e-3;       //!< [s] per KDL solve (TRAC-IK's methodology)
   //! The ceiling of any goal choice: per planned throw, the fastest verified direct segment home -> goal over
@@ -54,6 +55,10 @@ struct ThrowRecord {
   pavise::Status fc_status = pavise::Status::kInvalidInput;
   bool fc_planned = false, fc_in_time = false;
   double fc_execution_s = 0.0, fc_plan_us = 0.0;
+  // the paper's method: first candidate, always greedy walk + stored home path (PlanOptions::direct_segments off)
+  bool pm_planned = false, pm_in_time = false, pm_verified = false;
+  std::uint32_t pm_greedy_steps = 0;
+  double pm_plan_us = 0.0, pm_search_us = 0.0, pm_execution_s = 0.0, pm_path_length = 0.0, pm_extra_length = 0.0;
   // baseline 1: OMPL RRTConnect home -> the same goal configuration
   bool ompl_run = false, ompl_solved = false;
   double ompl_first_us = 0.0, ompl_shortcut_us = 0.0, ompl_length = 0.0, ompl_setup_us = 0.0;

@@ -38,6 +38,9 @@ struct PlanOptions {
   //! Velocity and acceleration limits the plan is timed with; default: the PR2 MoveIt limits (pr2.md §5).
   bool use_moveit_limits = true;
   JointLimits limits{};                         //!< used when use_moveit_limits is false
+  //! Use the verified straight segment home -> goal where the table has one. false: always the paper's path, the
+  //! greedy walk to the attractor joined to its stored home path (for comparisons with the paper).
+  bool direct_segments = true;
 };
 
 //! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time).

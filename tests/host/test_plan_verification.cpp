@@ -65,6 +65,31 @@ TEST(PlanVerification, DefaultTablePlansAreCollisionFreeWithinLimitsAndBlock) {
   EXPECT_GT(verified, n / 2);
 }
 
+// The paper's method: first candidate, and always the greedy walk to the attractor joined to its stored home path
+// (no direct segments): the CTMP machinery itself, verified the same way.
+TEST(PlanVerification, PaperMethodPlansAreCollisionFreeWithinLimitsAndBlock) {
+  const pavise::Table& table = pavise::default_table();
+  pavise_host::ThrowSampler sampler(pavise_test::seed() + 1);
+  const std::size_t n = pavise_test::cases(150);
+  pavise::PlanOptions paper;
+  paper.choice = pavise::Choice::kFirstCandidate;
+  paper.direct_segments = false;
+  static pavise::Plan plan;
+  std::size_t verified = 0, walked = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const pavise_host::Throw th = sampler.next();
+    pavise::plan_block(table, th.start, paper, &plan);
+    if (!plan.has_plan) continue;
+    EXPECT_FALSE(plan.direct);
+    const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), th.start, plan);
+    EXPECT_TRUE(r.ok) << "throw " << i << ": " << r.failure;
+    verified += r.ok;
+    walked += plan.chain.size() > 1;
+  }
+  std::printf("paper's method: verified %zu plans of %zu throws, %zu with a greedy walk\n", verified, n, walked);
+  EXPECT_GT(walked, 0u);  // the walk really ran
+}
+
 TEST(PlanVerification, FailsADetourThroughACollision) {
   const Planned& p = first_planned();
   ASSERT_TRUE(p.plan.has_plan);

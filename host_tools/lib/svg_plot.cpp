@@ -86,7 +86,18 @@ std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSerie
       height[k][i] = spec.cumulative ? (total > 0 ? run / total : 0.0) : counts[k][i];
     }
   }
-  if (spec.cumulative) ytop = 1.0;
+  if (spec.cumulative) {
+    ytop = 1.0;
+  } else {
+    // A round top (1, 2, 4, 5 or 8 x 10^k, at least 4) so that the four tick steps are round numbers too.
+    const double mag = std::pow(10.0, std::floor(std::log10(std::max(4.0, ytop))));
+    for (double f : {1.0, 2.0, 4.0, 5.0, 8.0, 10.0}) {
+      if (f * mag >= ytop) {
+        ytop = f * mag;
+        break;
+      }
+    }
+  }
   // The legend sits between the title and the plot, one line per series, so it never covers data.
   const double kTop = 44 + 16.0 * static_cast<double>(series.size());
   const double pw = kW - kLeft - kRight, ph = kH - kTop - kBottom;

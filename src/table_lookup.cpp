@@ -10,16 +10,6 @@
 namespace pavise {
 namespace {
 
-// Joint map of the kJoint metric: the runtime IK rule, the same function the generator used.
-Status ik_joint_map(const void* context, const LatticeState& s, JointVector* q) noexcept {
-  const LatticeSpec& spec = *static_cast<const LatticeSpec*>(context);
-  Pose pose;
-  double free_angle = 0.0;
-  const Status st = state_to_pose(spec, s, &pose, &free_angle);
-  if (st != Status::kOk) return st;
-  return ik_selected(pose, free_angle, *q);
-}
-
 std::int32_t roll_rank(std::uint64_t mask, std::int32_t roll) noexcept {
   if (roll < 0 || roll >= 64 || ((mask >> roll) & 1u) == 0) return -1;
   std::int32_t rank = 0;
@@ -138,15 +128,31 @@ Status table_goal(const Table& t, TableGoal* out) noexcept {
   return Status::kOk;
 }
 
+namespace {
+// The joint map of the kJoint metric: a lattice state's configuration by the runtime IK rule.
+Status ik_joint_map(const void* context, const LatticeState& s, JointVector* q) noexcept {
+  const LatticeSpec& spec = *static_cast<const LatticeSpec*>(context);
+  Pose pose;
+  double free_angle = 0.0;
+  const Status st = state_to_pose(spec, s, &pose, &free_angle);
+  if (st != Status::kOk) return st;
+  return ik_selected(pose, free_angle, *q);
+}
+}  // namespace
+
+JointMap ik_joint_map_of(const LatticeSpec& spec) noexcept {
+  JointMap m;
+  m.fn = &ik_joint_map;
+  m.context = &spec;
+  return m;
+}
+
 Heuristic table_heuristic(const Table& t) noexcept {
   Heuristic h;
   h.metric = t.metric;
   for (int k = 0; k < kLatticeDims; ++k) h.weights[static_cast<std::size_t>(k)] = t.weights[k];
   h.tie_tolerance = t.tie_tolerance;
-  if (t.metric == Metric::kJoint) {
-    h.joints.fn = &ik_joint_map;
-    h.joints.context = &t.spec;
-  }
+  if (t.metric == Metric::kJoint) h.joints = ik_joint_map_of(t.spec);
   return h;
 }
 

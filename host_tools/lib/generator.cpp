@@ -488,8 +488,12 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     h.weights = c.weights;
     h.tie_tolerance = c.tie_tolerance;
   } else if (c.metric == "joint") {
-    throw std::runtime_error("metric \"joint\": supported by the runtime and tests/host/test_ctmp_preprocess, "
-                             "not yet by the robot generator");
+    // The paper's heuristic: the Euclidean distance of the two states' configurations by the runtime IK rule, the
+    // same function the runtime's table_heuristic() uses. Greedy choices within tie_tolerance of each other count
+    // as ties: every tied successor must lead to verified states (ctmp.md), so no choice hinges on last bits.
+    if (!(c.tie_tolerance > 0.0)) throw std::runtime_error("metric \"joint\" needs tie_tolerance > 0 (e.g. 1e-9)");
+    h = pavise::joint_heuristic(pavise::ik_joint_map_of(out.spec));
+    h.tie_tolerance = c.tie_tolerance;
   } else {
     throw std::runtime_error("metric must be \"lattice\" or \"joint\"");
   }

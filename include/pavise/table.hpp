@@ -133,6 +133,10 @@ Status table_goal_region(const Table& table, CapGoalRegion* out) noexcept;
 //! The full G_S of a table (cap window + extra states): kOk, or kInvalidInput if the table is malformed.
 Status table_goal(const Table& table, TableGoal* out) noexcept;
 
+//! The joint map of the kJoint metric: a state's configuration by the runtime IK rule (state_to_pose, then
+//! ik_selected). `spec` must outlive the map. The generator builds its joint-metric tables with this same function.
+JointMap ik_joint_map_of(const LatticeSpec& spec) noexcept;
+
 //! The heuristic of a table. The kJoint metric maps states with the runtime IK rule (ik_selected).
 Heuristic table_heuristic(const Table& table) noexcept;
 

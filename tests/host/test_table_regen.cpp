@@ -1,4 +1,5 @@
-// The committed regression table is exactly what the generator produces now, for one thread and for two.
+// The committed regression tables are exactly what the generator produces now, for one thread and for two: a patch
+// with the shipped lattice metric (and extra goal states), and a patch with the paper's joint-space metric.
 #include <gtest/gtest.h>
 
 #include "emit_constants.hpp"
@@ -9,13 +10,14 @@
 namespace {
 
 const std::string kConfig = "host_tools/tables/patch.json";
+const std::string kJointConfig = "host_tools/tables/patch_joint.json";
 
-std::string regenerate(int threads) {
+std::string regenerate(int threads, const std::string& config = kConfig) {
   pavise_host::GeneratorConfig cfg = pavise_host::GeneratorConfig::from_json(
-      nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + kConfig)));
+      nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + config)));
   cfg.threads = threads;
   const pavise_host::GeneratedTable t = pavise_host::generate_table(cfg, false);
-  return pavise_host::emit_table_source(t, kConfig);
+  return pavise_host::emit_table_source(t, config);
 }
 
 TEST(TableRegen, PatchIsByteIdenticalToTheCommittedCopy) {
@@ -25,6 +27,17 @@ TEST(TableRegen, PatchIsByteIdenticalToTheCommittedCopy) {
   EXPECT_TRUE(one == committed) << "gen/regression/table_patch.cpp is stale: run the `regen` target";
   const std::string two = regenerate(2);
   EXPECT_TRUE(two == one) << "the output depends on the thread count";
+}
+
+// The paper's heuristic (generation re-verifies every covered state through the runtime's lookup and its greedy walk
+// with the table's own kJoint heuristic, so this also proves the runtime walks joint-metric tables).
+TEST(TableRegen, JointMetricPatchIsByteIdenticalToTheCommittedCopy) {
+  const std::string committed =
+      pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch_joint.cpp");
+  const std::string one = regenerate(1, kJointConfig);
+  EXPECT_NE(one.find("Metric::kJoint"), std::string::npos);
+  EXPECT_TRUE(one == committed) << "gen/regression/table_patch_joint.cpp is stale: run the `regen` target";
+  EXPECT_TRUE(regenerate(2, kJointConfig) == one) << "the output depends on the thread count";
 }
 
 TEST(TableRegen, AChangedInputChangesTheTable) {

@@ -425,7 +425,8 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
   const double ratio = all.plan_us.median > 0 ? all.ompl_first_us.median / all.plan_us.median : 0.0;
   const double gain = all.both_fc_exec_ms.mean > 0 ? 1.0 - all.both_exec_ms.mean / all.both_fc_exec_ms.mean : 0.0;
   auto verdict = [](bool met) { return met ? "met" : "MISSED"; };
-  m << "\n### Bars (issue 6), all homes together\n\n| bar | measured | |\n|---|---|---|\n";
+  m << "\n### Bars (issue 6), over " << (ev.size() == 1 ? ev[0].table : "all " + std::to_string(ev.size()) + " tables")
+    << "\n\n| bar | measured | |\n|---|---|---|\n";
   if (o.ompl) {
     m << "| median planning time >= 1000x below OMPL RRTConnect's | " << f1(all.plan_us.median) << " us vs "
       << f1(all.ompl_first_us.median, 0) << " us (of which setup " << f1(all.ompl_setup_us.median, 0)

@@ -55,7 +55,8 @@ void ProgressBar::draw(bool force) {
     std::fflush(stderr);
   } else {
     const int decile = static_cast<int>(frac * 10.0);
-    if (!force && decile == last_decile_) return;
+    if (decile == last_decile_ && (!force || done_ == last_done_)) return;  // finish() after 100 %: no repeat
+    last_done_ = done_;
     last_decile_ = decile;
     std::fprintf(stderr, "%s: %5.1f%% %zu/%zu elapsed %s ETA %s\n", label_.c_str(), 100.0 * frac, done_, total_,
                  format_duration(elapsed).c_str(), format_duration(eta).c_str());

@@ -21,7 +21,7 @@ class ProgressBar {
  private:
   void draw(bool force);
   std::string label_;
-  std::size_t total_, done_ = 0;
+  std::size_t total_, done_ = 0, last_done_ = static_cast<std::size_t>(-1);
   bool enabled_, tty_, finished_ = false;
   int last_decile_ = -1;
   std::chrono::steady_clock::time_point start_, last_draw_;

@@ -239,9 +239,15 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
     c.region = r;
     c.direct = direct;
     c.index = static_cast<std::uint8_t>(k);
-    JointVector goal_q;
-    if (joints_of(table.spec, c.state, &goal_q, &plan.work) != Status::kOk) continue;  // cannot happen for a valid table
-    c.bound = lower_bound(home, robot::unwrap_toward(home, goal_q), limits);
+    // The bound orders the earliest-arrival search; the paper's rule takes candidates in their own order and
+    // needs no goal IK before it plans one.
+    if (options.choice == Choice::kEarliestArrival) {
+      JointVector goal_q;
+      if (joints_of(table.spec, c.state, &goal_q, &plan.work) != Status::kOk) continue;  // not for a valid table
+      c.bound = lower_bound(home, robot::unwrap_toward(home, goal_q), limits);
+    } else {
+      c.bound = 0.0;
+    }
     cands[n++] = c;
   }
   if (n == 0) return plan.status = Status::kNotCovered;

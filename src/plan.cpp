@@ -79,23 +79,17 @@ Status joints_of(const LatticeSpec& spec, const LatticeState& s, JointVector* q,
   return ik_selected(pose, fa, *q);
 }
 
-JointVector home_of(const Table& t) noexcept {
-  JointVector q;
-  for (int j = 0; j < kArmJoints; ++j) q(j) = t.home_joints[j];
-  return q;
-}
-
 // Builds home -> stored path -> attractor -> ... -> goal (continuous joints unwrapped along the path, the rule the
 // generator verified). Returns the waypoint count, or 0 with *status set.
-std::size_t build_path(const Table& t, const TableRegion& r, const GreedyChain& chain, JointVector* w,
-                       PlanWork* work, Status* status) noexcept {
+std::size_t build_path(const Table& t, const JointVector& home, const TableRegion& r, const GreedyChain& chain,
+                       JointVector* w, PlanWork* work, Status* status) noexcept {
   std::size_t n = 0;
   const std::size_t needed = 1 + (r.path_count == 0 ? 1 : r.path_count) + (chain.size() - 1);
   if (needed > kMaxTrajectoryWaypoints) {
     *status = Status::kCapacityExceeded;
     return 0;
   }
-  w[n++] = home_of(t);
+  w[n++] = home;
   if (r.path_count == 0) {
     JointVector q;
     const Status st = joints_of(t.spec, LatticeState::from_key(r.attractor), &q, work);
@@ -219,7 +213,7 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
   }
   const Heuristic h = table_heuristic(table);
   const GoalPredicate goal = region.predicate();
-  const JointVector home = home_of(table);
+  const JointVector home = table_home(table);
 
   // 1. Candidates, their subregions and the goal IK -> lower bounds.
   LatticeState states[kMaxCandidates];
@@ -297,7 +291,7 @@ Status plan_block(const Table& table, const ObjectState& object, const PlanOptio
         continue;
       }
       plan.work.greedy_steps += static_cast<std::uint32_t>(chain.size() - 1);
-      count = build_path(table, r, chain, waypoints, &plan.work, &built);
+      count = build_path(table, home, r, chain, waypoints, &plan.work, &built);
     }
     if (built != Status::kOk) {
       failure = built;

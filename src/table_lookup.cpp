@@ -140,6 +140,12 @@ Status ik_joint_map(const void* context, const LatticeState& s, JointVector* q) 
 }
 }  // namespace
 
+JointVector table_home(const Table& t) noexcept {
+  JointVector q;
+  for (int j = 0; j < kArmJoints; ++j) q(j) = t.home_joints[j];  // bounded: kArmJoints
+  return q;
+}
+
 JointMap ik_joint_map_of(const LatticeSpec& spec) noexcept {
   JointMap m;
   m.fn = &ik_joint_map;

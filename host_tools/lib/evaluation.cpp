@@ -50,12 +50,6 @@ pavise::JointLimits moveit_limits() {
   return pavise::JointLimits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
 }
 
-pavise::JointVector home_of(const pavise::Table& t) {
-  pavise::JointVector q;
-  for (int j = 0; j < pavise::kArmJoints; ++j) q(j) = t.home_joints[j];
-  return q;
-}
-
 void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& planning_world,
                    const CollisionWorld& verify_world, const KdlIk* kdl, ThrowRecord& r) {
   static pavise::Plan plan, fc;  // ~10 KiB each: off the stack, as a controller would keep them
@@ -147,7 +141,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
     PlannerOptions po;
     po.seed = static_cast<std::uint32_t>(r.index + 1);
     po.time_cap = o.ompl_time_cap;
-    const BaselineResult b = rrt_connect_baseline(planning_world, home_of(table), plan.goal_joints, po);
+    const BaselineResult b = rrt_connect_baseline(planning_world, pavise::table_home(table), plan.goal_joints, po);
     r.ompl_run = true;
     r.ompl_solved = b.status == HomePathStatus::kOk;
     r.ompl_first_us = b.first_solution_us;
@@ -158,7 +152,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   if (o.ceiling) {
     // Every (orientation, roll, free angle) of the landing's cell with an IK solution, fastest first; the first one
     // whose goal and straight segment from home are collision free is the ceiling.
-    const pavise::JointVector home = home_of(table);
+    const pavise::JointVector home = pavise::table_home(table);
     pavise::LatticeState st[pavise::kMaxCandidates];
     const std::size_t n = pavise::goal_candidates(table, plan.landing, st, pavise::kMaxCandidates);
     std::vector<std::pair<double, pavise::JointVector>> options;
@@ -212,7 +206,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
       for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], q) == pavise::Status::kOk;
     });
     r.analytic_solved = solved;
-    const pavise::JointVector seed = home_of(table);
+    const pavise::JointVector seed = pavise::table_home(table);
     for (std::size_t k = 0; k < n; ++k) {
       const KdlIk::Result kr = kdl->solve(poses[k], seed, 1e-5, o.kdl_timeout);
       r.kdl_us += kr.cpu_us;
@@ -238,12 +232,38 @@ Stat stat_of(std::vector<double> v) {
   s.max = v.back();
   return s;
 }
-template <class F>
-std::vector<double> collect(const std::vector<ThrowRecord>& rs, F&& f) {
+// A per-throw quantity and the throws it is defined for: one definition serves the summary and the plots.
+struct Measure {
+  bool (*defined)(const ThrowRecord&);
+  double (*value)(const ThrowRecord&);
+};
+std::vector<double> values(const std::vector<ThrowRecord>& rs, const Measure& m) {
   std::vector<double> out;
-  for (const ThrowRecord& r : rs) f(r, out);
+  for (const ThrowRecord& r : rs)
+    if (m.defined(r)) out.push_back(m.value(r));
   return out;
 }
+Stat stat_of(const std::vector<ThrowRecord>& rs, const Measure& m) { return stat_of(values(rs, m)); }
+
+using R = const ThrowRecord&;
+const Measure kPlanUs{[](R r) { return r.on_cap; }, [](R r) { return r.plan_us; }};
+const Measure kQueryUs{[](R r) { return r.on_cap; }, [](R r) { return r.query_us; }};
+const Measure kSearchUs{[](R r) { return r.planned; }, [](R r) { return r.search_us; }};
+const Measure kExecMs{[](R r) { return r.planned; }, [](R r) { return r.execution_s * 1e3; }};
+const Measure kArrivalMs{[](R r) { return r.planned; }, [](R r) { return r.arrival_s * 1e3; }};
+// Execution times over the throws both choices planned, so the two means compare the same throws.
+const Measure kBothExecMs{[](R r) { return r.planned && r.fc_planned; }, [](R r) { return r.execution_s * 1e3; }};
+const Measure kBothFcExecMs{[](R r) { return r.planned && r.fc_planned; }, [](R r) { return r.fc_execution_s * 1e3; }};
+const Measure kCeilExecMs{[](R r) { return r.ceiling_found && r.fc_planned; }, [](R r) { return r.ceiling_execution_s * 1e3; }};
+const Measure kCeilFcExecMs{[](R r) { return r.ceiling_found && r.fc_planned; }, [](R r) { return r.fc_execution_s * 1e3; }};
+const Measure kOmplSetupUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_setup_us; }};
+const Measure kOmplFirstUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_first_us; }};
+const Measure kOmplShortcutUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_shortcut_us; }};
+const Measure kAnalyticUs{[](R r) { return r.ik_candidates > 0; }, [](R r) { return r.analytic_us; }};
+const Measure kKdlUs{[](R r) { return r.ik_candidates > 0; }, [](R r) { return r.kdl_us; }};
+const Measure kPmPlanUs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_plan_us; }};
+const Measure kPmSearchUs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_search_us; }};
+const Measure kPmExecMs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_execution_s * 1e3; }};
 std::string pct(std::size_t a, std::size_t b) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f %%", b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0);
@@ -257,10 +277,10 @@ std::string f1(double v, int prec = 1) {
 std::string mean_max(const Stat& s, int prec = 1) { return f1(s.mean, prec) + " (" + f1(s.max, prec) + ")"; }
 
 struct Summary {
-  std::size_t throws = 0, on_cap = 0, covered = 0, planned = 0, in_time = 0, verified = 0, not_covered = 0;
-  std::size_t fc_planned = 0, fc_in_time = 0, ompl_run = 0, ompl_solved = 0;
-  std::size_t ik_cands = 0, analytic_solved = 0, kdl_solved = 0, kdl_throws = 0, kdl_any = 0, analytic_any = 0;
-  Stat plan_us, query_us, search_us, exec_ms, fc_exec_ms, fc_plan_us, ompl_first_us, ompl_shortcut_us, analytic_us, kdl_us;
+  std::size_t on_cap = 0, covered = 0, planned = 0, in_time = 0, verified = 0, not_covered = 0;
+  std::size_t fc_in_time = 0, ompl_run = 0, ompl_solved = 0;
+  std::size_t ik_cands = 0, analytic_solved = 0, kdl_solved = 0;
+  Stat plan_us, query_us, search_us, exec_ms, ompl_first_us, ompl_shortcut_us, analytic_us, kdl_us;
   Stat both_exec_ms, both_fc_exec_ms;  // throws both choices planned
   Stat ceil_exec_ms, ceil_fc_exec_ms;  // throws with a ceiling and a first-candidate plan
   Stat ompl_setup_us;
@@ -272,7 +292,6 @@ struct Summary {
 
 Summary summarise(const std::vector<ThrowRecord>& rs) {
   Summary s;
-  s.throws = rs.size();
   for (const ThrowRecord& r : rs) {
     s.on_cap += r.on_cap;
     s.covered += r.covered;
@@ -280,18 +299,12 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
     s.planned += r.planned;
     s.in_time += r.in_time;
     s.verified += r.verified;
-    s.fc_planned += r.fc_planned;
     s.fc_in_time += r.fc_in_time;
     s.ompl_run += r.ompl_run;
     s.ompl_solved += r.ompl_solved;
-    if (r.ik_candidates > 0) {
-      ++s.kdl_throws;
-      s.ik_cands += r.ik_candidates;
-      s.analytic_solved += r.analytic_solved;
-      s.kdl_solved += r.kdl_solved;
-      s.kdl_any += r.kdl_solved > 0;
-      s.analytic_any += r.analytic_solved > 0;
-    }
+    s.ik_cands += r.ik_candidates;
+    s.analytic_solved += r.analytic_solved;
+    s.kdl_solved += r.kdl_solved;
     if (r.planned) {
       s.extra += r.extra_length;
       s.length += r.path_length;
@@ -305,24 +318,22 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
       s.pm_length += r.pm_path_length;
     }
   }
-  s.pm_plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_plan_us); }));
-  s.pm_search_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_search_us); }));
-  s.pm_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.pm_planned) v.push_back(r.pm_execution_s * 1e3); }));
-  s.plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); }));
-  s.query_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); }));
-  s.search_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.search_us); }));
-  s.exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.execution_s * 1e3); }));
-  s.fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
-  s.fc_plan_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.fc_planned) v.push_back(r.fc_plan_us); }));
-  s.both_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); }));
-  s.both_fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
-  s.ceil_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); }));
-  s.ceil_fc_exec_ms = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); }));
-  s.ompl_setup_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_setup_us); }));
-  s.ompl_first_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); }));
-  s.ompl_shortcut_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); }));
-  s.analytic_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ik_candidates) v.push_back(r.analytic_us); }));
-  s.kdl_us = stat_of(collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ik_candidates) v.push_back(r.kdl_us); }));
+  s.plan_us = stat_of(rs, kPlanUs);
+  s.query_us = stat_of(rs, kQueryUs);
+  s.search_us = stat_of(rs, kSearchUs);
+  s.exec_ms = stat_of(rs, kExecMs);
+  s.both_exec_ms = stat_of(rs, kBothExecMs);
+  s.both_fc_exec_ms = stat_of(rs, kBothFcExecMs);
+  s.ceil_exec_ms = stat_of(rs, kCeilExecMs);
+  s.ceil_fc_exec_ms = stat_of(rs, kCeilFcExecMs);
+  s.ompl_setup_us = stat_of(rs, kOmplSetupUs);
+  s.ompl_first_us = stat_of(rs, kOmplFirstUs);
+  s.ompl_shortcut_us = stat_of(rs, kOmplShortcutUs);
+  s.analytic_us = stat_of(rs, kAnalyticUs);
+  s.kdl_us = stat_of(rs, kKdlUs);
+  s.pm_plan_us = stat_of(rs, kPmPlanUs);
+  s.pm_search_us = stat_of(rs, kPmSearchUs);
+  s.pm_exec_ms = stat_of(rs, kPmExecMs);
   return s;
 }
 
@@ -504,10 +515,10 @@ void plot_pair(const std::vector<ThrowRecord>& rs, const std::string& scope, con
     h.markers = {{s.plan_us.median, "pavise median " + f1(s.plan_us.median) + " us"}};
     if (s.ompl_first_us.n > 0) h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 2) + " ms"});
     write("latency",
-          histogram_svg(h, {{"pavise plan_block", "#1f77b4", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.plan_us); })},
-                            {"pavise query (landing + lookups)", "#2ca02c", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.on_cap) v.push_back(r.query_us); })},
-                            {"OMPL RRTConnect, first solution", "#d62728", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_first_us); })},
-                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ompl_solved) v.push_back(r.ompl_shortcut_us); })}}));
+          histogram_svg(h, {{"pavise plan_block", "#1f77b4", values(rs, kPlanUs)},
+                            {"pavise query (landing + lookups)", "#2ca02c", values(rs, kQueryUs)},
+                            {"OMPL RRTConnect, first solution", "#d62728", values(rs, kOmplFirstUs)},
+                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", values(rs, kOmplShortcutUs)}}));
   }
   {
     HistogramSpec h;
@@ -519,10 +530,10 @@ void plot_pair(const std::vector<ThrowRecord>& rs, const std::string& scope, con
     h.markers = {{s.both_exec_ms.mean, "earliest mean " + f1(s.both_exec_ms.mean, 0)},
                  {s.both_fc_exec_ms.mean, "first-candidate mean " + f1(s.both_fc_exec_ms.mean, 0)}};
     write("execution",
-          histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.execution_s * 1e3); })},
-                            {"paper: first candidate", "#ff7f0e", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned && r.fc_planned) v.push_back(r.fc_execution_s * 1e3); })},
-                            {"ceiling: any orientation x roll x free angle", "#2ca02c", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.ceiling_found && r.fc_planned) v.push_back(r.ceiling_execution_s * 1e3); })},
-                            {"object arrival (planned throws)", "#7f7f7f", collect(rs, [](const ThrowRecord& r, std::vector<double>& v) { if (r.planned) v.push_back(r.arrival_s * 1e3); })}}));
+          histogram_svg(h, {{"pavise: earliest arrival", "#1f77b4", values(rs, kBothExecMs)},
+                            {"paper: first candidate", "#ff7f0e", values(rs, kBothFcExecMs)},
+                            {"ceiling: any orientation x roll x free angle", "#2ca02c", values(rs, kCeilExecMs)},
+                            {"object arrival (planned throws)", "#7f7f7f", values(rs, kArrivalMs)}}));
   }
 }
 

@@ -7,12 +7,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "throws.hpp"
+
 namespace pavise_host {
 namespace {
-
-pavise::Vec3 object_at(const pavise::ObjectState& o, double t) {
-  return o.position + o.velocity * t - pavise::Vec3(0.0, 0.0, 0.5 * pavise::kGravity * t * t);
-}
 
 std::string at_time(const char* what, double t) {
   char buf[160];
@@ -90,7 +88,7 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
     return r;
   }
   const pavise::Vec3 n = shield.rotation.col(0);
-  auto side = [&](double t) { return n.dot(object_at(object, t) - shield.position); };
+  auto side = [&](double t) { return n.dot(object_position(object, t) - shield.position); };
   double a = std::fmax(0.0, plan.landing.time - 0.3), b = plan.landing.time + 0.3;
   if (!(side(a) * side(b) < 0.0)) {
     if (r.failure.empty()) r.failure = "the object does not cross the shield plane within 0.3 s of the landing time";
@@ -102,7 +100,7 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
     (side(a) * side(m) <= 0.0 ? b : a) = m;
   }
   r.crossing_time = 0.5 * (a + b);
-  r.crossing = (object_at(object, r.crossing_time) - shield.position).norm();
+  r.crossing = (object_position(object, r.crossing_time) - shield.position).norm();
   r.blocks = r.crossing < o.block_radius;
   if (!r.blocks && r.failure.empty()) {
     char buf[120];

@@ -54,13 +54,17 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   return t;
 }
 
-//! The 9 ArmFrame origins as 27 numbers, or an empty array if FK refuses q.
-json frame_origins(const pavise::JointVector& q) {
-  pavise::ArmPoses poses;
+//! The 9 ArmFrame origins as 27 numbers.
+json frame_origins(const pavise::ArmPoses& poses) {
   json a = json::array();
-  if (pavise::arm_poses(q, poses) != pavise::Status::kOk) return a;
   for (const pavise::Pose& f : poses.frames) append(a, f.position);
   return a;
+}
+
+//! Same, from a configuration; an empty array if FK refuses q.
+json frame_origins(const pavise::JointVector& q) {
+  pavise::ArmPoses poses;
+  return pavise::arm_poses(q, poses) == pavise::Status::kOk ? frame_origins(poses) : json::array();
 }
 
 json table_json(const pavise::Table& t) {
@@ -71,8 +75,7 @@ json table_json(const pavise::Table& t) {
                   {"axis", array_of(Eigen::Vector3d(g.axis[0], g.axis[1], g.axis[2]))},
                   {"half_angle", rounded(g.half_angle)}};
   j["right_half"] = g.right_half != 0;
-  pavise::JointVector home;
-  for (int i = 0; i < pavise::kArmJoints; ++i) home(i) = t.home_joints[static_cast<std::size_t>(i)];
+  const pavise::JointVector home = pavise::table_home(t);
   pavise::Pose shield;
   json h;
   h["joints"] = array_of(home);
@@ -125,8 +128,7 @@ json throw_json(const ReplayThrow& r, double dt) {
   const long n_object = static_cast<long>(std::ceil(t_end / dt));
   for (long k = 0; k <= n_object; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const pavise::Vec3 x = th.start.position + th.start.velocity * t - 0.5 * pavise::kGravity * t * t * pavise::Vec3::UnitZ();
-    object.push_back(array_of(x));
+    object.push_back(array_of(object_position(th.start, t)));
   }
   j["object"] = object;
 
@@ -141,9 +143,7 @@ json throw_json(const ReplayThrow& r, double dt) {
       if (pavise::sample(p.trajectory, t, s) != pavise::Status::kOk) break;
       pavise::ArmPoses poses;
       if (pavise::arm_poses(s.position, poses) != pavise::Status::kOk) break;
-      json o = json::array();
-      for (const pavise::Pose& f : poses.frames) append(o, f.position);
-      arm.push_back(o);
+      arm.push_back(frame_origins(poses));
       const pavise::Pose& d = poses[pavise::ArmFrame::kShield];
       json c = json::array();
       append(c, d.position);

@@ -1,5 +1,7 @@
 #include "throws.hpp"
 
+#include <pavise/landing.hpp>
+
 #include <cmath>
 
 namespace pavise_host {
@@ -50,6 +52,10 @@ std::vector<Throw> ThrowSampler::take(std::size_t n) {
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) out.push_back(next());
   return out;
+}
+
+pavise::Vec3 object_position(const pavise::ObjectState& start, double t) {
+  return start.position + start.velocity * t - pavise::Vec3(0.0, 0.0, 0.5 * pavise::kGravity * t * t);
 }
 
 }  // namespace pavise_host

@@ -36,6 +36,10 @@ struct Throw {
   double aimed_time = 0.0;          //!< [s] flight time to the aimed point
 };
 
+//! Where a thrown object is t seconds after `start`: free flight, p0 + v0 t - g/2 t^2 e_z [m] (no drag, no floor;
+//! the model of the protocol and of the planner's landing prediction).
+pavise::Vec3 object_position(const pavise::ObjectState& start, double t);
+
 //! Deterministic on every platform: a SplitMix64 stream and exact arithmetic for the uniform draws, so the same
 //! (seed, index) gives the same throw bit for bit.
 class ThrowSampler {

@@ -133,6 +133,9 @@ Status table_goal_region(const Table& table, CapGoalRegion* out) noexcept;
 //! The full G_S of a table (cap window + extra states): kOk, or kInvalidInput if the table is malformed.
 Status table_goal(const Table& table, TableGoal* out) noexcept;
 
+//! The table's home configuration (Table::home_joints) as a joint vector [rad].
+JointVector table_home(const Table& table) noexcept;
+
 //! The joint map of the kJoint metric: a state's configuration by the runtime IK rule (state_to_pose, then
 //! ik_selected). `spec` must outlive the map. The generator builds its joint-metric tables with this same function.
 JointMap ik_joint_map_of(const LatticeSpec& spec) noexcept;

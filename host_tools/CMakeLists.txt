@@ -34,7 +34,7 @@ pavise_sanitize(pavise_host)
 
 file(GLOB PAVISE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(pavise ${PAVISE_CLI_SOURCES})
-target_link_libraries(pavise PRIVATE pavise_host CLI11::CLI11)
+target_link_libraries(pavise PRIVATE pavise_host pavise::tables CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
 # Rewrites host_tools/robot/allowed_collisions.json after a URDF change (docs/collision.md).
@@ -44,8 +44,8 @@ if(PAVISE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The generator alone: it never references the committed tables, so it links even when gen/ holds none (or stale
-# ones were deleted after a schema change). `regen` rebuilds every table with it.
+# The generator alone: it does not link pavise::tables, so it builds even when the committed tables no longer
+# compile (after a schema change). `regen` rebuilds every table with it.
 add_executable(pavise_generate cli/main.cpp cli/commands.cpp cli/cmd_generate.cpp)
 target_link_libraries(pavise_generate PRIVATE pavise_host CLI11::CLI11)
 pavise_target_warnings(pavise_generate)

@@ -1,5 +1,5 @@
 // Query-time greedy walk to the attractor (docs/ctmp.md).
-#include <pavise/greedy_search.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
 
 namespace pavise {
 

@@ -1,5 +1,5 @@
 // The workspace lattice, its primitives, the heuristic, the goal region and the shared greedy successor.
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 
 #include <cmath>
 

@@ -17,6 +17,7 @@ constexpr StatusEntry kStatusTable[] = {
     {Status::kInvalidInput, "invalid_input", "invalid input: NaN, Inf or out of the documented range"},
     {Status::kInvalidSurface, "invalid_surface", "invalid protective surface"},
     {Status::kTableMismatch, "table_mismatch", "table built for another schema or robot model"},
+    {Status::kNotReady, "not_ready", "used before a successful setup"},
     {Status::kMissesSphere, "misses_sphere", "the object never reaches the protective sphere"},
     {Status::kOutsideCap, "outside_cap", "the object reaches the sphere outside the protective cap"},
     {Status::kStartsInside, "starts_inside", "the object starts inside the protective sphere"},
@@ -24,10 +25,11 @@ constexpr StatusEntry kStatusTable[] = {
     {Status::kOutsideJointLimits, "outside_joint_limits", "no solution within the soft joint limits"},
     {Status::kDegenerate, "degenerate", "kinematic singularity: the solution is undetermined"},
     {Status::kNotCovered, "not_covered", "no subregion covers any goal candidate"},
-    {Status::kInCollision, "in_collision", "the goal configuration is in collision"},
+    {Status::kInCollision, "in_collision", "the configuration or motion collides with the robot"},
     {Status::kLate, "late", "plan found, but the shield arrives after the object"},
     {Status::kBudgetExhausted, "budget_exhausted", "a compile-time work bound was reached"},
     {Status::kCapacityExceeded, "capacity_exceeded", "a fixed-capacity output is full"},
+    {Status::kTableCorrupt, "table_corrupt", "the table's data contradicts its own proofs"},
 };
 
 const StatusEntry* find(Status s) noexcept {

@@ -1,27 +1,13 @@
 // Finding the subregion of a goal state in a generated table: one directory read and a bounded binary search.
-#include <pavise/ik.hpp>
+#include <pavise/ctmp/table_index.hpp>
 #include <pavise/planner.hpp>
-#include <pavise/table.hpp>
 
-#include "pr2_constants.hpp"
+#include <pavise/gen/pr2_constants.hpp>
 
 #include <cmath>
 
 namespace pavise {
 namespace {
-
-std::int32_t roll_rank(std::uint64_t mask, std::int32_t roll) noexcept {
-  if (roll < 0 || roll >= 64 || ((mask >> roll) & 1u) == 0) return -1;
-  std::int32_t rank = 0;
-  for (std::int32_t k = 0; k < roll; ++k) rank += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: 64
-  return rank;
-}
-
-std::int32_t roll_count(std::uint64_t mask) noexcept {
-  std::int32_t n = 0;
-  for (int k = 0; k < 64; ++k) n += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: 64
-  return n;
-}
 
 // First index in [0, n) whose key is >= k (n if none). n <= kMaxExtraStates, so kTableMaxSearchSteps halvings
 // always finish.
@@ -40,15 +26,6 @@ bool goal_contains_fn(const void* context, const LatticeState& s) noexcept {
 }
 
 }  // namespace
-
-std::uint64_t extra_order_key(const LatticeState& s) noexcept {
-  const auto u = [](std::int32_t v, std::uint32_t bits) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & ((1u << bits) - 1u));
-  };
-  return (u(s.i[kAxisYaw], 6) << 50) | (u(s.i[kAxisPitch], 6) << 44) | (u(s.i[kAxisX] + kKeyPositionBias, 10) << 34) |
-         (u(s.i[kAxisY] + kKeyPositionBias, 10) << 24) | (u(s.i[kAxisZ] + kKeyPositionBias, 10) << 14) |
-         (u(s.i[kAxisRoll], 6) << 8) | u(s.i[kAxisFree], 8);
-}
 
 GoalPredicate TableGoal::predicate() const noexcept {
   GoalPredicate p;
@@ -72,7 +49,7 @@ Status validate_table(const Table& t) noexcept {
   const TableGoalRegion& g = t.goal;
   const std::int64_t pitch = static_cast<std::int64_t>(g.pitch_max) - g.pitch_min + 1;
   const std::int64_t free = static_cast<std::int64_t>(g.free_max) - g.free_min + 1;
-  const std::int64_t cells = static_cast<std::int64_t>(g.yaw_length) * pitch * roll_count(g.roll_mask) * free;
+  const std::int64_t cells = static_cast<std::int64_t>(g.yaw_length) * pitch * roll_mask_count(g.roll_mask) * free;
   if (g.yaw_length < 1 || pitch < 1 || free < 1 || cells != static_cast<std::int64_t>(t.cell_count)) {
     return Status::kTableMismatch;
   }
@@ -85,7 +62,7 @@ Status validate_table(const Table& t) noexcept {
     return Status::kTableMismatch;
   }
   // The planner's fixed capacities must hold whatever this table can produce.
-  if (static_cast<std::int64_t>(kOrientationCandidates) * (roll_count(g.roll_mask) * free + t.max_extra_per_pose) >
+  if (static_cast<std::int64_t>(kOrientationCandidates) * (roll_mask_count(g.roll_mask) * free + t.max_extra_per_pose) >
       static_cast<std::int64_t>(kMaxCandidates)) {
     return Status::kTableMismatch;
   }
@@ -93,9 +70,7 @@ Status validate_table(const Table& t) noexcept {
       kMaxTrajectoryWaypoints) {
     return Status::kTableMismatch;
   }
-  const std::int64_t positions = static_cast<std::int64_t>(t.spec.axis[kAxisX].count) * t.spec.axis[kAxisY].count *
-                                 t.spec.axis[kAxisZ].count;
-  if (positions > 65536) return Status::kTableMismatch;
+  if (position_code_count(t.spec) > kMaxPositionCodes) return Status::kTableMismatch;
   return Status::kOk;
 }
 
@@ -131,12 +106,7 @@ Status table_goal(const Table& t, TableGoal* out) noexcept {
 namespace {
 // The joint map of the kJoint metric: a lattice state's configuration by the runtime IK rule.
 Status ik_joint_map(const void* context, const LatticeState& s, JointVector* q) noexcept {
-  const LatticeSpec& spec = *static_cast<const LatticeSpec*>(context);
-  Pose pose;
-  double free_angle = 0.0;
-  const Status st = state_to_pose(spec, s, &pose, &free_angle);
-  if (st != Status::kOk) return st;
-  return ik_selected(pose, free_angle, *q);
+  return state_joints(*static_cast<const LatticeSpec*>(context), s, q);
 }
 }  // namespace
 
@@ -171,10 +141,10 @@ std::int32_t table_cell(const Table& t, const LatticeState& s) noexcept {
   if (yaw_off >= g.yaw_length) return -1;
   const std::int32_t pitch = s.i[kAxisPitch], fa = s.i[kAxisFree];
   if (pitch < g.pitch_min || pitch > g.pitch_max || fa < g.free_min || fa > g.free_max) return -1;
-  const std::int32_t rank = roll_rank(g.roll_mask, s.i[kAxisRoll]);
+  const std::int32_t rank = roll_mask_rank(g.roll_mask, s.i[kAxisRoll]);
   if (rank < 0) return -1;
   const std::int32_t n_pitch = g.pitch_max - g.pitch_min + 1;
-  const std::int32_t n_roll = roll_count(g.roll_mask);
+  const std::int32_t n_roll = roll_mask_count(g.roll_mask);
   const std::int32_t n_free = g.free_max - g.free_min + 1;
   return ((yaw_off * n_pitch + (pitch - g.pitch_min)) * n_roll + rank) * n_free + (fa - g.free_min);
 }
@@ -189,25 +159,20 @@ Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region
     const std::uint32_t i = lower_bound_key(t.extra_key, t.extra_count, k);
     if (i >= t.extra_count || t.extra_key[i] != k || t.extra_region[i] == kExtraNotCovered) return Status::kNotCovered;
     const std::uint16_t v = t.extra_region[i];
-    *region = v & static_cast<std::uint16_t>(~kDirectHomePath);
-    if (direct != nullptr) *direct = (v & kDirectHomePath) != 0;
+    *region = region_of_word(v);
+    if (direct != nullptr) *direct = direct_of_word(v);
     return Status::kOk;
   }
   if (static_cast<std::uint32_t>(cell) >= t.cell_count) return Status::kNotCovered;
-  const LatticeAxis& ax = t.spec.axis[kAxisX];
-  const LatticeAxis& ay = t.spec.axis[kAxisY];
-  const LatticeAxis& az = t.spec.axis[kAxisZ];
-  const std::uint32_t code = static_cast<std::uint32_t>(((s.i[kAxisX] - ax.min_index) * ay.count +
-                                                         (s.i[kAxisY] - ay.min_index)) * az.count +
-                                                        (s.i[kAxisZ] - az.min_index));
+  const std::uint32_t code = position_code(t.spec, s);
   std::uint32_t lo = t.cell_begin[cell], hi = t.cell_begin[cell + 1];  // search [lo, hi)
   for (int step = 0; step < kTableMaxSearchSteps && lo < hi; ++step) {
     const std::uint32_t mid = lo + (hi - lo) / 2;
     const std::uint32_t c = t.position_code[mid];
     if (c == code) {
       const std::uint16_t v = t.state_region[mid];
-      *region = v & static_cast<std::uint16_t>(~kDirectHomePath);
-      if (direct != nullptr) *direct = (v & kDirectHomePath) != 0;
+      *region = region_of_word(v);
+      if (direct != nullptr) *direct = direct_of_word(v);
       return Status::kOk;
     }
     if (c < code) lo = mid + 1;
@@ -223,11 +188,11 @@ std::uint32_t table_extra_states(const Table& t, const LatticeState& s, std::uin
   LatticeState lo = s;
   lo.i[kAxisRoll] = 0;
   lo.i[kAxisFree] = 0;
-  const std::uint64_t prefix = extra_order_key(lo) >> 14;
+  const std::uint64_t prefix = extra_pose_prefix(extra_order_key(lo));
   const std::uint32_t i = lower_bound_key(t.extra_key, t.extra_count, extra_order_key(lo));
   std::uint32_t n = 0;
   for (; n < t.max_extra_per_pose && n < kMaxExtraPerPose && i + n < t.extra_count; ++n) {  // bounded: kMaxExtraPerPose
-    if ((t.extra_key[i + n] >> 14) != prefix) break;
+    if (extra_pose_prefix(t.extra_key[i + n]) != prefix) break;
   }
   *first = i;
   return n;

@@ -12,10 +12,16 @@ else()
   set(PAVISE_GTEST GTest::gtest)
 endif()
 
-# Test support: the heap trap and the suite-size flags, shared by every test executable.
+# Test support: the heap trap and the suite-size flags, shared by every test executable. Runtime tests run the
+# checked runtime (Eigen's allocation check armed, src/CMakeLists.txt) when the build has one.
+if(TARGET pavise::runtime_checked)
+  set(PAVISE_TEST_RUNTIME pavise::runtime_checked)
+else()
+  set(PAVISE_TEST_RUNTIME pavise::runtime)
+endif()
 add_library(pavise_test_support STATIC support/alloc_trap.cpp support/test_main.cpp)
 target_include_directories(pavise_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(pavise_test_support PUBLIC pavise::runtime ${PAVISE_GTEST})
+target_link_libraries(pavise_test_support PUBLIC pavise::headers ${PAVISE_GTEST})
 pavise_sanitize(pavise_test_support)
 # Route every C allocation in the test executables through the trap (see support/alloc_trap.cpp).
 target_link_options(pavise_test_support INTERFACE
@@ -29,12 +35,19 @@ if(CMAKE_CROSSCOMPILING_EMULATOR)
   target_compile_definitions(pavise_test_support PRIVATE PAVISE_DEATH_TEST_STYLE="fast")
 endif()
 
-# pavise_add_test(NAME <name> SOURCES <files...> [ARGS <ctest args...>] [LIBS <libs...>] [LABELS <labels...>])
-# Adds a gtest executable linked with the runtime and the test support, and registers it with ctest.
+# pavise_add_test(NAME <name> SOURCES <files...> [HOST] [ARGS <ctest args...>] [LIBS <libs...>] [LABELS <labels...>])
+# Adds a gtest executable linked with the runtime, the tables and the test support, and registers it with ctest.
+# Runtime tests link the checked runtime; HOST tests (they link pavise_host, which carries the release runtime that
+# the host tools use) link the release runtime, so that one executable never holds two builds of the runtime.
 function(pavise_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;ARGS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "HOST" "NAME" "SOURCES;ARGS;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE pavise_test_support ${T_LIBS})
+  if(T_HOST)
+    set(_runtime pavise::runtime)
+  else()
+    set(_runtime ${PAVISE_TEST_RUNTIME})
+  endif()
+  target_link_libraries(${T_NAME} PRIVATE pavise_test_support ${T_LIBS} ${_runtime} pavise::tables)
   pavise_target_warnings(${T_NAME})
   pavise_sanitize(${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} --scale=${PAVISE_TEST_SCALE})
@@ -77,17 +90,18 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
 
   # One-include compile check per public header: each header must stand alone.
-  file(GLOB _pavise_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pavise/*.hpp)
+  file(GLOB_RECURSE _pavise_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+       ${PROJECT_SOURCE_DIR}/include/pavise/*.hpp)
   set(_header_check_sources)
   foreach(h ${_pavise_public_headers})
-    get_filename_component(_n ${h} NAME_WE)
+    string(REGEX REPLACE "[/.]" "_" _n ${h})
     set(_src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${_n}.cpp)
-    file(WRITE ${_src}.in "#include <pavise/${_n}.hpp>\n#include <pavise/${_n}.hpp>\n")
+    file(WRITE ${_src}.in "#include <${h}>\n#include <${h}>\n")
     configure_file(${_src}.in ${_src} COPYONLY)
     list(APPEND _header_check_sources ${_src})
   endforeach()
   add_library(pavise_header_check OBJECT ${_header_check_sources})
-  target_link_libraries(pavise_header_check PRIVATE pavise::runtime)
+  target_link_libraries(pavise_header_check PRIVATE pavise::headers)
   pavise_target_warnings(pavise_header_check)
   target_compile_options(pavise_header_check PRIVATE -fno-exceptions -fno-rtti)
 endif()

@@ -18,7 +18,8 @@ constexpr Status kAllStatuses[] = {
     Status::kOk,           Status::kInvalidInput,      Status::kInvalidSurface, Status::kTableMismatch,
     Status::kMissesSphere, Status::kOutsideCap,        Status::kStartsInside,   Status::kUnreachable,
     Status::kOutsideJointLimits, Status::kDegenerate,  Status::kNotCovered,     Status::kInCollision,
-    Status::kLate,         Status::kBudgetExhausted,   Status::kCapacityExceeded};
+    Status::kLate,         Status::kBudgetExhausted,   Status::kCapacityExceeded, Status::kNotReady,
+    Status::kTableCorrupt};
 
 TEST(Status, EveryStatusHasADistinctNameAndMessage) {
   for (Status a : kAllStatuses) {

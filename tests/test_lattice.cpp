@@ -1,7 +1,7 @@
 // The workspace lattice: key encoding, primitives and wrap, snapping, heuristic, the goal region, next() and the
 // greedy walk. Runtime only (runs under qemu-aarch64 too); every runtime call sits in a NoHeapScope.
-#include <pavise/greedy_search.hpp>
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
+#include <pavise/ctmp/lattice.hpp>
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"

@@ -87,7 +87,7 @@ int run_simulate(SimulateOptions o) {
         ++taken;
       }
     }
-    if (!write_file(o.export_path, pavise_host::replay_json(replay).dump() + "\n")) return 1;
+    if (!write_file(o.export_path, pavise_host::replay_json(replay, 0.01, &pavise::default_table()).dump() + "\n")) return 1;
     std::printf("replay file: %s (%zu throws)\n", o.export_path.c_str(), replay.size());
   }
   // A failed verification is a failed run: the report says which throws.

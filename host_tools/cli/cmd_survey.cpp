@@ -5,7 +5,7 @@
 // docs/tables.md: the runtime IK is built for the URDF's mount, so the goal pose is moved back along its normal by
 // the difference (same wrist pose, same configuration) and FCL checks the robot with the disc where that mount puts it.
 #include <pavise/ik.hpp>
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/robot.hpp>
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,5 @@
-# Install and export rules for the runtime: `find_package(pavise)` + `pavise::runtime` from an installed copy.
+# Install and export rules: `find_package(pavise)` gives pavise::runtime (the release runtime), pavise::tables (the
+# committed tables and their registry) and pavise::headers (what both include) from an installed copy.
 # Everything here is in the install component "pavise_runtime" (cmake --install <build> --component pavise_runtime);
 # tests/consumer/run_consumer_test.cmake checks the result.
 if(NOT PAVISE_INSTALL)
@@ -9,13 +10,12 @@ include(CMakePackageConfigHelpers)
 
 set(PAVISE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pavise)
 
-install(TARGETS pavise_runtime EXPORT paviseTargets
+install(TARGETS pavise_headers pavise_runtime pavise_tables EXPORT paviseTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT pavise_runtime
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/pavise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         COMPONENT pavise_runtime FILES_MATCHING PATTERN "*.hpp")
-# The generated tables' headers: the runtime includes them by bare name (the build adds gen/ to the include path,
-# the installed target adds include/pavise/gen).
+# The generated headers, included as <pavise/gen/NAME.hpp> (the build tree copies them to the same shape).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pavise/gen
         COMPONENT pavise_runtime FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
 install(EXPORT paviseTargets NAMESPACE pavise:: DESTINATION ${PAVISE_INSTALL_CMAKEDIR} COMPONENT pavise_runtime)

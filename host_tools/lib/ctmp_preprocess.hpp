@@ -4,7 +4,7 @@
 //! explicitly verified membership, and per-region greedy chain bounds. Robot-independent: validity, edges and the
 //! home planner come in through CtmpOracle; the greedy step is the runtime's own pavise::greedy_next.
 
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/types.hpp>
 
 #include <cstdint>

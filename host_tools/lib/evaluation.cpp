@@ -1,8 +1,8 @@
 #include "evaluation.hpp"
 
-#include <pavise/greedy_search.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
 #include <pavise/ik.hpp>
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/trajectory.hpp>
 

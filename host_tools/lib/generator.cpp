@@ -2,7 +2,7 @@
 // lookup index, an end-to-end re-verification through the runtime's own lookup and greedy walk, and emission.
 #include "generator.hpp"
 
-#include <pavise/greedy_search.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
 #include <pavise/planner.hpp>
@@ -42,14 +42,7 @@ constexpr const char* kGeneratorVersion = "pavise-generate 1";
 // Joint-space helpers shared by every check: continuous joints take the short way, exactly as the runtime
 // planner unwraps consecutive waypoints.
 using pavise::robot::unwrap_toward;
-
-Status state_joints(const pavise::LatticeSpec& spec, const LatticeState& s, JointVector* q) {
-  pavise::Pose pose;
-  double fa = 0.0;
-  const Status st = pavise::state_to_pose(spec, s, &pose, &fa);
-  if (st != Status::kOk) return st;
-  return pavise::ik_selected(pose, fa, *q);
-}
+using pavise::state_joints;  // the runtime's one state -> joints rule (ctmp/table_index.hpp)
 
 int yaw_index(int deg) { return ((deg / 10) % 36 + 36) % 36; }
 int pitch_index(int deg) { return (deg + 90) / 10; }

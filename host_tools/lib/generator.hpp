@@ -1,7 +1,7 @@
 #pragma once
 // The table generator (issue 4): covers the goal region G_S with verified subregions for one home configuration
 // and emits the result as a constant C++ table into gen/ (docs/tables.md). Host only.
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/table.hpp>
 #include <pavise/types.hpp>
 

@@ -4,7 +4,6 @@
 #include <pavise/landing.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/status.hpp>
-#include <pavise/tables.hpp>
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -213,7 +212,7 @@ json replay_body_json(const std::string& urdf_path) {
   return body;
 }
 
-nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt) {
+nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt, const pavise::Table* empty_table) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::runtime_error("replay: dt must be positive");
   json j;
   j["schema"] = "pavise-replay";
@@ -235,8 +234,8 @@ nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt) {
   for (const ReplayThrow& r : throws)
     if (r.table != nullptr && !tables.contains(r.table->name)) tables[r.table->name] = table_json(*r.table);
   if (throws.empty()) {
-    // Still a drawable document: the surface and home of the first registered table.
-    if (pavise::table_count() > 0) tables[pavise::table_at(0)->name] = table_json(*pavise::table_at(0));
+    // Still a drawable document: the surface and home of the table the caller names.
+    if (empty_table != nullptr) tables[empty_table->name] = table_json(*empty_table);
   }
   j["tables"] = tables;
   const std::string first = throws.empty() ? (tables.empty() ? std::string() : tables.begin().key())

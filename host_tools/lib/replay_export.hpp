@@ -42,8 +42,9 @@ struct ReplayThrow {
 
 //! The export document (schema "pavise-replay", version 1): surface, robot geometry, and per throw the object's
 //! flight and the arm's motion sampled every `dt` seconds [s]. Throws std::runtime_error if the URDF cannot be read
-//! or dt is not positive.
-nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt = 0.01);
+//! or dt is not positive. With no throws, the document still draws the surface and home of `empty_table` (if given).
+nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt = 0.01,
+                           const pavise::Table* empty_table = nullptr);
 
 //! The static robot body (see above) from a URDF (empty path: default_urdf_path()). Throws std::runtime_error if
 //! the file cannot be parsed.

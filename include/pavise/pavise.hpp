@@ -1,6 +1,7 @@
 #pragma once
 //! @file pavise.hpp
-//! Umbrella header: the whole public runtime API.
+//! Umbrella header: the whole public runtime API (the CTMP internals in pavise/ctmp/ come with planner.hpp; the
+//! committed tables are declared in pavise/tables.hpp, target pavise::tables).
 
 #include <pavise/version.hpp>
 #include <pavise/status.hpp>
@@ -12,8 +13,6 @@
 #include <pavise/robot.hpp>
 #include <pavise/kinematics.hpp>
 #include <pavise/ik.hpp>
-#include <pavise/lattice.hpp>
-#include <pavise/greedy_search.hpp>
 #include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
 #include <pavise/planner.hpp>

@@ -5,11 +5,13 @@
 //! return the plan whose shield arrives earliest. Heap-free; every loop bounded by a named constant, so the work
 //! of one call is bounded by the table's proven bounds (docs/planner.md).
 //!
-//! Footprint: Plan is ~6.3 KiB; plan_block uses one further Trajectory and GreedyChain of scratch (~6 KiB stack).
+//! Footprint: Plan is ~6.3 KiB; Planner ~1 KiB; Planner::plan uses one further Trajectory and GreedyChain of
+//! scratch (~6 KiB stack).
 
-#include <pavise/greedy_search.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
+#include <pavise/ctmp/lattice.hpp>
+#include <pavise/ctmp/table_index.hpp>
 #include <pavise/landing.hpp>
-#include <pavise/lattice.hpp>
 #include <pavise/status.hpp>
 #include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
@@ -73,15 +75,53 @@ struct Plan {
   PlanWork work{};
 };
 
-//! Plans a block of `object` with `table`. Statuses: kOk; kLate (a plan, but the shield arrives after the
-//! object); kMissesSphere / kOutsideCap / kStartsInside (nothing to block); kNotCovered (no candidate covered);
-//! kInvalidInput (NaN, Inf, absurd magnitudes); kTableMismatch (table from another schema or robot model);
-//! kCapacityExceeded / kBudgetExhausted (a table broke its own proven bounds; never for a table that validates).
-Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept;
+//! The planner (paper Algorithm 1 on one table), in the style of a solver workspace: set up once with a table and
+//! options (the table validated once, its goal region, heuristic, home and limits built once), then plan many
+//! times. Holds no pointer into itself, so it may be copied; it refers to the table, which must outlive it (the
+//! generated tables are constants with static storage). Footprint: about 1 KiB. plan() is const and reentrant.
+class Planner {
+ public:
+  //! Sets the planner up for `table` and `options`. kOk; kTableMismatch (a table from another schema or robot
+  //! model, or one that exceeds the planner's capacities); kInvalidInput (non-positive or non-finite limits or
+  //! blend deviation). On failure the planner is not ready and plan() returns kNotReady.
+  Status setup(const Table& table, const PlanOptions& options = PlanOptions{}) noexcept;
 
-//! The goal candidates for a landing, in examination order (best orientation first). Exposed for tests and the
-//! coverage measurement. Returns the number written (<= kMaxCandidates).
+  //! True after a successful setup.
+  bool ready() const noexcept { return table_ != nullptr; }
+
+  //! Plans a block of `object`. Statuses: kOk; kLate (a plan, but the shield arrives after the object);
+  //! kMissesSphere / kOutsideCap / kStartsInside (nothing to block); kNotCovered (no candidate covered);
+  //! kInvalidInput (NaN, Inf, absurd magnitudes, null out); kNotReady (no successful setup); kTableCorrupt /
+  //! kCapacityExceeded (the table's data broke its own proven bounds: never for an unaltered table).
+  Status plan(const ObjectState& object, Plan* out) const noexcept;
+
+  //! The goal candidates for a landing, in examination order (best orientation first): returns the number written
+  //! to out[0 .. capacity) (<= kMaxCandidates; 0 when not ready). Exposed for tests and coverage measurements.
+  std::size_t goal_candidates(const LandingPrediction& landing, LatticeState* out, std::size_t capacity) const noexcept;
+
+  const Table* table() const noexcept { return table_; }             //!< nullptr when not ready
+  const PlanOptions& options() const noexcept { return options_; }
+  const JointLimits& limits() const noexcept { return limits_; }     //!< the limits plans are timed with
+  const JointVector& home() const noexcept { return home_; }         //!< [rad] where every plan starts
+  const TableGoal& goal() const noexcept { return goal_; }           //!< the table's G_S
+  const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
+
+ private:
+  const Table* table_ = nullptr;
+  PlanOptions options_{};
+  JointLimits limits_{};
+  JointVector home_ = JointVector::Zero();
+  TableGoal goal_{};
+  Heuristic heuristic_{};
+};
+
+//! The goal candidates of a landing on a table, in examination order (Planner::goal_candidates without the setup:
+//! the generator calls it on a table it is still building). Returns the number written (<= kMaxCandidates).
 std::size_t goal_candidates(const Table& table, const LandingPrediction& landing, LatticeState* out,
                             std::size_t capacity) noexcept;
+
+//! One-shot convenience: Planner::setup then Planner::plan (sets the table up on every call: a loop should keep a
+//! Planner). Statuses: those of both; a setup failure is also written to out->status.
+Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept;
 
 }  // namespace pavise

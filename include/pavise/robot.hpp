@@ -5,7 +5,7 @@
 
 #include <pavise/types.hpp>
 
-#include "pr2_constants.hpp"
+#include <pavise/gen/pr2_constants.hpp>
 
 #include <cmath>
 #include <cstddef>

@@ -17,6 +17,7 @@ enum class Status : std::uint8_t {
   kInvalidInput = 10,        //!< NaN, Inf, or a value outside the documented range (see docs/status.md).
   kInvalidSurface = 11,      //!< The protective surface itself is malformed (radius <= 0, half-angle outside (0, pi]).
   kTableMismatch = 12,       //!< A table was built for a different schema or robot model.
+  kNotReady = 13,            //!< An object was used before a successful setup (e.g. Planner::setup).
 
   // --- landing prediction ----------------------------------------------------------------------------------------
   kMissesSphere = 20,        //!< The parabola never enters the sphere for t > 0.
@@ -30,10 +31,12 @@ enum class Status : std::uint8_t {
 
   // --- planning --------------------------------------------------------------------------------------------------
   kNotCovered = 40,          //!< No subregion of the table covers any goal candidate.
-  kInCollision = 41,         //!< The goal configuration is in collision (not part of the verified goal set).
+  kInCollision = 41,         //!< A configuration or motion collides with the robot's body (runtime motion check).
   kLate = 42,                //!< A plan was found, but the shield arrives after the object does.
-  kBudgetExhausted = 43,     //!< A named compile-time bound was hit (a table violated its own proven bound).
+  kBudgetExhausted = 43,     //!< A named compile-time work bound was hit before the call finished.
   kCapacityExceeded = 44,    //!< A fixed-capacity output could not hold the result.
+  kTableCorrupt = 45,        //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
+                             //!< walk that misses its attractor, an index out of range): altered flash, not physics.
 };
 
 //! A short, constant English description of a status; never null. Unknown values give "unknown status".

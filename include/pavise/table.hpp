@@ -18,8 +18,8 @@
 //! planner finds the extra states of one landing cell and orientation with one bounded binary search. 10 bytes
 //! per extra state.
 
-#include <pavise/lattice.hpp>
-#include <pavise/greedy_search.hpp>
+#include <pavise/ctmp/lattice.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
 #include <pavise/status.hpp>
 
 #include <cstddef>
@@ -42,6 +42,15 @@ inline constexpr std::uint16_t kExtraNotCovered = 0x7FFFu;
 inline constexpr std::uint32_t kMaxExtraPerPose = 3;
 //! Extra goal states a table can hold (kTableMaxSearchSteps probes find any of them).
 inline constexpr std::uint32_t kMaxExtraStates = 65536;
+
+//! The region word of a covered state (Table::state_region, Table::extra_region): region index | kDirectHomePath.
+constexpr std::uint16_t region_word(std::uint32_t region, bool direct) noexcept {
+  return static_cast<std::uint16_t>((region & kMaxTableRegions) | (direct ? kDirectHomePath : 0u));
+}
+//! The region index of a region word.
+constexpr std::uint32_t region_of_word(std::uint16_t word) noexcept { return word & kMaxTableRegions; }
+//! Whether a region word marks the verified straight segment home -> state.
+constexpr bool direct_of_word(std::uint16_t word) noexcept { return (word & kDirectHomePath) != 0; }
 
 //! One subregion. Footprint: 16 bytes.
 struct TableRegion {
@@ -107,53 +116,12 @@ struct Table {
   std::uint32_t max_extra_per_pose;  //!< most extra states sharing one (position, yaw, pitch), <= kMaxExtraPerPose
 };
 
-//! Sort key of an extra goal state, most significant first: yaw 6 | pitch 6 | x+512 10 | y+512 10 | z+512 10 |
-//! roll 6 | free angle 8 (56 bits). The states of one (position, yaw, pitch) are contiguous.
-std::uint64_t extra_order_key(const LatticeState& s) noexcept;
-
-//! G_S of a table: its cap window plus its extra goal states. The generator's preprocessing and the runtime's
-//! query use this one predicate. Footprint: ~460 bytes.
-struct TableGoal {
-  CapGoalRegion cap{};
-  const std::uint64_t* extra_key = nullptr;  //!< ascending extra_order_key values
-  std::uint32_t extra_count = 0;
-  //! The predicate view (context = this; the object must outlive it).
-  GoalPredicate predicate() const noexcept;
-};
-
-//! Membership of G_S: cap_goal_contains, or s is one of the extra states (a bounded binary search).
-bool table_goal_contains(const TableGoal& goal, const LatticeState& s) noexcept;
-
-//! Checks a table against this build: schema, robot model hashes, array sizes and bounds. kTableMismatch or kOk.
+//! Checks a table against this build: schema, robot model hashes, array sizes and the planner's capacities.
+//! kOk, or kTableMismatch. This checks the table's shape, not every entry: a table whose data contradicts its own
+//! proofs (it cannot, unless its flash was altered) makes a planning call return kTableCorrupt.
 Status validate_table(const Table& table) noexcept;
-
-//! The G_S of a table, rebuilt from its plain numbers (kInvalidInput if they are malformed).
-Status table_goal_region(const Table& table, CapGoalRegion* out) noexcept;
-
-//! The full G_S of a table (cap window + extra states): kOk, or kInvalidInput if the table is malformed.
-Status table_goal(const Table& table, TableGoal* out) noexcept;
 
 //! The table's home configuration (Table::home_joints) as a joint vector [rad].
 JointVector table_home(const Table& table) noexcept;
-
-//! The joint map of the kJoint metric: a state's configuration by the runtime IK rule (state_to_pose, then
-//! ik_selected). `spec` must outlive the map. The generator builds its joint-metric tables with this same function.
-JointMap ik_joint_map_of(const LatticeSpec& spec) noexcept;
-
-//! The heuristic of a table. The kJoint metric maps states with the runtime IK rule (ik_selected).
-Heuristic table_heuristic(const Table& table) noexcept;
-
-//! The orientation cell of a state in the table's directory, or -1 if the state lies outside the table's window.
-std::int32_t table_cell(const Table& table, const LatticeState& s) noexcept;
-
-//! The subregion that verified state s: kOk with *region set (and *direct, if given, telling whether the straight
-//! segment home -> s was verified), kNotCovered if the table does not cover s, or kInvalidInput for a state
-//! outside the lattice. At most kTableMaxSearchSteps probes (the window index, or the extra states for a state
-//! outside the window).
-Status table_lookup(const Table& table, const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) noexcept;
-
-//! The extra goal states with the position, yaw and pitch of s (any roll and free angle): returns how many there
-//! are (<= kMaxExtraPerPose) and sets *first to the index of the first one in extra_key. One bounded binary search.
-std::uint32_t table_extra_states(const Table& table, const LatticeState& s, std::uint32_t* first) noexcept;
 
 }  // namespace pavise

@@ -6,7 +6,7 @@
 #include <pavise/robot.hpp>
 #include <pavise/types.hpp>
 
-#include "pr2_constants.hpp"
+#include <pavise/gen/pr2_constants.hpp>
 
 #include <cmath>
 #include <cstddef>

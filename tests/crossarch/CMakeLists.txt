@@ -4,7 +4,7 @@
 include(PaviseWarnings)
 
 add_executable(test_crossarch_digest ${PROJECT_SOURCE_DIR}/tests/test_crossarch_digest.cpp)
-target_link_libraries(test_crossarch_digest PRIVATE pavise::runtime)
+target_link_libraries(test_crossarch_digest PRIVATE pavise::runtime pavise::tables)
 pavise_target_warnings(test_crossarch_digest)
 pavise_sanitize(test_crossarch_digest)
 # A stage joins the digest once its public header and its source both exist (PAVISE_DIGEST_HAS_<STAGE>); the

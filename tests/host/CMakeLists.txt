@@ -3,25 +3,25 @@
 # ---- robot: FK/IK against KDL (chain from the URDF via kdl_parser), generated constants up to date ---------------
 find_package(orocos_kdl REQUIRED)
 find_package(kdl_parser REQUIRED)
-pavise_add_test(NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
+pavise_add_test(HOST NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
                 LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} LABELS host)
 target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
-pavise_add_test(NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
 
 # ---- CTMP preprocessing core on synthetic worlds (toy oracles; no robot) ----------------------------------------
-pavise_add_test(NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)
 
 # ---- collision world (FCL primitives from the URDF, ACM, segment checks) ------------------------------------------
-pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host fcl LABELS host)
+pavise_add_test(HOST NAME test_collision SOURCES test_collision.cpp LIBS pavise_host fcl LABELS host)
 
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
-pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
 
 # ---- tables: the committed regression patch is what the generator makes now (any thread count) -------------------
-pavise_add_test(NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
 
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
-pavise_add_test(NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)
 
 # ---- the 3D replay page in headless Chromium: export -> page -> screenshot not blank (node, npm ci in host_tools/replay)
 find_program(PAVISE_NODE node)

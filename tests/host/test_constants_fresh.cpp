@@ -2,7 +2,7 @@
 // single source of truth), and the emitter must refuse models the closed-form IK cannot follow.
 #include "emit_constants.hpp"
 
-#include "pr2_constants.hpp"
+#include <pavise/gen/pr2_constants.hpp>
 
 #include <gtest/gtest.h>
 

@@ -5,8 +5,8 @@
 // two threads, (d) a failed home plan never makes an attractor, (e) the r_max cap bounds every chain.
 #include "ctmp_preprocess.hpp"
 
-#include <pavise/greedy_search.hpp>
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/greedy_search.hpp>
+#include <pavise/ctmp/lattice.hpp>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 //! shared greedy successor (lattice.hpp greedy_next) to the attractor of the goal's subregion.
 
 #include <pavise/fixed_vector.hpp>
-#include <pavise/lattice.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/status.hpp>
 
 #include <cstddef>

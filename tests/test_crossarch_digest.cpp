@@ -26,6 +26,10 @@
 #include <pavise/robot.hpp>
 #include <pavise/tables.hpp>
 #endif
+#if defined(PAVISE_DIGEST_HAS_RETIMING)
+#include <pavise/retiming.hpp>
+#include <pavise/robot.hpp>
+#endif
 
 #include <cmath>
 #include <cstdint>
@@ -293,6 +297,68 @@ void section_planner(Recorder& r) {
 }
 #endif
 
+#if defined(PAVISE_DIGEST_HAS_RETIMING)
+// Retiming from seeded moving states: PR2 or random limits, velocities anywhere up to (and at) the limit, goals
+// far, near, at the braking point (where the double-double evaluation decides the direction) or behind it; some
+// with a requested later arrival. Every phase, range and a few samples, including past the end.
+void section_retiming(Recorder& r) {
+  Rng rng(0x524554494D494E47ull);
+  static pavise::RetimedTrajectory tr;
+  for (int i = 0; i < 400; ++i) {
+    pavise::JointLimits limits;
+    limits.max_velocity = pavise::robot::moveit_max_velocity();
+    limits.max_acceleration = pavise::robot::moveit_max_acceleration();
+    const bool random_limits = (i % 2) == 1;
+    pavise::JointVector q0, v0, goal;
+    for (int j = 0; j < pavise::kArmJoints; ++j) {
+      if (random_limits) {
+        limits.max_velocity(j) = rng.uniform(0.1, 4.0);
+        limits.max_acceleration(j) = rng.uniform(0.1, 10.0);
+      }
+      const double vmax = limits.max_velocity(j), a = limits.max_acceleration(j);
+      q0(j) = rng.uniform(-3.0, 3.0);
+      const int kind = static_cast<int>(rng.next() % 6);
+      v0(j) = kind == 0 ? vmax : (kind == 1 ? -vmax : rng.uniform(-vmax, vmax));
+      const double brake = v0(j) * (v0(j) < 0.0 ? -v0(j) : v0(j)) / (2.0 * a);
+      const int where = static_cast<int>(rng.next() % 5);
+      const double d = where == 0   ? brake
+                       : where == 1 ? brake * rng.uniform(0.0, 1.0)
+                       : where == 2 ? -brake * rng.uniform(0.0, 2.0)
+                       : where == 3 ? rng.uniform(-0.05, 0.05)
+                                    : rng.uniform(-4.0, 4.0);
+      goal(j) = q0(j) + d;
+    }
+    const double later = (i % 3) == 0 ? rng.uniform(0.0, 8.0) : 0.0;
+    double minimum = 0.0;
+    r.add(pavise::minimum_retime_duration(q0, v0, goal, limits, minimum));
+    r.add(minimum);
+    r.add(pavise::retime(q0, v0, goal, limits, later, tr));
+    r.add(tr.duration);
+    for (int j = 0; j < pavise::kArmJoints; ++j) {
+      r.add(tr.minimum_duration(j));
+      r.add(tr.lowest(j));
+      r.add(tr.highest(j));
+      r.add(tr.peak_speed(j));
+      for (const pavise::RetimePhase& p : tr.phases[static_cast<std::size_t>(j)]) {
+        r.add(p.begin);
+        r.add(p.position);
+        r.add(p.velocity);
+        r.add(p.acceleration);
+      }
+    }
+    for (double f : {0.0, 0.1, 0.37, 0.5, 0.81, 0.999, 1.0, 1.2}) {
+      pavise::TrajectorySample s;
+      r.add(pavise::sample(tr, f * tr.duration, s));
+      for (int j = 0; j < pavise::kArmJoints; ++j) {
+        r.add(s.position(j));
+        r.add(s.velocity(j));
+        r.add(s.acceleration(j));
+      }
+    }
+  }
+}
+#endif
+
 struct Section {
   const char* name;
   void (*run)(Recorder&);
@@ -309,6 +375,9 @@ constexpr Section kSections[] = {
 #if defined(PAVISE_DIGEST_HAS_PLANNER)
     {"kinematics", section_kinematics},
     {"planner", section_planner},
+#endif
+#if defined(PAVISE_DIGEST_HAS_RETIMING)
+    {"retiming", section_retiming},
 #endif
 };
 

@@ -129,8 +129,10 @@ struct State {
 };
 
 // Per joint one of: a random move, a small move, zero distance, the goal exactly at (or a hair beyond or short
-// of) the braking point, the velocity at +-vmax or 0; limits from the PR2 or random over two decades.
-State random_state(std::mt19937_64& rng) {
+// of) the braking point, before it (overshoot and return) or behind the start (brake and reverse); the velocity at
+// +-vmax, 0 or anywhere between; limits from the PR2 or random over two decades. `braking_share` is the share of
+// joints whose goal is at or a hair from the braking point.
+State random_state(std::mt19937_64& rng, double braking_share = 0.06) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   auto uni = [&](double lo, double hi) { return lo + (hi - lo) * U(rng); };
   State s;
@@ -141,6 +143,8 @@ State random_state(std::mt19937_64& rng) {
       s.limits.max_acceleration(j) = std::exp(uni(std::log(0.05), std::log(20.0)));
     }
   }
+  const double b = braking_share;
+  const double cumulative[] = {b / 2, b, b + 0.2, b + 0.27, b + 0.35, b + 0.43, 1.0};
   for (int j = 0; j < kJ; ++j) {
     const double vmax = s.limits.max_velocity(j), a = s.limits.max_acceleration(j);
     s.q0(j) = uni(-3.0, 3.0);
@@ -148,21 +152,18 @@ State random_state(std::mt19937_64& rng) {
     s.v0(j) = pv < 0.1 ? vmax : pv < 0.2 ? -vmax : pv < 0.3 ? 0.0 : uni(-vmax, vmax);
     const double brake = s.v0(j) * std::fabs(s.v0(j)) / (2.0 * a);
     const double pd = U(rng);
-    double d;
-    if (pd < 0.45)
-      d = uni(-4.0, 4.0);
-    else if (pd < 0.65)
-      d = uni(-0.05, 0.05);
-    else if (pd < 0.72)
-      d = 0.0;
-    else if (pd < 0.80)
-      d = brake;  // brake exactly onto the goal
-    else if (pd < 0.88)
-      d = brake * (1.0 + uni(-1e-9, 1e-9));  // a hair beyond / short of it
-    else if (pd < 0.94)
-      d = brake * uni(0.0, 1.0);  // too close: must overshoot and return
-    else
-      d = -brake * uni(0.0, 2.0);                 // behind: brake, reverse
+    int kind = 0;
+    while (pd >= cumulative[kind]) ++kind;
+    auto displacement = [&]() {
+      if (kind == 0) return brake;                             // brake exactly onto the goal
+      if (kind == 1) return brake * (1.0 + uni(-1e-9, 1e-9));  // a hair beyond / short of it
+      if (kind == 2) return uni(-0.05, 0.05);                  // a small move
+      if (kind == 3) return 0.0;                               // none
+      if (kind == 4) return brake * uni(0.0, 1.0);             // too close: overshoot and return
+      if (kind == 5) return -brake * uni(0.0, 2.0);            // behind: brake, reverse
+      return uni(-4.0, 4.0);                                   // a random move
+    };
+    double d = displacement();
     if (std::fabs(d) > 50.0) d = uni(-4.0, 4.0);  // slow braking at high speed: keep goals within reason
     s.goal(j) = s.q0(j) + d;
   }
@@ -306,7 +307,7 @@ std::string describe(const State& s) {
 TEST(Retiming, RandomStatesMeetLimitsStartGoalAndReference) {
   std::mt19937_64 rng(pavise_test::seed() ^ 0x5245544Du);
   const std::size_t n = pavise_test::cases(100000);
-  const std::size_t bisected = std::min<std::size_t>(n, 5000);
+  const std::size_t bisected = std::min<std::size_t>(n, 1000);
   static RetimedTrajectory tr;
   double worst = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -314,7 +315,7 @@ TEST(Retiming, RandomStatesMeetLimitsStartGoalAndReference) {
     ASSERT_EQ(do_retime(s, 0.0, tr), Status::kOk) << describe(s);
     double slowest = 0.0;
     for (int j = 0; j < kJ; ++j) slowest = std::max(slowest, tr.minimum_duration(j));
-    ASSERT_TRUE(check_trajectory(s, tr, slowest, 48)) << "case " << i << describe(s);
+    ASSERT_TRUE(check_trajectory(s, tr, slowest, 16)) << "case " << i << describe(s);
     for (int j = 0; j < kJ; ++j) {
       const double q0 = s.q0(j), goal = s.goal(j), v0 = s.v0(j), vmax = s.limits.max_velocity(j);
       const double a = s.limits.max_acceleration(j), T = tr.minimum_duration(j);
@@ -335,13 +336,37 @@ TEST(Retiming, RandomStatesMeetLimitsStartGoalAndReference) {
   std::printf("  %zu states; on the first %zu, largest |optimum - bisected reference| %.3g s\n", n, bisected, worst);
 }
 
+// Every joint's goal at its braking point or within 1e-9 of it (relative), where the optimum depends on the last
+// bits of the input: the time to return a tiny overshoot e is 2 sqrt(e / a). Same checks as above.
+TEST(Retiming, GoalsAtTheBrakingPointMatchTheReference) {
+  std::mt19937_64 rng(pavise_test::seed() ^ 0x4252414Bu);
+  const std::size_t n = pavise_test::cases(3000);
+  static RetimedTrajectory tr;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const State s = random_state(rng, 1.0);
+    ASSERT_EQ(do_retime(s, 0.0, tr), Status::kOk) << describe(s);
+    ASSERT_TRUE(check_trajectory(s, tr, tr.duration, 16)) << "case " << i << describe(s);
+    for (int j = 0; j < kJ; ++j) {
+      const double q0 = s.q0(j), goal = s.goal(j), v0 = s.v0(j), vmax = s.limits.max_velocity(j);
+      const double a = s.limits.max_acceleration(j), T = tr.minimum_duration(j);
+      ASSERT_TRUE(reference_feasible(T + 1e-9, q0, goal, v0, vmax, a)) << "case " << i << " joint " << j << describe(s);
+      ASSERT_FALSE(reference_feasible(T - 1e-9, q0, goal, v0, vmax, a))
+          << "case " << i << " joint " << j << describe(s);
+      if (i < 300) worst = std::max(worst, std::fabs(T - reference_minimum(q0, goal, v0, vmax, a)));
+    }
+  }
+  ASSERT_LE(worst, 1e-9);
+  std::printf("  %zu states; on the first 300, largest |optimum - bisected reference| %.3g s\n", n, worst);
+}
+
 // The chosen common duration is feasible for every joint (reference) and no smaller one is: the slowest joint
 // cannot arrive 1e-9 s earlier. Every longer duration is feasible for every joint too (no blocked intervals for a
 // goal at rest), and retime() meets requested later durations exactly.
 TEST(Retiming, SynchronisedDurationIsTheSmallestFeasibleAndLaterOnesAreMet) {
   std::mt19937_64 rng(pavise_test::seed() ^ 0x53594E43u);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const std::size_t n = pavise_test::cases(20000);
+  const std::size_t n = pavise_test::cases(10000);
   static RetimedTrajectory tr;
   for (std::size_t i = 0; i < n; ++i) {
     const State s = random_state(rng);

@@ -100,10 +100,9 @@ Profile fastest(double q0, double goal, double v0, double vmax, double a) noexce
 
 double total(const Profile& p) noexcept { return p.t1 + p.t2 + p.t3; }
 
-// The profile of one joint arriving exactly at T > its optimum, with the largest acceleration and the cruise
+// The profile of one joint arriving exactly at T > its optimum `p`, with the largest acceleration and the cruise
 // velocity lowered (Reflexxes Type II-style synchronisation).
-Profile stretched(double q0, double goal, double v0, double vmax, double a, double T) noexcept {
-  Profile p = normalise(q0, goal, v0, a);
+Profile stretched(Profile p, double vmax, double a, double T) noexcept {
   const double u = p.u;
   double c = 0.0;
   if (u > 0.0 && a * u * T > p.vp2) {
@@ -145,12 +144,13 @@ Status check(const JointVector& q0, const JointVector& v0, const JointVector& go
   return Status::kOk;
 }
 
-// Per-joint optima and their maximum; inputs already checked.
+// Per-joint optimal profiles, their durations and the largest; inputs already checked.
 double optima(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
-              JointVector& each) noexcept {
+              std::array<Profile, kArmJoints>& best, JointVector& each) noexcept {
   double slowest = 0.0;
   for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
-    const Profile p = fastest(q0(j), goal(j), v0(j), limits.max_velocity(j), limits.max_acceleration(j));
+    Profile& p = best[static_cast<std::size_t>(j)];
+    p = fastest(q0(j), goal(j), v0(j), limits.max_velocity(j), limits.max_acceleration(j));
     each(j) = total(p);
     if (each(j) > slowest) slowest = each(j);
   }
@@ -213,25 +213,29 @@ Status minimum_retime_duration(const JointVector& q0, const JointVector& v0, con
   duration = 0.0;
   const Status st = check(q0, v0, goal, limits);
   if (st != Status::kOk) return st;
+  std::array<Profile, kArmJoints> best;
   JointVector each;
-  duration = optima(q0, v0, goal, limits, each);
+  duration = optima(q0, v0, goal, limits, best, each);
   return Status::kOk;
 }
 
 Status retime(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
               double minimum_duration, RetimedTrajectory& out) noexcept {
-  reset(out);
-  const Status st = check(q0, v0, goal, limits);
-  if (st != Status::kOk) return st;
-  if (!(minimum_duration >= 0.0 && minimum_duration <= kMaxRetimeDuration)) return Status::kInvalidInput;
-  const double slowest = optima(q0, v0, goal, limits, out.minimum_duration);
+  if (check(q0, v0, goal, limits) != Status::kOk ||
+      !(minimum_duration >= 0.0 && minimum_duration <= kMaxRetimeDuration)) {
+    reset(out);
+    return Status::kInvalidInput;
+  }
+  // Every field of `out` is written below.
+  std::array<Profile, kArmJoints> best;
+  const double slowest = optima(q0, v0, goal, limits, best, out.minimum_duration);
   const double T = minimum_duration > slowest ? minimum_duration : slowest;
   for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
-    const double vmax = limits.max_velocity(j), a = limits.max_acceleration(j);
+    const double a = limits.max_acceleration(j);
     // A joint whose optimum is the common duration keeps its optimal profile exactly (solving for c there would
     // meet the double root of the quadratic, where rounding is amplified).
-    const Profile p = out.minimum_duration(j) == T ? fastest(q0(j), goal(j), v0(j), vmax, a)
-                                                   : stretched(q0(j), goal(j), v0(j), vmax, a, T);
+    const Profile& opt = best[static_cast<std::size_t>(j)];
+    const Profile p = out.minimum_duration(j) == T ? opt : stretched(opt, limits.max_velocity(j), a, T);
     emit(p, j, q0(j), v0(j), goal(j), a, T, out);
   }
   out.goal = goal;

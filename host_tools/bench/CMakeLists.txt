@@ -28,3 +28,6 @@ pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS pavise_host ${kdl_p
 target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 # plan_block latency p50/p99/max on the default table (a harness, not Google Benchmark: percentiles over throws).
 pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws=200)
+# Retiming from a moving state: per-call p50/p99/max pass + Google Benchmarks (bar: <= 2 us per 7-joint retime).
+pavise_add_benchmark(NAME bench_retiming SOURCES bench_retiming.cpp
+                     SMOKE_ARGS --states=64 --rounds=1 --benchmark_min_time=0.001)

@@ -15,4 +15,5 @@
 #include <pavise/ik.hpp>
 #include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
+#include <pavise/retiming.hpp>
 #include <pavise/planner.hpp>

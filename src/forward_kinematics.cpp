@@ -52,7 +52,9 @@ Pose torso_pose() noexcept {
   return t;
 }
 
-Status wrist_pose_in_torso(const JointVector& q, Pose& wrist) noexcept {
+Status wrist_pose_in_torso(const JointVector& q, Pose* wrist_ptr) noexcept {
+  if (wrist_ptr == nullptr) return Status::kInvalidInput;
+  Pose& wrist = *wrist_ptr;
   if (!valid_joints(q)) return Status::kInvalidInput;
   Mat3 r = Mat3::Identity();
   Vec3 p = Vec3::Zero();
@@ -62,7 +64,9 @@ Status wrist_pose_in_torso(const JointVector& q, Pose& wrist) noexcept {
   return Status::kOk;
 }
 
-Status shield_pose(const JointVector& q, Pose& shield) noexcept {
+Status shield_pose(const JointVector& q, Pose* shield_ptr) noexcept {
+  if (shield_ptr == nullptr) return Status::kInvalidInput;
+  Pose& shield = *shield_ptr;
   if (!valid_joints(q)) return Status::kInvalidInput;
   Mat3 r = Mat3::Identity();
   Vec3 p = detail::torso_origin();
@@ -77,7 +81,9 @@ Status shield_pose(const JointVector& q, Pose& shield) noexcept {
   return Status::kOk;
 }
 
-Status arm_poses(const JointVector& q, ArmPoses& out) noexcept {
+Status arm_poses(const JointVector& q, ArmPoses* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  ArmPoses& out = *out_ptr;
   if (!valid_joints(q)) return Status::kInvalidInput;
   Mat3 r = Mat3::Identity();
   Vec3 p = detail::torso_origin();

@@ -122,26 +122,23 @@ std::size_t select_ik_solution(const FixedVector<JointVector, kMaxIkSolutions>& 
 namespace {
 
 // The closed form proper; the caller has validated the pose and the free angle is finite.
-Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) noexcept {
-  out.solutions.clear();
-  out.selected = 0;
-  if (!within(2, free_angle)) return out.status = Status::kOutsideJointLimits;
+// Stage 1: the elbow angle. h = K + L c4, and (K + L c4)^2 = (d3 + d5 c4)^2 + d5^2 c3^2 (1 - c4^2) - wz^2, a
+// quadratic in c4 = cos(q4); its real roots, larger first (the less bent elbow).
+struct ElbowRoots {
+  double k = 0.0, l = 0.0;                 // h = k + l c4
+  double roots[kElbowRoots] = {0.0, 0.0};  // c4 values, larger first
+  int count = 0;
+};
 
-  const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
+ElbowRoots elbow_roots(const Vec3& w, double c3, double s3) noexcept {
   const double wz = w.z();
   const double wxy2 = w.x() * w.x() + w.y() * w.y();
-  const double s3 = std::sin(free_angle);
-  const double c3 = std::cos(free_angle);
-
-  // h = K + L c4, and (K + L c4)^2 = (d3 + d5 c4)^2 + d5^2 c3^2 (1 - c4^2) - wz^2.
-  const double k = (wxy2 + wz * wz - kA1 * kA1 - kD3 * kD3 - kD5 * kD5) / (2.0 * kA1);
-  const double l = -kD3 * kD5 / kA1;
-  const double qa = l * l - kD5 * kD5 * s3 * s3;  // > 0 on the PR2 (|L| = 1.284 > d5), kept general
-  const double qb = 2.0 * (k * l - kD3 * kD5);
-  const double qc = k * k - kD3 * kD3 - kD5 * kD5 * c3 * c3 + wz * wz;
-
-  double roots[kElbowRoots] = {0.0, 0.0};
-  int n_roots = 0;
+  ElbowRoots e;
+  e.k = (wxy2 + wz * wz - kA1 * kA1 - kD3 * kD3 - kD5 * kD5) / (2.0 * kA1);
+  e.l = -kD3 * kD5 / kA1;
+  const double qa = e.l * e.l - kD5 * kD5 * s3 * s3;  // > 0 on the PR2 (|L| = 1.284 > d5), kept general
+  const double qb = 2.0 * (e.k * e.l - kD3 * kD5);
+  const double qc = e.k * e.k - kD3 * kD3 - kD5 * kD5 * c3 * c3 + wz * wz;
   if (qa > 0.0) {
     double disc = qb * qb - 4.0 * qa * qc;
     if (disc < 0.0 && disc >= -kDiscriminantTolerance * (qb * qb + std::fabs(4.0 * qa * qc))) disc = 0.0;
@@ -152,40 +149,110 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
       if (q != 0.0) {
         const double r1 = q / qa;
         const double r2 = qc / q;
-        roots[0] = r1 >= r2 ? r1 : r2;  // larger cos(q4) first: the less bent elbow
-        roots[1] = r1 >= r2 ? r2 : r1;
-        n_roots = disc > 0.0 ? 2 : 1;
+        e.roots[0] = r1 >= r2 ? r1 : r2;  // larger cos(q4) first: the less bent elbow
+        e.roots[1] = r1 >= r2 ? r2 : r1;
+        e.count = disc > 0.0 ? 2 : 1;
       } else {
-        n_roots = 1;  // b = 0 and disc = 0: the double root c4 = 0
+        e.count = 1;  // b = 0 and disc = 0: the double root c4 = 0
       }
     }
   } else if (qb != 0.0) {
-    roots[0] = -qc / qb;  // degenerate leading coefficient: linear (does not occur for the PR2 lengths)
-    n_roots = 1;
+    e.roots[0] = -qc / qb;  // degenerate leading coefficient: linear (does not occur for the PR2 lengths)
+    e.count = 1;
   }
+  return e;
+}
+
+// Stage 2: the shoulder, q2 then q1, for the elbow in *a (q4, c4, s4 set). False when q2 leaves its limits.
+bool shoulder_angles(const Vec3& w, double h, double c3, double s3, ArmAngles* a) noexcept {
+  const double wz = w.z();
+  const double vx = kD3 + kD5 * a->c4;
+  const double vy = kD5 * s3 * a->s4;
+  const double vz = -kD5 * c3 * a->s4;
+  // q2 from  c2 vx + s2 vz = h  and  c2 vz - s2 vx = wz  (unique; vx >= d3 - d5 > 0).
+  const double n2 = vx * vx + vz * vz;
+  const double c2 = (h * vx + wz * vz) / n2;
+  const double s2 = (h * vz - wz * vx) / n2;
+  a->q2 = std::atan2(s2, c2);
+  if (!within(1, a->q2)) return false;
+  const double m2 = std::sqrt(c2 * c2 + s2 * s2);
+  a->c2 = c2 / m2;
+  a->s2 = s2 / m2;
+  // q1 rotates (hx, vy) onto (wx, wy), where hx = a1 + c2 vx + s2 vz is the lift point's radial reach.
+  const double hx = kA1 + a->c2 * vx + a->s2 * vz;
+  const double u = w.x() * hx + w.y() * vy;
+  const double t = w.y() * hx - w.x() * vy;
+  a->q1 = std::atan2(t, u);
+  const double m1 = std::sqrt(u * u + t * t);
+  a->c1 = u / m1;
+  a->s1 = t / m1;
+  return true;
+}
+
+// Stage 3: the wrist, q5..q7 completing (q1..q4) to the target rotation rw; appends the solutions within limits
+// (branch code: elbow root ri, elbow sign es, wrist sign). False when the wrist is straight (q6 = 0: undetermined).
+bool wrist_solutions(const ArmAngles& a, double free_angle, double c3, double s3, const Mat3& rw, int branch,
+                     IkSolutions& out) noexcept {
+  // Rotation of joints 1-4: Rz(q1) Ry(q2) Rx(q3) Ry(q4), built column by column.
+  Mat3 r = Mat3::Identity();
+  detail::rotate_local(r, 2, a.c1, a.s1);
+  detail::rotate_local(r, 1, a.c2, a.s2);
+  detail::rotate_local(r, 0, c3, s3);
+  detail::rotate_local(r, 1, a.c4, a.s4);
+  // G = r^T rw = Rx(q5) Ry(q6) Rx(q7): G00 = c6, G01 = s6 s7, G02 = s6 c7, G10 = s5 s6, G20 = -c5 s6.
+  const double g00 = r.col(0).dot(rw.col(0));
+  const double g01 = r.col(0).dot(rw.col(1));
+  const double g02 = r.col(0).dot(rw.col(2));
+  const double g10 = r.col(1).dot(rw.col(0));
+  const double g20 = r.col(2).dot(rw.col(0));
+  const double abs_s6 = std::sqrt(g01 * g01 + g02 * g02);
+  if (abs_s6 < kIkStraightWristTolerance) return false;
+  for (int ws = 0; ws < kWristSigns; ++ws) {  // bounded: kWristSigns
+    const double sign6 = ws == 0 ? -1.0 : 1.0;
+    const double q6 = std::atan2(sign6 * abs_s6, g00);
+    if (!within(5, q6)) continue;
+    const double q7 = std::atan2(sign6 * g01, sign6 * g02);
+    const double q5 = std::atan2(sign6 * g10, -sign6 * g20);
+    JointVector q;
+    q << a.q1, a.q2, free_angle, a.q4, q5, q6, q7;
+    const std::size_t slot = out.solutions.size();
+    if (!out.solutions.push_back(q)) break;  // cannot happen: capacity = branch count
+    out.branch[slot] = static_cast<std::uint8_t>(branch | ws);
+  }
+  return true;
+}
+
+Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) noexcept {
+  out.solutions.clear();
+  out.selected = 0;
+  if (!within(2, free_angle)) return out.status = Status::kOutsideJointLimits;
+
+  const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
+  const double wxy2 = w.x() * w.x() + w.y() * w.y();
+  const double s3 = std::sin(free_angle);
+  const double c3 = std::cos(free_angle);
+  const ElbowRoots elbow = elbow_roots(w, c3, s3);
 
   // Wrist centre on the pan axis: every q1 fits equally, so the configuration is undetermined.
   if (wxy2 < kIkPanAxisTolerance * kIkPanAxisTolerance) {
-    for (int ri = 0; ri < n_roots; ++ri)
-      if (roots[ri] >= -1.0 && roots[ri] <= 1.0) return out.status = Status::kDegenerate;
+    for (int ri = 0; ri < elbow.count; ++ri)  // bounded: kElbowRoots
+      if (elbow.roots[ri] >= -1.0 && elbow.roots[ri] <= 1.0) return out.status = Status::kDegenerate;
     return out.status = Status::kUnreachable;
   }
 
-  const Mat3& rw = target.rotation;
   bool exact_exists = false;  // an exact solution ignoring limits exists (=> kOutsideJointLimits, not kUnreachable)
   bool degenerate = false;
-
   // Two close elbow roots mean the target is near a fold of the position map (its Jacobian is nearly singular), where
   // rounding in the closed form is amplified; those candidates get Newton steps on the exact position equations.
-  const bool near_fold = n_roots == 2 && roots[0] - roots[1] < kFoldRootGap;
+  const bool near_fold = elbow.count == 2 && elbow.roots[0] - elbow.roots[1] < kFoldRootGap;
 
-  for (int ri = 0; ri < n_roots; ++ri) {
-    const double c4_root = roots[ri];
+  for (int ri = 0; ri < elbow.count; ++ri) {  // bounded: kElbowRoots
+    const double c4_root = elbow.roots[ri];
     if (!(c4_root >= -1.0 && c4_root <= 1.0)) continue;
-    const double h = k + l * c4_root;
+    const double h = elbow.k + elbow.l * c4_root;
     const double abs_s4 = std::sqrt((1.0 - c4_root) * (1.0 + c4_root));
     const double acos4 = std::acos(c4_root);
-    for (int es = 0; es < kElbowSigns; ++es) {
+    for (int es = 0; es < kElbowSigns; ++es) {  // bounded: kElbowSigns
       const double sign4 = es == 0 ? -1.0 : 1.0;
       ArmAngles a;
       a.q4 = sign4 * acos4;
@@ -193,67 +260,15 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
       a.s4 = sign4 * abs_s4;
       exact_exists = true;
       if (!within(3, a.q4)) continue;
-      {
-        const double vx = kD3 + kD5 * a.c4;
-        const double vy = kD5 * s3 * a.s4;
-        const double vz = -kD5 * c3 * a.s4;
-        // q2 from  c2 vx + s2 vz = h  and  c2 vz - s2 vx = wz  (unique; vx >= d3 - d5 > 0).
-        const double n2 = vx * vx + vz * vz;
-        const double c2 = (h * vx + wz * vz) / n2;
-        const double s2 = (h * vz - wz * vx) / n2;
-        a.q2 = std::atan2(s2, c2);
-        if (!within(1, a.q2)) continue;
-        const double m2 = std::sqrt(c2 * c2 + s2 * s2);
-        a.c2 = c2 / m2;
-        a.s2 = s2 / m2;
-        // q1 rotates (hx, vy) onto (wx, wy), where hx = a1 + c2 vx + s2 vz is the lift point's radial reach.
-        const double hx = kA1 + a.c2 * vx + a.s2 * vz;
-        const double u = w.x() * hx + w.y() * vy;
-        const double t = w.y() * hx - w.x() * vy;
-        a.q1 = std::atan2(t, u);
-        const double m1 = std::sqrt(u * u + t * t);
-        a.c1 = u / m1;
-        a.s1 = t / m1;
-      }
+      if (!shoulder_angles(w, h, c3, s3, &a)) continue;
       if (near_fold) {
-        for (int step = 0; step < kFoldPolishSteps; ++step) polish(w, c3, s3, a);
+        for (int step = 0; step < kFoldPolishSteps; ++step) polish(w, c3, s3, a);  // bounded: kFoldPolishSteps
         if (!within(1, a.q2) || !within(3, a.q4)) continue;
       }
       if (!within(0, a.q1)) continue;
       // Cheap verification of the position part: the wrist centre from (q1, q2, q4).
       if (!((wrist_centre(a, c3, s3) - w).squaredNorm() <= kIkVerifyTolerance * kIkVerifyTolerance)) continue;
-      const double c1 = a.c1, s1 = a.s1, c2 = a.c2, s2 = a.s2, c4 = a.c4, s4 = a.s4;
-      const double q1 = a.q1, q2 = a.q2, q4 = a.q4;
-
-      // Rotation of joints 1-4: Rz(q1) Ry(q2) Rx(q3) Ry(q4), built column by column.
-      Mat3 r = Mat3::Identity();
-      detail::rotate_local(r, 2, c1, s1);
-      detail::rotate_local(r, 1, c2, s2);
-      detail::rotate_local(r, 0, c3, s3);
-      detail::rotate_local(r, 1, c4, s4);
-      // G = r^T rw = Rx(q5) Ry(q6) Rx(q7): G00 = c6, G01 = s6 s7, G02 = s6 c7, G10 = s5 s6, G20 = -c5 s6.
-      const double g00 = r.col(0).dot(rw.col(0));
-      const double g01 = r.col(0).dot(rw.col(1));
-      const double g02 = r.col(0).dot(rw.col(2));
-      const double g10 = r.col(1).dot(rw.col(0));
-      const double g20 = r.col(2).dot(rw.col(0));
-      const double abs_s6 = std::sqrt(g01 * g01 + g02 * g02);
-      if (abs_s6 < kIkStraightWristTolerance) {
-        degenerate = true;
-        continue;
-      }
-      for (int ws = 0; ws < kWristSigns; ++ws) {
-        const double sign6 = ws == 0 ? -1.0 : 1.0;
-        const double q6 = std::atan2(sign6 * abs_s6, g00);
-        if (!within(5, q6)) continue;
-        const double q7 = std::atan2(sign6 * g01, sign6 * g02);
-        const double q5 = std::atan2(sign6 * g10, -sign6 * g20);
-        JointVector q;
-        q << q1, q2, free_angle, q4, q5, q6, q7;
-        const std::size_t slot = out.solutions.size();
-        if (!out.solutions.push_back(q)) break;  // cannot happen: capacity = branch count
-        out.branch[slot] = static_cast<std::uint8_t>((ri << 2) | (es << 1) | ws);
-      }
+      if (!wrist_solutions(a, free_angle, c3, s3, target.rotation, (ri << 2) | (es << 1), out)) degenerate = true;
     }
   }
 
@@ -273,20 +288,26 @@ Status invalid(IkSolutions& out) noexcept {
 
 }  // namespace
 
-Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions& out) noexcept {
+Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  IkSolutions& out = *out_ptr;
   if (!std::isfinite(free_angle) || !valid_pose(wrist_in_torso)) return invalid(out);
   return solve_validated(wrist_in_torso, free_angle, out);
 }
 
-Status solve_ik(const Pose& shield, double free_angle, IkSolutions& out) noexcept {
+Status solve_ik(const Pose& shield, double free_angle, IkSolutions* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  IkSolutions& out = *out_ptr;
   // Validated before the frame change so a bad rotation is reported, not propagated.
   if (!std::isfinite(free_angle) || !valid_pose(shield)) return invalid(out);
   return solve_validated(wrist_in_torso_from_shield(shield), free_angle, out);
 }
 
-Status ik_selected(const Pose& shield, double free_angle, JointVector& q) noexcept {
+Status ik_selected(const Pose& shield, double free_angle, JointVector* q_ptr) noexcept {
+  if (q_ptr == nullptr) return Status::kInvalidInput;
+  JointVector& q = *q_ptr;
   IkSolutions all;
-  const Status s = solve_ik(shield, free_angle, all);
+  const Status s = solve_ik(shield, free_angle, &all);
   if (s == Status::kOk) q = all.solutions[all.selected];
   return s;
 }

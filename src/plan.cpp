@@ -269,7 +269,7 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
       continue;
     }
     ++plan.work.timings;
-    if (time_path(waypoints, count, limits_, options_.timing, scratch) != Status::kOk) {
+    if (time_path(waypoints, count, limits_, options_.timing, &scratch) != Status::kOk) {
       failure = Status::kTableCorrupt;  // setup checked the limits: only a path the table should not hold fails
       continue;
     }

@@ -209,7 +209,9 @@ void emit(const Profile& p, int j, double q0, double v0, double goal, double a, 
 }  // namespace
 
 Status minimum_retime_duration(const JointVector& q0, const JointVector& v0, const JointVector& goal,
-                               const JointLimits& limits, double& duration) noexcept {
+                               const JointLimits& limits, double* duration_ptr) noexcept {
+  if (duration_ptr == nullptr) return Status::kInvalidInput;
+  double& duration = *duration_ptr;
   duration = 0.0;
   const Status st = check(q0, v0, goal, limits);
   if (st != Status::kOk) return st;
@@ -220,7 +222,9 @@ Status minimum_retime_duration(const JointVector& q0, const JointVector& v0, con
 }
 
 Status retime(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
-              double minimum_duration, RetimedTrajectory& out) noexcept {
+              double minimum_duration, RetimedTrajectory* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  RetimedTrajectory& out = *out_ptr;
   if (check(q0, v0, goal, limits) != Status::kOk ||
       !(minimum_duration >= 0.0 && minimum_duration <= kMaxRetimeDuration)) {
     reset(out);
@@ -245,11 +249,15 @@ Status retime(const JointVector& q0, const JointVector& v0, const JointVector& g
 }
 
 Status retime(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
-              RetimedTrajectory& out) noexcept {
-  return retime(q0, v0, goal, limits, 0.0, out);
+              RetimedTrajectory* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  RetimedTrajectory& out = *out_ptr;
+  return retime(q0, v0, goal, limits, 0.0, &out);
 }
 
-Status sample(const RetimedTrajectory& tr, double t, TrajectorySample& out) noexcept {
+Status sample(const RetimedTrajectory& tr, double t, TrajectorySample* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  TrajectorySample& out = *out_ptr;
   out.position.setZero();
   out.velocity.setZero();
   out.acceleration.setZero();

@@ -30,6 +30,7 @@ constexpr StatusEntry kStatusTable[] = {
     {Status::kBudgetExhausted, "budget_exhausted", "a compile-time work bound was reached"},
     {Status::kCapacityExceeded, "capacity_exceeded", "a fixed-capacity output is full"},
     {Status::kTableCorrupt, "table_corrupt", "the table's data contradicts its own proofs"},
+    {Status::kNoSafeMotion, "no_safe_motion", "no checked transition to a covered goal: keep the current motion"},
 };
 
 const StatusEntry* find(Status s) noexcept {

@@ -100,7 +100,7 @@ Status state_joints(const LatticeSpec& spec, const LatticeState& s, JointVector*
   double free_angle = 0.0;
   const Status st = state_to_pose(spec, s, &pose, &free_angle);
   if (st != Status::kOk) return st;
-  return ik_selected(pose, free_angle, *q);
+  return ik_selected(pose, free_angle, q);
 }
 
 }  // namespace pavise

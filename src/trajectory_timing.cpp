@@ -198,7 +198,9 @@ void apply(Candidate c, Trajectory& t, const JointLimits& limits, double max_dev
 }  // namespace
 
 Status time_path(const JointVector* waypoints, std::size_t count, const JointLimits& limits,
-                 const TimingOptions& options, Trajectory& out) noexcept {
+                 const TimingOptions& options, Trajectory* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  Trajectory& out = *out_ptr;
   const Status st = prepare(waypoints, count, limits, options.max_deviation, out);
   if (st != Status::kOk) return st;
   // Time each candidate in place and keep only its duration (a Trajectory is ~10 KiB: no copies on a firmware
@@ -218,7 +220,9 @@ Status time_path(const JointVector* waypoints, std::size_t count, const JointLim
 }
 
 Status time_path_stop_and_go(const JointVector* waypoints, std::size_t count, const JointLimits& limits,
-                             Trajectory& out) noexcept {
+                             Trajectory* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  Trajectory& out = *out_ptr;
   const Status st = prepare(waypoints, count, limits, 1.0, out);
   if (st != Status::kOk) return st;
   set_corners(out, Corner::kStop);
@@ -226,7 +230,9 @@ Status time_path_stop_and_go(const JointVector* waypoints, std::size_t count, co
   return Status::kOk;
 }
 
-Status sample(const Trajectory& tr, double t, TrajectorySample& out) noexcept {
+Status sample(const Trajectory& tr, double t, TrajectorySample* out_ptr) noexcept {
+  if (out_ptr == nullptr) return Status::kInvalidInput;
+  TrajectorySample& out = *out_ptr;
   out = TrajectorySample{};
   const std::size_t n = tr.waypoints.size();
   if (n == 0 || tr.arrival.size() != n || !std::isfinite(t) || t < 0.0 || t > tr.duration) {

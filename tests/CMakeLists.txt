@@ -80,6 +80,26 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(check_heap_free_catches_violations PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(check_heap_free check_heap_free_catches_violations PROPERTIES LABELS "lint")
 
+  # Style: every hand-written C++ file is what clang-format makes of it (.clang-format), and the runtime passes the
+  # checks in .clang-tidy. Both tools come from Debian (quickstart installs them); a missing tool fails the test.
+  find_program(PAVISE_CLANG_FORMAT NAMES clang-format-14 clang-format)
+  find_program(PAVISE_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+  if(PAVISE_CLANG_FORMAT)
+    add_test(NAME check_format
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_format.py ${PAVISE_CLANG_FORMAT}
+                     ${PROJECT_SOURCE_DIR})
+  else()
+    add_test(NAME check_format COMMAND sh -c "echo 'clang-format not found (apt-get install clang-format)' >&2; exit 1")
+  endif()
+  if(PAVISE_CLANG_TIDY)
+    file(GLOB _tidy_sources ${PROJECT_SOURCE_DIR}/src/*.cpp)
+    add_test(NAME clang_tidy_runtime
+             COMMAND ${PAVISE_CLANG_TIDY} --quiet -p ${PROJECT_BINARY_DIR} ${_tidy_sources})
+  else()
+    add_test(NAME clang_tidy_runtime COMMAND sh -c "echo 'clang-tidy not found (apt-get install clang-tidy)' >&2; exit 1")
+  endif()
+  set_tests_properties(check_format clang_tidy_runtime PROPERTIES LABELS "lint")
+
   # Install/export: install the runtime into a fresh prefix and build tests/consumer (find_package) against it.
   if(PAVISE_INSTALL)
     add_test(NAME consumer_find_package

@@ -254,11 +254,11 @@ void section_kinematics(Recorder& r) {
     pavise::JointVector q;
     for (int j = 0; j < pavise::kArmJoints; ++j) q(j) = rng.uniform(lo(j), hi(j));
     pavise::Pose shield;
-    r.add(pavise::shield_pose(q, shield));
+    r.add(pavise::shield_pose(q, &shield));
     r.add(shield.position);
     for (int c = 0; c < 3; ++c) r.add(pavise::Vec3(shield.rotation.col(c)));
     pavise::IkSolutions sol;
-    r.add(pavise::solve_ik(shield, q(2), sol));
+    r.add(pavise::solve_ik(shield, q(2), &sol));
     r.add(static_cast<std::int64_t>(sol.solutions.size()));
     for (const pavise::JointVector& s : sol.solutions) {
       for (int j = 0; j < pavise::kArmJoints; ++j) r.add(s(j));
@@ -330,9 +330,9 @@ void section_retiming(Recorder& r) {
     }
     const double later = (i % 3) == 0 ? rng.uniform(0.0, 8.0) : 0.0;
     double minimum = 0.0;
-    r.add(pavise::minimum_retime_duration(q0, v0, goal, limits, minimum));
+    r.add(pavise::minimum_retime_duration(q0, v0, goal, limits, &minimum));
     r.add(minimum);
-    r.add(pavise::retime(q0, v0, goal, limits, later, tr));
+    r.add(pavise::retime(q0, v0, goal, limits, later, &tr));
     r.add(tr.duration);
     for (int j = 0; j < pavise::kArmJoints; ++j) {
       r.add(tr.minimum_duration(j));
@@ -348,7 +348,7 @@ void section_retiming(Recorder& r) {
     }
     for (double f : {0.0, 0.1, 0.37, 0.5, 0.81, 0.999, 1.0, 1.2}) {
       pavise::TrajectorySample s;
-      r.add(pavise::sample(tr, f * tr.duration, s));
+      r.add(pavise::sample(tr, f * tr.duration, &s));
       for (int j = 0; j < pavise::kArmJoints; ++j) {
         r.add(s.position(j));
         r.add(s.velocity(j));

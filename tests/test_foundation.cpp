@@ -19,7 +19,7 @@ constexpr Status kAllStatuses[] = {
     Status::kMissesSphere, Status::kOutsideCap,        Status::kStartsInside,   Status::kUnreachable,
     Status::kOutsideJointLimits, Status::kDegenerate,  Status::kNotCovered,     Status::kInCollision,
     Status::kLate,         Status::kBudgetExhausted,   Status::kCapacityExceeded, Status::kNotReady,
-    Status::kTableCorrupt};
+    Status::kTableCorrupt, Status::kNoSafeMotion};
 
 TEST(Status, EveryStatusHasADistinctNameAndMessage) {
   for (Status a : kAllStatuses) {

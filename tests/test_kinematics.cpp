@@ -49,7 +49,7 @@ double config_distance(const JointVector& a, const JointVector& b) {
 Pose fk(const JointVector& q) {
   Pose p;
   pavise_test::NoHeapScope no_heap;
-  EXPECT_EQ(pavise::shield_pose(q, p), Status::kOk);
+  EXPECT_EQ(pavise::shield_pose(q, &p), Status::kOk);
   return p;
 }
 
@@ -58,7 +58,7 @@ TEST(ForwardKinematics, ZeroConfigurationMatchesTheDataSheet) {
   pavise::ArmPoses poses;
   {
     pavise_test::NoHeapScope no_heap;
-    ASSERT_EQ(pavise::arm_poses(JointVector::Zero(), poses), Status::kOk);
+    ASSERT_EQ(pavise::arm_poses(JointVector::Zero(), &poses), Status::kOk);
   }
   const double z = 0.051 + 0.739675 + pavise::pr2::kTorsoLift;
   EXPECT_NEAR((poses[ArmFrame::kShoulderPan].position - Vec3(-0.05, -0.188, z)).norm(), 0.0, 1e-15);
@@ -94,9 +94,9 @@ TEST(ForwardKinematics, AllEntryPointsAgree) {
     pavise::ArmPoses poses;
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::shield_pose(q, shield), Status::kOk);
-      ASSERT_EQ(pavise::arm_poses(q, poses), Status::kOk);
-      ASSERT_EQ(pavise::wrist_pose_in_torso(q, wrist), Status::kOk);
+      ASSERT_EQ(pavise::shield_pose(q, &shield), Status::kOk);
+      ASSERT_EQ(pavise::arm_poses(q, &poses), Status::kOk);
+      ASSERT_EQ(pavise::wrist_pose_in_torso(q, &wrist), Status::kOk);
     }
     EXPECT_EQ((shield.position - poses[ArmFrame::kShield].position).norm(), 0.0);
     EXPECT_EQ((shield.rotation - poses[ArmFrame::kShield].rotation).norm(), 0.0);
@@ -116,12 +116,12 @@ TEST(ForwardKinematics, InvalidJointsAreRejected) {
   Pose p;
   q(4) = std::numeric_limits<double>::quiet_NaN();
   pavise_test::NoHeapScope no_heap;
-  EXPECT_EQ(pavise::shield_pose(q, p), Status::kInvalidInput);
+  EXPECT_EQ(pavise::shield_pose(q, &p), Status::kInvalidInput);
   q(4) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(pavise::shield_pose(q, p), Status::kInvalidInput);
+  EXPECT_EQ(pavise::shield_pose(q, &p), Status::kInvalidInput);
   q(4) = 1e6;
   pavise::ArmPoses poses;
-  EXPECT_EQ(pavise::arm_poses(q, poses), Status::kInvalidInput);
+  EXPECT_EQ(pavise::arm_poses(q, &poses), Status::kInvalidInput);
 }
 
 TEST(AnalyticIk, RoundTripRecoversTheConfiguration) {
@@ -136,7 +136,7 @@ TEST(AnalyticIk, RoundTripRecoversTheConfiguration) {
     Status s;
     {
       pavise_test::NoHeapScope no_heap;
-      s = pavise::solve_ik(target, q(2), ik);
+      s = pavise::solve_ik(target, q(2), &ik);
     }
     ASSERT_EQ(s, Status::kOk) << "case " << c << " q = " << q.transpose();
     ASSERT_EQ(ik.status, Status::kOk);
@@ -171,7 +171,7 @@ TEST(AnalyticIk, ContinuousJointsNearTheWrap) {
     IkSolutions ik;
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::solve_ik(fk(q), q(2), ik), Status::kOk);
+      ASSERT_EQ(pavise::solve_ik(fk(q), q(2), &ik), Status::kOk);
     }
     double best = 1e9;
     for (const JointVector& sol : ik.solutions) {
@@ -192,9 +192,9 @@ TEST(AnalyticIk, SelectionIsNearestToTheReferenceAndDeterministic) {
     JointVector chosen = JointVector::Constant(99.0);
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::solve_ik(target, q(2), a), Status::kOk);
-      ASSERT_EQ(pavise::solve_ik(target, q(2), b), Status::kOk);
-      ASSERT_EQ(pavise::ik_selected(target, q(2), chosen), Status::kOk);
+      ASSERT_EQ(pavise::solve_ik(target, q(2), &a), Status::kOk);
+      ASSERT_EQ(pavise::solve_ik(target, q(2), &b), Status::kOk);
+      ASSERT_EQ(pavise::ik_selected(target, q(2), &chosen), Status::kOk);
     }
     ASSERT_EQ(a.solutions.size(), b.solutions.size());
     EXPECT_EQ(a.selected, b.selected);
@@ -232,15 +232,15 @@ TEST(AnalyticIk, InvalidInputs) {
   std::size_t n_after_nan = 99;
   {
     pavise_test::NoHeapScope no_heap;
-    s[0] = pavise::solve_ik(nan, -0.5, ik);
+    s[0] = pavise::solve_ik(nan, -0.5, &ik);
     n_after_nan = ik.solutions.size();
-    s[1] = pavise::solve_ik(huge, -0.5, ik);
-    s[2] = pavise::solve_ik(skew, -0.5, ik);
-    s[3] = pavise::solve_ik(mirror, -0.5, ik);
-    s[4] = pavise::solve_ik(good, std::numeric_limits<double>::infinity(), ik);
-    s[5] = pavise::solve_ik_wrist(mirror, -0.5, ik);
-    s[6] = pavise::solve_ik(good, 0.7, ik);  // the free angle outside its soft range [-3.75, 0.65]
-    s[7] = pavise::solve_ik(good, -0.5, ik);
+    s[1] = pavise::solve_ik(huge, -0.5, &ik);
+    s[2] = pavise::solve_ik(skew, -0.5, &ik);
+    s[3] = pavise::solve_ik(mirror, -0.5, &ik);
+    s[4] = pavise::solve_ik(good, std::numeric_limits<double>::infinity(), &ik);
+    s[5] = pavise::solve_ik_wrist(mirror, -0.5, &ik);
+    s[6] = pavise::solve_ik(good, 0.7, &ik);  // the free angle outside its soft range [-3.75, 0.65]
+    s[7] = pavise::solve_ik(good, -0.5, &ik);
   }
   for (int i = 0; i < 6; ++i) EXPECT_EQ(s[i], Status::kInvalidInput) << i;
   EXPECT_EQ(n_after_nan, 0u);
@@ -255,7 +255,7 @@ TEST(AnalyticIk, UnreachableTarget) {
   far.position += Vec3(1.0, 0.0, 0.0);  // 1 m beyond any reach
   IkSolutions ik;
   pavise_test::NoHeapScope no_heap;
-  EXPECT_EQ(pavise::solve_ik(far, -0.5, ik), Status::kUnreachable);
+  EXPECT_EQ(pavise::solve_ik(far, -0.5, &ik), Status::kUnreachable);
   EXPECT_TRUE(ik.solutions.empty());
 }
 
@@ -266,7 +266,7 @@ TEST(AnalyticIk, StraightWristIsDegenerate) {
   IkSolutions ik;
   const Pose target = fk(q);
   pavise_test::NoHeapScope no_heap;
-  EXPECT_EQ(pavise::solve_ik(target, q(2), ik), Status::kDegenerate);
+  EXPECT_EQ(pavise::solve_ik(target, q(2), &ik), Status::kDegenerate);
 }
 
 TEST(AnalyticIk, WristOnThePanAxisIsDegenerate) {
@@ -281,7 +281,7 @@ TEST(AnalyticIk, WristOnThePanAxisIsDegenerate) {
     wrist.position = pan + Vec3(0.0, 0.0, -0.45);
     IkSolutions ik;
     pavise_test::NoHeapScope no_heap;
-    s[k] = pavise::solve_ik_wrist(wrist, free_angles[k], ik);
+    s[k] = pavise::solve_ik_wrist(wrist, free_angles[k], &ik);
   }
   EXPECT_EQ(s[0], Status::kDegenerate) << pavise::status_name(s[0]);
   EXPECT_EQ(s[1], Status::kDegenerate) << pavise::status_name(s[1]);
@@ -301,7 +301,7 @@ TEST(AnalyticIk, SolutionsOnlyOutsideTheLimits) {
     Status s;
     {
       pavise_test::NoHeapScope no_heap;
-      s = pavise::solve_ik(fk(q), q(2), ik);
+      s = pavise::solve_ik(fk(q), q(2), &ik);
     }
     // Never the original (out-of-limit) configuration, never a solution outside the limits.
     for (const JointVector& sol : ik.solutions) {

@@ -244,7 +244,7 @@ TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
       // Starts at home, ends at the goal's joints, whose FK is the goal cell's shield pose.
       for (int j = 0; j < pavise::kArmJoints; ++j) EXPECT_EQ(plan.trajectory.waypoints[0](j), t.home_joints[j]);
       pavise::Pose fk;
-      ASSERT_EQ(pavise::shield_pose(plan.goal_joints, fk), Status::kOk);
+      ASSERT_EQ(pavise::shield_pose(plan.goal_joints, &fk), Status::kOk);
       EXPECT_LT((fk.position - plan.goal_pose.position).norm(), 1e-9);
       EXPECT_LT((fk.rotation - plan.goal_pose.rotation).cwiseAbs().maxCoeff(), 1e-9);
       EXPECT_NEAR(plan.margin, plan.arrival_time - plan.execution_time, 1e-12);

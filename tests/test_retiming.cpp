@@ -174,12 +174,12 @@ State random_state(std::mt19937_64& rng, double braking_share = 0.06) {
 
 Status do_retime(const State& s, double min_duration, RetimedTrajectory& tr) {
   pavise_test::NoHeapScope no_heap;
-  return pavise::retime(s.q0, s.v0, s.goal, s.limits, min_duration, tr);
+  return pavise::retime(s.q0, s.v0, s.goal, s.limits, min_duration, &tr);
 }
 
 Status do_sample(const RetimedTrajectory& tr, double t, TrajectorySample& out) {
   pavise_test::NoHeapScope no_heap;
-  return pavise::sample(tr, t, out);
+  return pavise::sample(tr, t, &out);
 }
 
 // Scale of the rounding error in positions of one joint [rad].
@@ -328,7 +328,7 @@ TEST(Retiming, RandomStatesMeetLimitsStartGoalAndReference) {
     double only = -1.0;
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, s.limits, only), Status::kOk);
+      ASSERT_EQ(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, s.limits, &only), Status::kOk);
     }
     ASSERT_EQ(only, tr.duration);
   }
@@ -540,7 +540,7 @@ TEST(Retiming, BadInputGetsAStatus) {
         EXPECT_EQ(do_retime(s, 0.0, tr), Status::kInvalidInput) << "field " << field << " joint " << j;
         EXPECT_FALSE(tr.valid);
         double d = -1.0;
-        EXPECT_EQ(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, s.limits, d), Status::kInvalidInput);
+        EXPECT_EQ(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, s.limits, &d), Status::kInvalidInput);
         EXPECT_EQ(d, 0.0);
       }
     }

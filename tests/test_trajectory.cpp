@@ -58,7 +58,7 @@ void expect_limits_hold(const pavise::Trajectory& tr, const Path& p, double max_
   ASSERT_GT(T, 0.0);
   const double h = T / kSamples;
   pavise::TrajectorySample prev, cur;
-  ASSERT_EQ(pavise::sample(tr, 0.0, prev), Status::kOk);
+  ASSERT_EQ(pavise::sample(tr, 0.0, &prev), Status::kOk);
   EXPECT_TRUE(prev.position.isApprox(p.points.front(), 1e-12) || (prev.position - p.points.front()).norm() < 1e-12);
   EXPECT_LT(prev.velocity.cwiseAbs().maxCoeff(), 1e-12);
   JointVector lo = p.points.front(), hi = p.points.front();
@@ -68,7 +68,7 @@ void expect_limits_hold(const pavise::Trajectory& tr, const Path& p, double max_
   }
   for (int s = 1; s <= kSamples; ++s) {
     const double t = std::fmin(s * h, T);
-    ASSERT_EQ(pavise::sample(tr, t, cur), Status::kOk);
+    ASSERT_EQ(pavise::sample(tr, t, &cur), Status::kOk);
     const JointVector fd_velocity = (cur.position - prev.position) / h;
     for (int i = 0; i < pavise::kArmJoints; ++i) {
       // Mean velocity over a step is bounded by the peak velocity: an independent check of the velocity limit
@@ -92,10 +92,10 @@ void expect_limits_hold(const pavise::Trajectory& tr, const Path& p, double max_
   for (std::size_t k = 1; k + 1 < tr.waypoints.size(); ++k) {
     pavise::TrajectorySample at;
     if (tr.corner[k] == pavise::Corner::kBlend) {
-      ASSERT_EQ(pavise::sample(tr, tr.arrival[k], at), Status::kOk);
+      ASSERT_EQ(pavise::sample(tr, tr.arrival[k], &at), Status::kOk);
       EXPECT_LE((at.position - tr.waypoints[k]).cwiseAbs().maxCoeff(), max_deviation * (1.0 + 1e-9));
     } else {
-      ASSERT_EQ(pavise::sample(tr, tr.arrival[k] + tr.blend_in[k] / 2.0, at), Status::kOk);
+      ASSERT_EQ(pavise::sample(tr, tr.arrival[k] + tr.blend_in[k] / 2.0, &at), Status::kOk);
       EXPECT_LT((at.position - tr.waypoints[k]).cwiseAbs().maxCoeff(), 1e-9);
       EXPECT_LT(at.velocity.cwiseAbs().maxCoeff(), 1e-9);
     }
@@ -112,7 +112,7 @@ TEST(Trajectory, RandomPolylinesKeepEveryLimit) {
     Status st;
     {
       pavise_test::NoHeapScope no_heap;
-      st = pavise::time_path(p.points.data(), p.points.size(), p.limits, options, tr);
+      st = pavise::time_path(p.points.data(), p.points.size(), p.limits, options, &tr);
     }
     ASSERT_EQ(st, Status::kOk);
     expect_limits_hold(tr, p, options.max_deviation);
@@ -129,8 +129,8 @@ TEST(Trajectory, StopAndGoBaselineKeepsLimitsAndIsSlower) {
     pavise::Trajectory a, b;
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::time_path(p.points.data(), p.points.size(), p.limits, {}, a), Status::kOk);
-      ASSERT_EQ(pavise::time_path_stop_and_go(p.points.data(), p.points.size(), p.limits, b), Status::kOk);
+      ASSERT_EQ(pavise::time_path(p.points.data(), p.points.size(), p.limits, {}, &a), Status::kOk);
+      ASSERT_EQ(pavise::time_path_stop_and_go(p.points.data(), p.points.size(), p.limits, &b), Status::kOk);
     }
     expect_limits_hold(b, p, 0.0);
     for (std::size_t k = 0; k < b.corner.size(); ++k) EXPECT_EQ(b.corner[k], pavise::Corner::kStop);
@@ -148,8 +148,8 @@ TEST(Trajectory, SingleWaypointIsAZeroDurationTrajectory) {
   pavise::TrajectorySample s;
   {
     pavise_test::NoHeapScope no_heap;
-    ASSERT_EQ(pavise::time_path(&q, 1, moveit_limits(), {}, tr), Status::kOk);
-    ASSERT_EQ(pavise::sample(tr, 0.0, s), Status::kOk);
+    ASSERT_EQ(pavise::time_path(&q, 1, moveit_limits(), {}, &tr), Status::kOk);
+    ASSERT_EQ(pavise::sample(tr, 0.0, &s), Status::kOk);
   }
   EXPECT_EQ(tr.duration, 0.0);
   EXPECT_TRUE(s.position == q);
@@ -162,11 +162,11 @@ TEST(Trajectory, StraightLineIsASymmetricTrapezoid) {
   pavise::Trajectory tr;
   {
     pavise_test::NoHeapScope no_heap;
-    ASSERT_EQ(pavise::time_path(pts, 2, moveit_limits(), {}, tr), Status::kOk);
+    ASSERT_EQ(pavise::time_path(pts, 2, moveit_limits(), {}, &tr), Status::kOk);
   }
   EXPECT_NEAR(tr.duration, 3.0, 1e-9);
   pavise::TrajectorySample mid;
-  ASSERT_EQ(pavise::sample(tr, 1.5, mid), Status::kOk);
+  ASSERT_EQ(pavise::sample(tr, 1.5, &mid), Status::kOk);
   EXPECT_NEAR(mid.position(0), 1.0, 1e-9);
   EXPECT_NEAR(mid.velocity(0), 1.0, 1e-9);
 }
@@ -177,26 +177,26 @@ TEST(Trajectory, BadInputGetsAStatus) {
   pavise::JointLimits bad = moveit_limits();
   pavise_test::NoHeapScope no_heap;
   bad.max_velocity(3) = 0.0;
-  EXPECT_EQ(pavise::time_path(pts, 3, bad, {}, tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(pts, 3, bad, {}, &tr), Status::kInvalidInput);
   bad = moveit_limits();
   bad.max_acceleration(0) = NAN;
-  EXPECT_EQ(pavise::time_path(pts, 3, bad, {}, tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(pts, 3, bad, {}, &tr), Status::kInvalidInput);
   pts[1](2) = INFINITY;
-  EXPECT_EQ(pavise::time_path(pts, 3, moveit_limits(), {}, tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(pts, 3, moveit_limits(), {}, &tr), Status::kInvalidInput);
   pts[1](2) = 0.0;
   pavise::TimingOptions o;
   o.max_deviation = -1.0;
-  EXPECT_EQ(pavise::time_path(pts, 3, moveit_limits(), o, tr), Status::kInvalidInput);
-  EXPECT_EQ(pavise::time_path(pts, 0, moveit_limits(), {}, tr), Status::kInvalidInput);
-  EXPECT_EQ(pavise::time_path(nullptr, 3, moveit_limits(), {}, tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(pts, 3, moveit_limits(), o, &tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(pts, 0, moveit_limits(), {}, &tr), Status::kInvalidInput);
+  EXPECT_EQ(pavise::time_path(nullptr, 3, moveit_limits(), {}, &tr), Status::kInvalidInput);
   static JointVector many[pavise::kMaxTrajectoryWaypoints + 1];
-  EXPECT_EQ(pavise::time_path(many, pavise::kMaxTrajectoryWaypoints + 1, moveit_limits(), {}, tr),
+  EXPECT_EQ(pavise::time_path(many, pavise::kMaxTrajectoryWaypoints + 1, moveit_limits(), {}, &tr),
             Status::kCapacityExceeded);
-  ASSERT_EQ(pavise::time_path(pts, 3, moveit_limits(), {}, tr), Status::kOk);
+  ASSERT_EQ(pavise::time_path(pts, 3, moveit_limits(), {}, &tr), Status::kOk);
   pavise::TrajectorySample s;
-  EXPECT_EQ(pavise::sample(tr, -0.1, s), Status::kInvalidInput);
-  EXPECT_EQ(pavise::sample(tr, tr.duration + 1.0, s), Status::kInvalidInput);
-  EXPECT_EQ(pavise::sample(tr, NAN, s), Status::kInvalidInput);
+  EXPECT_EQ(pavise::sample(tr, -0.1, &s), Status::kInvalidInput);
+  EXPECT_EQ(pavise::sample(tr, tr.duration + 1.0, &s), Status::kInvalidInput);
+  EXPECT_EQ(pavise::sample(tr, NAN, &s), Status::kInvalidInput);
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ void trac_ik_style_comparison() {
   const double t0 = thread_cpu_seconds();
   for (int pass = 0; pass < kPasses; ++pass)
     for (std::size_t i = 0; i < samples.size(); ++i)
-      pavise::solve_ik(samples[i].pose, samples[i].q(2), results[i]);
+      pavise::solve_ik(samples[i].pose, samples[i].q(2), &results[i]);
   const double analytic_total = thread_cpu_seconds() - t0;
   const double analytic_mean = analytic_total / (kPasses * static_cast<double>(samples.size()));
   std::size_t analytic_ok = 0;
@@ -149,7 +149,7 @@ void BM_AnalyticIk(benchmark::State& state) {
   pavise::IkSolutions out;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pavise::solve_ik(s[i].pose, s[i].q(2), out));
+    benchmark::DoNotOptimize(pavise::solve_ik(s[i].pose, s[i].q(2), &out));
     benchmark::ClobberMemory();
     i = (i + 1) % s.size();
   }
@@ -161,7 +161,7 @@ void BM_AnalyticIkSelected(benchmark::State& state) {
   JointVector q;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pavise::ik_selected(s[i].pose, s[i].q(2), q));
+    benchmark::DoNotOptimize(pavise::ik_selected(s[i].pose, s[i].q(2), &q));
     benchmark::DoNotOptimize(q);
     i = (i + 1) % s.size();
   }
@@ -173,7 +173,7 @@ void BM_ShieldFk(benchmark::State& state) {
   Pose p;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pavise::shield_pose(s[i].q, p));
+    benchmark::DoNotOptimize(pavise::shield_pose(s[i].q, &p));
     benchmark::DoNotOptimize(p);
     i = (i + 1) % s.size();
   }

@@ -69,7 +69,7 @@ void BM_Retime(benchmark::State& st, const std::vector<State>& (*pool)()) {
   for (auto _ : st) {
     const State& s = v[i];
     i = i + 1 == v.size() ? 0 : i + 1;
-    benchmark::DoNotOptimize(pavise::retime(s.q0, s.v0, s.goal, l, tr));
+    benchmark::DoNotOptimize(pavise::retime(s.q0, s.v0, s.goal, l, &tr));
     benchmark::ClobberMemory();
   }
 }
@@ -84,7 +84,7 @@ void BM_RetimeLater(benchmark::State& st) {
   for (auto _ : st) {
     const State& s = v[i];
     i = i + 1 == v.size() ? 0 : i + 1;
-    benchmark::DoNotOptimize(pavise::retime(s.q0, s.v0, s.goal, l, 6.0, tr));  // every joint stretched
+    benchmark::DoNotOptimize(pavise::retime(s.q0, s.v0, s.goal, l, 6.0, &tr));  // every joint stretched
     benchmark::ClobberMemory();
   }
 }
@@ -98,7 +98,7 @@ void BM_MinimumDuration(benchmark::State& st) {
     const State& s = v[i];
     i = i + 1 == v.size() ? 0 : i + 1;
     double T = 0.0;
-    benchmark::DoNotOptimize(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, l, T));
+    benchmark::DoNotOptimize(pavise::minimum_retime_duration(s.q0, s.v0, s.goal, l, &T));
     benchmark::DoNotOptimize(T);
   }
 }
@@ -107,12 +107,12 @@ BENCHMARK(BM_MinimumDuration);
 void BM_Sample(benchmark::State& st) {
   const State& s = mid_motion()[0];
   static pavise::RetimedTrajectory tr;
-  pavise::retime(s.q0, s.v0, s.goal, limits(), tr);
+  pavise::retime(s.q0, s.v0, s.goal, limits(), &tr);
   pavise::TrajectorySample out;
   double t = 0.0;
   const double dt = tr.duration / 997.0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(pavise::sample(tr, t, out));
+    benchmark::DoNotOptimize(pavise::sample(tr, t, &out));
     benchmark::ClobberMemory();
     t = t + dt > tr.duration ? 0.0 : t + dt;
   }
@@ -128,7 +128,7 @@ void percentiles(const char* name, const std::vector<State>& v) {
   for (std::size_t r = 0; r < g_rounds; ++r) {
     for (const State& s : v) {
       const auto t0 = std::chrono::steady_clock::now();
-      const pavise::Status status = pavise::retime(s.q0, s.v0, s.goal, l, tr);
+      const pavise::Status status = pavise::retime(s.q0, s.v0, s.goal, l, &tr);
       const auto t1 = std::chrono::steady_clock::now();
       benchmark::DoNotOptimize(status);
       if (status != pavise::Status::kOk) {

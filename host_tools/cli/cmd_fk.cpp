@@ -35,7 +35,7 @@ void run(const std::vector<double>& values) {
   pavise::JointVector q;
   for (int i = 0; i < pavise::kArmJoints; ++i) q(i) = values[static_cast<std::size_t>(i)];
   pavise::ArmPoses poses;
-  const pavise::Status s = pavise::arm_poses(q, poses);
+  const pavise::Status s = pavise::arm_poses(q, &poses);
   nlohmann::ordered_json out;
   out["status"] = pavise::status_name(s);
   out["q"] = arr(q);

@@ -35,14 +35,14 @@ void run(const IkArgs& a) {
   pavise::IkSolutions ik;
   // Eigen's conversion assumes a unit quaternion (a scaled one can still give an orthonormal matrix), so check here.
   const bool unit = std::fabs(quat.norm() - 1.0) <= pavise::kIkOrthonormalityTolerance;
-  const pavise::Status s = unit ? pavise::solve_ik(target, a.free_angle, ik) : pavise::Status::kInvalidInput;
+  const pavise::Status s = unit ? pavise::solve_ik(target, a.free_angle, &ik) : pavise::Status::kInvalidInput;
   nlohmann::ordered_json out;
   out["status"] = pavise::status_name(s);
   out["free_angle"] = a.free_angle;
   nlohmann::ordered_json sols = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < ik.solutions.size(); ++i) {
     pavise::Pose back;
-    pavise::shield_pose(ik.solutions[i], back);
+    pavise::shield_pose(ik.solutions[i], &back);
     sols.push_back({{"q", arr(ik.solutions[i])},
                     {"branch", ik.branch[i]},
                     {"position_error", (back.position - target.position).norm()}});

@@ -76,7 +76,7 @@ int run_survey(const SurveyOptions& o) {
           if (pavise::state_to_pose(spec, s, &pose, &fa) != pavise::Status::kOk) continue;
           // The URDF-mount shield pose whose wrist pose puts the studied mount's disc at this state's pose.
           pose.position -= (o.mount_offset - d0) * pose.rotation.col(0);
-          if (pavise::ik_selected(pose, fa, q) != pavise::Status::kOk) continue;
+          if (pavise::ik_selected(pose, fa, &q) != pavise::Status::kOk) continue;
           if (world.is_valid(q)) valid[static_cast<std::size_t>(f)]++;
         }
       }

@@ -99,7 +99,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
                             reg.chain_bound, &chain);
       }
       pavise::time_path(p.trajectory.waypoints.begin(), p.trajectory.waypoints.size(), limits,
-                        pavise::TimingOptions{}, timed);
+                        pavise::TimingOptions{}, &timed);
       g_sink = g_sink + chain.size();
     });
   };
@@ -171,13 +171,13 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
           double free_angle = 0.0;
           pavise::JointVector q;
           if (pavise::state_to_pose(table.spec, x, &pose, &free_angle) != pavise::Status::kOk ||
-              pavise::ik_selected(pose, free_angle, q) != pavise::Status::kOk) {
+              pavise::ik_selected(pose, free_angle, &q) != pavise::Status::kOk) {
             continue;
           }
           q = pavise::robot::unwrap_toward(home, q);
           const pavise::JointVector w[2] = {home, q};
           static pavise::Trajectory timed;
-          if (pavise::time_path(w, 2, limits, pavise::TimingOptions{}, timed) != pavise::Status::kOk) continue;
+          if (pavise::time_path(w, 2, limits, pavise::TimingOptions{}, &timed) != pavise::Status::kOk) continue;
           options.emplace_back(timed.duration, q);
         }
       }
@@ -203,7 +203,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
     r.analytic_us = median_us(o.timing_repeats, [&] {
       solved = 0;
       pavise::JointVector q;
-      for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], q) == pavise::Status::kOk;
+      for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], &q) == pavise::Status::kOk;
     });
     r.analytic_solved = solved;
     const pavise::JointVector seed = pavise::table_home(table);

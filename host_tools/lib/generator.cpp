@@ -217,7 +217,7 @@ JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spe
     for (int i = 0; i < fa.count; ++i) {
       JointVector q;
       const double f = pavise::axis_value(fa, i);
-      if (pavise::ik_selected(pose, f, q) != Status::kOk || !world.is_valid(q)) continue;
+      if (pavise::ik_selected(pose, f, &q) != Status::kOk || !world.is_valid(q)) continue;
       const double d = world.min_distance(q);
       found = true;
       if (d > best_any) best_any = d, q_any = q;
@@ -839,7 +839,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
         pose.rotation = pavise::rotation_zyx(r * 10.0 * kDeg, cc.pitch_deg * kDeg, cc.yaw_deg * kDeg);
         for (int f = 0; f < fa_axis.count; ++f) {
           pavise::IkSolutions sol;
-          if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), sol) != Status::kOk) continue;
+          if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), &sol) != Status::kOk) continue;
           any_ik = true;
           if (world.is_valid(sol.solutions[sol.selected])) {
             cc.cls = CoverageClass::kReachableOnly;
@@ -852,7 +852,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
         pose.rotation = pavise::rotation_zyx(r * 10.0 * kDeg, cc.pitch_deg * kDeg, cc.yaw_deg * kDeg);
         for (int f = 0; f < fa_axis.count && !cc.other_branch; ++f) {
           pavise::IkSolutions sol;
-          if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), sol) != Status::kOk) continue;
+          if (pavise::solve_ik(pose, pavise::axis_value(fa_axis, f), &sol) != Status::kOk) continue;
           for (const JointVector& q : sol.solutions) {
             if (world.is_valid(q)) {
               cc.other_branch = true;

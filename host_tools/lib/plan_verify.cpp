@@ -44,7 +44,7 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
   const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
   r.collision_free = r.within_limits = r.continuous = true;
   pavise::TrajectorySample prev, cur;
-  if (pavise::sample(tr, 0.0, prev) != pavise::Status::kOk) {
+  if (pavise::sample(tr, 0.0, &prev) != pavise::Status::kOk) {
     r.failure = "trajectory cannot be sampled at t = 0";
     r.collision_free = r.within_limits = r.continuous = false;
     return r;
@@ -53,7 +53,7 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
   const std::size_t steps = static_cast<std::size_t>(std::ceil(tr.duration / o.sample_step));
   for (std::size_t k = 0; k <= steps; ++k) {
     const double t = std::fmin(static_cast<double>(k) * o.sample_step, tr.duration);
-    if (pavise::sample(tr, t, cur) != pavise::Status::kOk) {
+    if (pavise::sample(tr, t, &cur) != pavise::Status::kOk) {
       r.continuous = false;
       if (r.failure.empty()) r.failure = at_time("trajectory cannot be sampled", t);
       break;
@@ -83,7 +83,7 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
   // The block: the shield where the trajectory ends (FK of its last sample) against the object's parabola. Find the
   // sign change of the distance to the disc plane near the predicted landing time, by bisection.
   pavise::Pose shield;
-  if (pavise::shield_pose(prev.position, shield) != pavise::Status::kOk) {
+  if (pavise::shield_pose(prev.position, &shield) != pavise::Status::kOk) {
     if (r.failure.empty()) r.failure = "forward kinematics of the final configuration failed";
     return r;
   }

@@ -63,7 +63,7 @@ json frame_origins(const pavise::ArmPoses& poses) {
 //! Same, from a configuration; an empty array if FK refuses q.
 json frame_origins(const pavise::JointVector& q) {
   pavise::ArmPoses poses;
-  return pavise::arm_poses(q, poses) == pavise::Status::kOk ? frame_origins(poses) : json::array();
+  return pavise::arm_poses(q, &poses) == pavise::Status::kOk ? frame_origins(poses) : json::array();
 }
 
 json table_json(const pavise::Table& t) {
@@ -80,7 +80,7 @@ json table_json(const pavise::Table& t) {
   h["joints"] = array_of(home);
   h["xyzrpy"] = json::array();
   for (double v : t.home_shield) h["xyzrpy"].push_back(rounded(v));
-  if (pavise::shield_pose(home, shield) == pavise::Status::kOk)
+  if (pavise::shield_pose(home, &shield) == pavise::Status::kOk)
     h["shield"] = {{"p", array_of(shield.position)}, {"normal", array_of(pavise::shield_normal(shield))}};
   h["origins"] = frame_origins(home);
   j["home"] = h;
@@ -139,9 +139,9 @@ json throw_json(const ReplayThrow& r, double dt) {
     for (long k = 0; k <= n_arm; ++k) {
       const double t = std::min(static_cast<double>(k) * dt, duration);
       pavise::TrajectorySample s;
-      if (pavise::sample(p.trajectory, t, s) != pavise::Status::kOk) break;
+      if (pavise::sample(p.trajectory, t, &s) != pavise::Status::kOk) break;
       pavise::ArmPoses poses;
-      if (pavise::arm_poses(s.position, poses) != pavise::Status::kOk) break;
+      if (pavise::arm_poses(s.position, &poses) != pavise::Status::kOk) break;
       arm.push_back(frame_origins(poses));
       const pavise::Pose& d = poses[pavise::ArmFrame::kShield];
       json c = json::array();

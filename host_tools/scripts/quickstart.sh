@@ -17,7 +17,7 @@ set -uo pipefail
 # toolchains, the emulator, the Python used by the source checks and kdl_parser's CMake package, clang with its
 # sanitizer and libFuzzer runtimes for the asan stage).
 PAVISE_DEBIAN_PACKAGES=(
-  cmake ninja-build g++ python3
+  cmake ninja-build g++ python3 clang-format clang-tidy
   libeigen3-dev
   libgtest-dev googletest libbenchmark-dev
   libfcl-dev liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libompl-dev

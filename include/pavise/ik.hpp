@@ -49,10 +49,10 @@ Pose wrist_in_torso_from_shield(const Pose& shield) noexcept;
 //!  kOutsideJointLimits  free_angle outside its soft limits, or exact solutions exist but none within the limits;
 //!  kDegenerate          no solution, and a branch hit a singularity (wrist centre on the pan axis, straight wrist);
 //!  kUnreachable         no configuration reaches the pose with this free angle.
-Status solve_ik(const Pose& shield, double free_angle, IkSolutions& out) noexcept;
+Status solve_ik(const Pose& shield, double free_angle, IkSolutions* out) noexcept;
 
 //! Same, for an r_wrist_roll_link pose in torso_lift_link (the PR2 IK's native problem).
-Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions& out) noexcept;
+Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions* out) noexcept;
 
 //! The selection rule: the solution nearest to pr2::kIkSelectionReference (entry 2 replaced by the free angle, which
 //! all solutions share) in squared joint distance (continuous joints modulo 2*pi); ties within
@@ -61,6 +61,6 @@ std::size_t select_ik_solution(const FixedVector<JointVector, kMaxIkSolutions>& 
 
 //! Convenience: solve_ik and return only the selected configuration in q (left untouched unless kOk).
 //! A lattice state (pose, free angle) therefore means exactly one joint vector.
-Status ik_selected(const Pose& shield, double free_angle, JointVector& q) noexcept;
+Status ik_selected(const Pose& shield, double free_angle, JointVector* q) noexcept;
 
 }  // namespace pavise

@@ -42,13 +42,13 @@ Pose torso_pose() noexcept;
 //! Shield pose (centre, rotation; normal = rotation.col(0)) in base_footprint.
 //! kInvalidInput if a joint is NaN/Inf or beyond robot::kMaxJointMagnitude. Limits are not checked (FK is defined
 //! everywhere); use robot::within_soft_limits for that.
-Status shield_pose(const JointVector& q, Pose& shield) noexcept;
+Status shield_pose(const JointVector& q, Pose* shield) noexcept;
 
 //! Poses of all arm frames (for collision checking and replay); same contract as shield_pose().
-Status arm_poses(const JointVector& q, ArmPoses& out) noexcept;
+Status arm_poses(const JointVector& q, ArmPoses* out) noexcept;
 
 //! r_wrist_roll_link pose in torso_lift_link (the frame the analytic IK solves in); same contract as shield_pose().
-Status wrist_pose_in_torso(const JointVector& q, Pose& wrist) noexcept;
+Status wrist_pose_in_torso(const JointVector& q, Pose* wrist) noexcept;
 
 //! The disc normal of a shield pose (unit) [-].
 inline Vec3 shield_normal(const Pose& shield) noexcept { return shield.rotation.col(0); }

@@ -12,6 +12,7 @@
 #include <pavise/ctmp/lattice.hpp>
 #include <pavise/ctmp/table_index.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/replan.hpp>
 #include <pavise/status.hpp>
 #include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
@@ -94,6 +95,17 @@ class Planner {
   //! kInvalidInput (NaN, Inf, absurd magnitudes, null out); kNotReady (no successful setup); kTableCorrupt /
   //! kCapacityExceeded (the table's data broke its own proven bounds: never for an unaltered table).
   Status plan(const ObjectState& object, Plan* out) const noexcept;
+
+  //! Replans from a moving arm (replan.hpp): `start` is the arm's state when the new motion takes over, which is
+  //! options.reaction_latency after the instant of `object`. Statuses: see Replan::status. On kNoSafeMotion (and
+  //! every other status without a plan) the caller keeps its current motion.
+  Status replan(const ObjectState& object, const ArmState& start, const ReplanOptions& options,
+                Replan* out) const noexcept;
+
+  //! Replans while the arm follows `current`, `elapsed` [s] after that motion's start (the instant of `object`):
+  //! the arm goes on along `current` for options.reaction_latency, and the transition starts from its state there.
+  Status replan(const ObjectState& object, const CurrentMotion& current, double elapsed, const ReplanOptions& options,
+                Replan* out) const noexcept;
 
   //! The goal candidates for a landing, in examination order (best orientation first): returns the number written
   //! to out[0 .. capacity) (<= kMaxCandidates; 0 when not ready). Exposed for tests and coverage measurements.

@@ -50,7 +50,7 @@ struct RetimedTrajectory {
 //! which all joints can arrive together (for a goal at rest every longer duration is feasible too, see
 //! docs/trajectory.md). Same input contract and statuses as retime(); `duration` is 0 on failure. [s]
 Status minimum_retime_duration(const JointVector& q0, const JointVector& v0, const JointVector& goal,
-                               const JointLimits& limits, double& duration) noexcept;
+                               const JointLimits& limits, double* duration) noexcept;
 
 //! Retimes the arm from positions q0 [rad] and velocities v0 [rad/s] at t = 0 to `goal` [rad] at rest, every joint
 //! arriving at out.duration = max(minimum_duration, the slowest joint's time optimum). minimum_duration = 0 gives
@@ -64,15 +64,15 @@ Status minimum_retime_duration(const JointVector& q0, const JointVector& v0, con
 //! Guarantees on success: |velocity_j| <= max_velocity_j and |acceleration_j| <= max_acceleration_j at all times
 //! (up to rounding), sample(t = 0) returns exactly (q0, v0), sample(t >= duration) exactly (goal, 0).
 Status retime(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
-              double minimum_duration, RetimedTrajectory& out) noexcept;
+              double minimum_duration, RetimedTrajectory* out) noexcept;
 
 //! The time-optimal synchronised motion: retime(q0, v0, goal, limits, 0.0, out).
 Status retime(const JointVector& q0, const JointVector& v0, const JointVector& goal, const JointLimits& limits,
-              RetimedTrajectory& out) noexcept;
+              RetimedTrajectory* out) noexcept;
 
 //! Samples a retimed trajectory at time t [s] after its start. t >= duration holds the goal at rest (position =
 //! goal exactly, velocity and acceleration 0): the arm stays where it arrived. t < 0, non-finite t or a trajectory
 //! that is not valid gives kInvalidInput and a zero sample.
-Status sample(const RetimedTrajectory& trajectory, double t, TrajectorySample& out) noexcept;
+Status sample(const RetimedTrajectory& trajectory, double t, TrajectorySample* out) noexcept;
 
 }  // namespace pavise

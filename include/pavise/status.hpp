@@ -1,7 +1,8 @@
 #pragma once
 //! @file status.hpp
 //! How a runtime call ended. Every public runtime function returns a Status (or a result carrying one);
-//! none throws, aborts or returns NaN for bad input.
+//! none throws, aborts or returns NaN for bad input. One convention across the API: inputs by value or const
+//! reference first, outputs as pointers last; a null output pointer gives kInvalidInput.
 
 #include <cstdint>
 
@@ -37,6 +38,8 @@ enum class Status : std::uint8_t {
   kCapacityExceeded = 44,    //!< A fixed-capacity output could not hold the result.
   kTableCorrupt = 45,        //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
                              //!< walk that misses its attractor, an index out of range): altered flash, not physics.
+  kNoSafeMotion = 46,        //!< Covered goals exist, but no transition to one stays within the joint limits and
+                             //!< passes the motion check: keep the current motion.
 };
 
 //! A short, constant English description of a status; never null. Unknown values give "unknown status".

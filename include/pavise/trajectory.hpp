@@ -69,14 +69,14 @@ struct TrajectorySample {
 //! kMaxTrajectoryWaypoints. The result keeps every |velocity| <= max_velocity and |acceleration| <=
 //! max_acceleration, per joint, at all times, and each blend within max_deviation of its corner.
 Status time_path(const JointVector* waypoints, std::size_t count, const JointLimits& limits,
-                 const TimingOptions& options, Trajectory& out) noexcept;
+                 const TimingOptions& options, Trajectory* out) noexcept;
 
 //! The baseline the timing law is compared with: stop at every waypoint (a trapezoidal, per-segment
 //! synchronised profile per segment, every corner kStop). Same contract as time_path.
 Status time_path_stop_and_go(const JointVector* waypoints, std::size_t count, const JointLimits& limits,
-                             Trajectory& out) noexcept;
+                             Trajectory* out) noexcept;
 
 //! Samples a trajectory made by time_path at time t [s]; t outside [0, duration] gives kInvalidInput.
-Status sample(const Trajectory& trajectory, double t, TrajectorySample& out) noexcept;
+Status sample(const Trajectory& trajectory, double t, TrajectorySample* out) noexcept;
 
 }  // namespace pavise

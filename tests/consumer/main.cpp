@@ -1,6 +1,8 @@
-// Consumer of an installed pavise: links pavise::runtime, calls the public API, checks that the headers and the
-// library agree on the version. Exit status 0 only if everything matches.
+// Consumer of an installed pavise: links pavise::runtime and pavise::tables, sets a Planner up on the default table
+// and plans the README's tutorial throw, and checks that the headers and the library agree on the version. Exit
+// status 0 only if everything matches.
 #include <pavise/pavise.hpp>
+#include <pavise/tables.hpp>
 
 #include <cstdio>
 #include <cstring>
@@ -15,7 +17,22 @@ int main() {
     std::printf("status table: unexpected name %s\n", pavise::status_name(pavise::Status::kMissesSphere));
     ++failures;
   }
-  std::printf("pavise %s consumer: status ok = \"%s\"%s\n", pavise::kVersion, pavise::to_string(pavise::Status::kOk),
+  static pavise::Planner planner;
+  const pavise::Status setup = planner.setup(pavise::default_table());
+  if (setup != pavise::Status::kOk) {
+    std::printf("planner setup: %s\n", pavise::status_name(setup));
+    ++failures;
+  }
+  pavise::ObjectState object;
+  object.position = pavise::Vec3(7.8, -1.6, 0.4);  // [m] the README's tutorial throw
+  object.velocity = pavise::Vec3(-5.6, 1.1, 6.6);  // [m/s]
+  static pavise::Plan plan;
+  const pavise::Status planned = planner.plan(object, &plan);
+  if (planned != pavise::Status::kOk || !plan.has_plan || !(plan.margin > 0.0)) {
+    std::printf("plan: %s (margin %g s)\n", pavise::status_name(planned), plan.margin);
+    ++failures;
+  }
+  std::printf("pavise %s consumer: planned on %s, shield in place %.3f s before the object; status ok = \"%s\"%s\n", pavise::kVersion, pavise::default_table().name, plan.margin, pavise::to_string(pavise::Status::kOk),
               failures == 0 ? "" : " (FAILED)");
   return failures == 0 ? 0 : 1;
 }

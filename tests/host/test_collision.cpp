@@ -55,7 +55,7 @@ TEST(CollisionWorld, LinkPosesMatchRuntimeFk) {
   for (std::size_t c = 0; c < n; ++c) {
     const ArmConfig q = pavise_host::sample_config(st, w.lower_limits(), w.upper_limits());
     pavise::ArmPoses fk;
-    ASSERT_EQ(pavise::arm_poses(q, fk), pavise::Status::kOk);
+    ASSERT_EQ(pavise::arm_poses(q, &fk), pavise::Status::kOk);
     for (int f = 0; f < pavise::kArmFrames; ++f) {
       const Eigen::Isometry3d t = w.link_pose(q, pavise::arm_frame_link(f));
       worst_p = std::max(worst_p, (t.translation() - fk.frames[f].position).norm());

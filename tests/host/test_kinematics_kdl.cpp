@@ -98,8 +98,8 @@ TEST(KdlReference, ForwardKinematicsAgrees) {
     pavise::ArmPoses poses;
     {
       pavise_test::NoHeapScope no_heap;
-      ASSERT_EQ(pavise::shield_pose(q, got), Status::kOk);
-      ASSERT_EQ(pavise::arm_poses(q, poses), Status::kOk);
+      ASSERT_EQ(pavise::shield_pose(q, &got), Status::kOk);
+      ASSERT_EQ(pavise::arm_poses(q, &poses), Status::kOk);
     }
     worst_p = std::max(worst_p, (got.position - ref.position).norm());
     worst_r = std::max(worst_r, angle_between(got.rotation, ref.rotation));
@@ -138,7 +138,7 @@ TEST(KdlReference, IkRoundTripAgainstKdlFk) {
     Status s;
     {
       pavise_test::NoHeapScope no_heap;
-      s = pavise::solve_ik(target, q(2), ik);
+      s = pavise::solve_ik(target, q(2), &ik);
     }
     if (s != Status::kOk) {
       ++failures;

@@ -106,7 +106,7 @@ TEST(PlanVerification, FailsADetourThroughACollision) {
   const pavise::JointVector w[3] = {p.plan.trajectory.waypoints[0], bad, p.plan.trajectory.waypoints.back()};
   pavise::JointLimits limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
   pavise::Plan broken = p.plan;
-  ASSERT_EQ(pavise::time_path(w, 3, limits, pavise::TimingOptions{}, broken.trajectory), pavise::Status::kOk);
+  ASSERT_EQ(pavise::time_path(w, 3, limits, pavise::TimingOptions{}, &broken.trajectory), pavise::Status::kOk);
   const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), p.th.start, broken);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.collision_free) << r.failure;
@@ -132,7 +132,7 @@ TEST(PlanVerification, FailsATrajectoryTooFastForTheLimits) {
   pavise::JointLimits fast{2.0 * pavise::robot::moveit_max_velocity(), 4.0 * pavise::robot::moveit_max_acceleration()};
   pavise::Plan broken = p.plan;
   const pavise::Trajectory& t = p.plan.trajectory;
-  ASSERT_EQ(pavise::time_path(t.waypoints.begin(), t.waypoints.size(), fast, pavise::TimingOptions{}, broken.trajectory),
+  ASSERT_EQ(pavise::time_path(t.waypoints.begin(), t.waypoints.size(), fast, pavise::TimingOptions{}, &broken.trajectory),
             pavise::Status::kOk);
   const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), p.th.start, broken);
   EXPECT_FALSE(r.ok);

@@ -1,0 +1,214 @@
+// Replanning from a moving arm (replan.hpp, docs/planner.md "Replanning").
+//
+// Per call: the landing of the new object state; the same goal candidates as Planner::plan; for each covered one
+// its goal IK and the duration of the time-optimal synchronised transition from the splice state (a lower bound
+// and, for the time-optimal transition, the exact execution time). Candidates are then taken in ascending duration:
+// retime, check the joint range the transition sweeps, run the motion check along it; the first that passes is the
+// earliest arrival among all candidates that can pass. At most kMaxReplanChecks transitions are checked.
+#include <pavise/planner.hpp>
+#include <pavise/robot.hpp>
+
+#include <cmath>
+
+namespace pavise {
+namespace {
+
+struct Candidate {
+  LatticeState state{};
+  JointVector goal = JointVector::Zero();  // [rad] unwrapped toward the splice position
+  double duration = 0.0;                   // [s] time-optimal transition
+  std::uint8_t index = 0;                  // position in candidate order
+};
+
+void reset(Replan& r) noexcept {
+  r.status = Status::kInvalidInput;
+  r.has_plan = false;
+  r.landing = LandingPrediction{};
+  r.goal_state = LatticeState{};
+  r.goal_pose = Pose{};
+  r.goal_joints.setZero();
+  r.candidate = 0;
+  r.start = ArmState{};
+  r.splice_time = 0.0;
+  r.trajectory = RetimedTrajectory{};
+  r.execution_time = r.arrival_time = r.margin = 0.0;
+  r.check = MotionCheckResult{};
+  r.work = ReplanWork{};
+}
+
+bool finite(const JointVector& v) noexcept {
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    if (!std::isfinite(v(j))) return false;
+  }
+  return true;
+}
+
+// The joint range a transition sweeps stays within the soft limits (continuous joints have none).
+bool sweeps_within_limits(const RetimedTrajectory& t) noexcept {
+  const JointVector lo = robot::soft_lower(), hi = robot::soft_upper();
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    if (robot::is_continuous(j)) continue;
+    if (!(t.lowest(j) >= lo(j) && t.highest(j) <= hi(j))) return false;
+  }
+  return true;
+}
+
+Status transition_positions(const void* context, double t, JointVector* q) noexcept {
+  TrajectorySample s;
+  const Status st = sample(*static_cast<const RetimedTrajectory*>(context), t, &s);
+  if (st == Status::kOk) *q = s.position;
+  return st;
+}
+
+// Stage 1: covered candidates with their goal IK and transition durations, in candidate order.
+std::size_t timed_candidates(const Planner& planner, const LandingPrediction& landing, const ArmState& start,
+                             Candidate* cands, ReplanWork* work) noexcept {
+  const Table& table = *planner.table();
+  LatticeState states[kMaxCandidates];
+  const std::size_t n_states = planner.goal_candidates(landing, states, kMaxCandidates);
+  work->candidates = static_cast<std::uint32_t>(n_states);
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
+    ++work->lookups;
+    std::uint32_t region = 0;
+    if (table_lookup(table, states[k], &region) != Status::kOk) continue;
+    ++work->covered;
+    JointVector q;
+    ++work->ik_calls;
+    if (state_joints(table.spec, states[k], &q) != Status::kOk) continue;  // not for a valid table
+    Candidate c;
+    c.state = states[k];
+    c.goal = robot::unwrap_toward(start.position, q);
+    c.index = static_cast<std::uint8_t>(k);
+    ++work->durations;
+    if (minimum_retime_duration(start.position, start.velocity, c.goal, planner.limits(), &c.duration) !=
+        Status::kOk) {
+      continue;
+    }
+    cands[n++] = c;
+  }
+  return n;
+}
+
+// Stage 2: ascending duration, ties in candidate order (a stable insertion sort).
+void order_by_duration(Candidate* cands, std::size_t n) noexcept {
+  for (std::size_t a = 1; a < n; ++a) {  // bounded: kMaxCandidates
+    for (std::size_t b = a; b > 0 && cands[b].duration < cands[b - 1].duration; --b) {
+      const Candidate tmp = cands[b];
+      cands[b] = cands[b - 1];
+      cands[b - 1] = tmp;
+    }
+  }
+}
+
+// A splice state the runtime can honour: finite, within reach of the model, velocities within the limits. A sampled
+// velocity within kSpliceVelocityRounding above its limit is the timing law's rounding and is taken at the limit.
+Status splice_state(const ArmState& in, const JointLimits& limits, bool sampled, ArmState* out) noexcept {
+  if (!finite(in.position) || !finite(in.velocity)) return Status::kInvalidInput;
+  *out = in;
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    if (std::fabs(in.position(j)) > robot::kMaxJointMagnitude) return Status::kInvalidInput;
+    const double v = in.velocity(j), vmax = limits.max_velocity(j);
+    if (std::fabs(v) <= vmax) continue;
+    if (!sampled || std::fabs(v) > vmax * (1.0 + kSpliceVelocityRounding)) return Status::kInvalidInput;
+    out->velocity(j) = std::copysign(vmax, v);
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
+Status sample(const CurrentMotion& motion, double t, TrajectorySample* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  *out = TrajectorySample{};
+  if ((motion.path == nullptr) == (motion.transition == nullptr) || !std::isfinite(t) || t < 0.0) {
+    return Status::kInvalidInput;
+  }
+  if (motion.transition != nullptr) return sample(*motion.transition, t, out);
+  const Trajectory& path = *motion.path;
+  if (path.waypoints.empty()) return Status::kInvalidInput;
+  if (t >= path.duration) {  // at rest at the last waypoint
+    out->position = path.waypoints[path.waypoints.size() - 1];
+    return Status::kOk;
+  }
+  return sample(path, t, out);
+}
+
+Status Planner::replan(const ObjectState& object, const CurrentMotion& current, double elapsed,
+                       const ReplanOptions& options, Replan* out) const noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  reset(*out);
+  if (!ready()) return out->status = Status::kNotReady;
+  const double latency = options.reaction_latency;
+  if (!std::isfinite(elapsed) || elapsed < 0.0 || !(latency >= 0.0) || latency > kMaxReactionLatency) {
+    return out->status = Status::kInvalidInput;
+  }
+  TrajectorySample at_splice;
+  if (sample(current, elapsed + latency, &at_splice) != Status::kOk) return out->status = Status::kInvalidInput;
+  ArmState start;
+  start.position = at_splice.position;
+  start.velocity = at_splice.velocity;
+  ArmState repaired;
+  if (splice_state(start, limits_, true, &repaired) != Status::kOk) return out->status = Status::kInvalidInput;
+  // The repaired state is within the limits: the overload below accepts it as given.
+  return replan(object, repaired, options, out);
+}
+
+Status Planner::replan(const ObjectState& object, const ArmState& start_in, const ReplanOptions& options,
+                       Replan* out) const noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  reset(*out);
+  Replan& r = *out;
+  if (!ready()) return r.status = Status::kNotReady;
+  const double latency = options.reaction_latency;
+  if (!(latency >= 0.0) || latency > kMaxReactionLatency) return r.status = Status::kInvalidInput;
+  ArmState start;
+  if (splice_state(start_in, limits_, false, &start) != Status::kOk) return r.status = Status::kInvalidInput;
+  r.landing = predict_landing(object, goal_.cap.params.surface);
+  if (r.landing.status != Status::kOk) return r.status = r.landing.status;
+  r.arrival_time = r.landing.time;
+  r.start = start;
+  r.splice_time = latency;
+
+  Candidate cands[kMaxCandidates];
+  const std::size_t n = timed_candidates(*this, r.landing, start, cands, &r.work);
+  if (r.work.covered == 0) return r.status = Status::kNotCovered;
+  order_by_duration(cands, n);
+
+  const MotionSampler sampler = &transition_positions;
+  for (std::size_t k = 0; k < n && r.work.retimes < kMaxReplanChecks; ++k) {  // bounded: kMaxReplanChecks
+    const Candidate& c = cands[k];
+    ++r.work.retimes;
+    if (retime(start.position, start.velocity, c.goal, limits_, &r.trajectory) != Status::kOk) continue;
+    if (!sweeps_within_limits(r.trajectory)) {
+      ++r.work.limit_rejections;
+      continue;
+    }
+    ++r.work.motion_checks;
+    const Status checked = check_motion(sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed,
+                                        options.motion, &r.check);
+    r.work.motion.samples += r.check.work.samples;
+    r.work.motion.pair_tests += r.check.work.pair_tests;
+    r.work.motion.capsule_tests += r.check.work.capsule_tests;
+    r.work.motion.exact_tests += r.check.work.exact_tests;
+    r.work.motion.gjk_iterations += r.check.work.gjk_iterations;
+    if (checked != Status::kOk) {
+      ++r.work.collision_rejections;
+      continue;
+    }
+    double fa = 0.0;
+    state_to_pose(table_->spec, c.state, &r.goal_pose, &fa);
+    r.goal_state = c.state;
+    r.goal_joints = c.goal;
+    r.candidate = c.index;
+    r.has_plan = true;
+    r.execution_time = latency + r.trajectory.duration;
+    r.margin = r.arrival_time - r.execution_time;
+    return r.status = r.margin >= 0.0 ? Status::kOk : Status::kLate;
+  }
+  r.trajectory = RetimedTrajectory{};
+  r.check = MotionCheckResult{};
+  return r.status = Status::kNoSafeMotion;
+}
+
+}  // namespace pavise

@@ -17,11 +17,39 @@ find_package(kdl_parser REQUIRED)
 # The robot model and the constants emitter (pavise_emit, pavise_emit_constants, target regen_constants).
 add_subdirectory(robot)
 
+# The collision world alone (FCL, urdfdom, JSON; no runtime), so that the motion-model emitter below never depends on
+# the header it writes.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(pavise_collision STATIC lib/collision_world.cpp)
+target_include_directories(pavise_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_compile_definitions(pavise_collision PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pavise_collision PUBLIC Eigen3::Eigen fcl urdfdom::urdfdom_model PRIVATE nlohmann_json::nlohmann_json)
+pavise_target_warnings(pavise_collision)
+pavise_sanitize(pavise_collision)
+
+# The runtime motion check's geometry (gen/pr2_motion_model.hpp) from the collision world (docs/collision.md).
+add_library(pavise_emit_motion STATIC robot/emit_motion_model.cpp)
+target_include_directories(pavise_emit_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/robot)
+target_link_libraries(pavise_emit_motion PUBLIC pavise_collision pavise_emit)
+pavise_target_warnings(pavise_emit_motion)
+pavise_sanitize(pavise_emit_motion)
+add_executable(pavise_emit_motion_model robot/emit_motion_model_main.cpp)
+target_link_libraries(pavise_emit_motion_model PRIVATE pavise_emit_motion)
+pavise_target_warnings(pavise_emit_motion_model)
+pavise_sanitize(pavise_emit_motion_model)
+# Rewrites the committed header from the URDF, the ACM and the robot parameters (only if its content changes).
+add_custom_target(regen_motion_model
+  COMMAND pavise_emit_motion_model --out ${PROJECT_SOURCE_DIR}/gen/pr2_motion_model.hpp
+  DEPENDS pavise_emit_motion_model
+  COMMENT "Regenerating gen/pr2_motion_model.hpp from host_tools/robot/"
+  VERBATIM)
+
 # Everything the CLI's subcommands share lives in pavise_host (a static library), so tests can link it too.
 file(GLOB PAVISE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
+list(REMOVE_ITEM PAVISE_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/collision_world.cpp)
 add_library(pavise_host STATIC ${PAVISE_HOST_SOURCES})
 target_include_directories(pavise_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann_json)
+target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann_json pavise_collision pavise_emit_motion)
 target_link_libraries(pavise_host PUBLIC pavise_emit)
 target_compile_definitions(pavise_host PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pavise_host PUBLIC fcl urdfdom::urdfdom_model)

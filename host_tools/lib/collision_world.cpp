@@ -165,6 +165,7 @@ struct CollisionWorld::Impl {
     Vec3 cap_axis = Vec3::UnitZ();  // bounding capsule axis (geometry frame)
     double cap_half = 0.0;  // [m]
     double cap_radius = 0.0;  // [m]
+    ArmConfig reach = ArmConfig::Zero();  // this primitive's share of R_j (0 for joints that do not move it)
   };
   struct Capsule {
     Vec3 p0, p1, mid;
@@ -503,7 +504,7 @@ void CollisionWorld::Impl::load() {
   // R_j (docs/collision.md §motion bound). |t(C_i)| is the constant distance between consecutive joint origins.
   for (int j = 0; j < kArmJoints; ++j) {
     double r = 0.0;
-    for (const Geom& g : geoms) {
+    for (Geom& g : geoms) {
       if (g.body < j) continue;
       const Vec3 e0 = g.offset * (-g.cap_half * g.cap_axis), e1 = g.offset * (g.cap_half * g.cap_axis);
       double bound;
@@ -515,6 +516,7 @@ void CollisionWorld::Impl::load() {
         bound = distance_to_axis(arm[j + 1].c.translation(), arm[j].axis) + path + std::max(e0.norm(), e1.norm()) +
                 g.cap_radius;
       }
+      g.reach(j) = bound;
       r = std::max(r, bound);
     }
     reach(j) = r;
@@ -736,6 +738,39 @@ bool CollisionWorld::link_moves(const std::string& link) const {
   auto it = impl_->link_index.find(link);
   if (it == impl_->link_index.end()) throw std::runtime_error("collision world: unknown link " + link);
   return impl_->links[it->second].body >= 0;
+}
+
+std::vector<PrimitiveInfo> CollisionWorld::primitives() const {
+  std::vector<PrimitiveInfo> out;
+  for (const Impl::Geom& g : impl_->geoms) {
+    PrimitiveInfo p;
+    p.name = g.name;
+    p.link = impl_->links[g.link].name;
+    p.body = g.body;
+    p.offset = g.offset;
+    p.reach = g.reach;
+    if (const auto* b = dynamic_cast<const fcl::Box<double>*>(g.shape.get())) {
+      p.shape = PrimitiveShape::kBox;
+      p.size = b->side;
+    } else if (const auto* c = dynamic_cast<const fcl::Cylinder<double>*>(g.shape.get())) {
+      p.shape = PrimitiveShape::kCylinder;
+      p.size = Vec3(c->radius, c->radius, c->lz);
+    } else if (const auto* s = dynamic_cast<const fcl::Sphere<double>*>(g.shape.get())) {
+      p.shape = PrimitiveShape::kSphere;
+      p.size = Vec3::Constant(s->radius);
+    } else {
+      throw std::runtime_error("collision world: unexpected shape type for " + g.name);
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> CollisionWorld::checked_primitive_pair_names() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Impl::Pair& p : impl_->pairs) out.push_back(ordered(impl_->geoms[p.g1].name, impl_->geoms[p.g2].name));
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::vector<std::string> CollisionWorld::collision_links() const {

@@ -106,6 +106,24 @@ struct CollisionReport {
   std::vector<std::pair<std::string, std::string>> colliding_pairs;
 };
 
+//! Shape of one collision primitive.
+enum class PrimitiveShape { kBox, kCylinder, kSphere };
+
+//! One collision primitive as the world checks it: after the load-time simplifications (symmetric primitives moved to
+//! the parent body, nested cylinders dropped) and with the padding applied.
+struct PrimitiveInfo {
+  std::string name;  //!< "link/collision-name", the ACM's unit
+  std::string link;
+  int body = -1;  //!< -1 static (pose in the root frame), else the arm joint whose child frame carries it (0..6)
+  PrimitiveShape shape = PrimitiveShape::kBox;
+  //! Box: full side lengths (x, y, z); cylinder: (radius, radius, length) along its z axis; sphere: (r, r, r) [m].
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  //!< body frame (or root) -> primitive frame
+  //! Largest distance of this primitive from joint j's axis over all configurations (its share of joint_reach(); 0
+  //! for the joints that do not move it) [m].
+  ArmConfig reach = ArmConfig::Zero();
+};
+
 //! Result of a segment check.
 struct SegmentReport {
   bool valid = true;
@@ -154,6 +172,10 @@ class CollisionWorld {
   const std::string& root_link() const;
   //! Primitives dropped at load because a coaxial cylinder of the same body contains them ("name (inside name)").
   const std::vector<std::string>& dropped_geometry() const;
+  //! Every primitive of the model, in load order (the FCL shapes the checks use, padding included).
+  std::vector<PrimitiveInfo> primitives() const;
+  //! The primitive pairs checked per configuration (names as in PrimitiveInfo::name, a < b), sorted.
+  std::vector<std::pair<std::string, std::string>> checked_primitive_pair_names() const;
   //! Links that carry collision geometry, sorted.
   std::vector<std::string> collision_links() const;
   //! True if the link moves with the right arm.

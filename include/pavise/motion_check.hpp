@@ -1,0 +1,104 @@
+#pragma once
+//! @file motion_check.hpp
+//! Runtime motion check: a conservative collision test of the moving right arm (shoulder, upper arm, elbow, forearm,
+//! wrist, gripper, shield disc) against the rest of the robot as the tables' collision world models it, for one
+//! configuration and continuously along a timed trajectory. "Free" here implies free in the tables' world (the FCL
+//! primitives of the URDF, the same allowed-collision list); "in collision" may be a false alarm within the margin.
+//! The geometry is generated from the URDF into gen/pr2_motion_model.hpp (docs/collision.md, "Runtime motion
+//! check"). Heap-free; every loop bounded by a named constant; bad input gets kInvalidInput.
+
+#include <cstdint>
+#include <pavise/status.hpp>
+#include <pavise/trajectory.hpp>
+#include <pavise/types.hpp>
+
+#include "pr2_motion_model.hpp"
+
+namespace pavise {
+
+//! Element pairs one configuration check examines at most (the tables' checked primitive pairs).
+inline constexpr std::uint32_t kMotionPairs = static_cast<std::uint32_t>(motion_model::kPairCount);
+//! Iterations of one exact element test (GJK); a test that has not decided by then counts as a collision.
+inline constexpr std::uint32_t kMaxGjkIterations = 32;
+//! Configurations one continuous check may sample. A trajectory whose worst case (motion_sample_bound) exceeds it is
+//! refused with kBudgetExhausted before any sampling.
+inline constexpr std::uint32_t kMaxMotionSamples = 8192;
+//! Worst-case element pair tests of one continuous check.
+inline constexpr std::uint64_t kMaxMotionPairTests = static_cast<std::uint64_t>(kMaxMotionSamples) * kMotionPairs;
+//! Longest trajectory a continuous check accepts [s] (keeps every time computation far from overflow).
+inline constexpr double kMaxMotionDuration = 3600.0;
+//! Largest clearance cap a continuous check accepts [m].
+inline constexpr double kMaxClearanceCap = 1.0;
+//! Largest joint speed bound a continuous check accepts [rad/s] (the PR2's limits are below 4).
+inline constexpr double kMaxJointSpeed = 100.0;
+
+//! Work done by a check: the quantities the worst-case bounds count (tests assert them, not time).
+struct MotionWork {
+  std::uint32_t samples = 0;         //!< configurations tested (<= kMaxMotionSamples per continuous check)
+  std::uint32_t pair_tests = 0;      //!< element pairs examined (<= samples * kMotionPairs)
+  std::uint32_t capsule_tests = 0;   //!< pairs whose bounding spheres overlapped: enclosing-capsule distance
+  std::uint32_t exact_tests = 0;     //!< pairs whose capsules overlapped: exact GJK test
+  std::uint32_t gjk_iterations = 0;  //!< <= exact_tests * kMaxGjkIterations
+};
+
+//! Options of the continuous check.
+struct MotionCheckOptions {
+  //! A sample's clearance is refined up to this much [m]: the step after a sample is (clearance + 2 margin) / V, so a
+  //! larger cap gives longer steps far from contact at the price of more exact tests per sample. In [0, 1].
+  double clearance_cap = 0.05;
+};
+
+//! The answer of a continuous check.
+struct MotionCheckResult {
+  //! kOk (free), kInCollision, kInvalidInput (bad arguments, or the sampler's own status), kBudgetExhausted.
+  Status status = Status::kInvalidInput;
+  double collision_time = -1.0;    //!< [s] the first sample found in collision (kInCollision), else -1
+  std::int32_t pair = -1;          //!< its colliding pair, index into motion_model::kPairs (kInCollision), else -1
+  double min_clearance = 0.0;      //!< [m] smallest sample clearance (each capped at clearance_cap)
+  double speed_bound = 0.0;        //!< [m/s] V = sum_j R_j max_speed_j, the bound the steps were chosen from
+  std::uint32_t sample_bound = 0;  //!< worst-case samples for this duration and V (motion_sample_bound)
+  MotionWork work{};
+};
+
+//! A trajectory as the continuous check sees it: writes the joint positions at time t in [0, duration] [s] and
+//! returns kOk, or a status that the check passes on. Must be deterministic in (context, t).
+using MotionSampler = Status (*)(const void* context, double t, JointVector* q);
+
+//! One configuration: kOk if the model is free, kInCollision if some checked pair's elements touch or may touch
+//! (within the margin), kInvalidInput if a joint is NaN/Inf or beyond robot::kMaxJointMagnitude. Joint limits are
+//! not checked (the caller's rule, as in the tables' world). `work`, if given, is added to.
+Status check_configuration(const JointVector& q, MotionWork* work = nullptr) noexcept;
+
+//! Same, and on kOk a lower bound on the smallest distance between the elements of any checked pair, capped at `cap`
+//! [m] (cap in [0, kMaxClearanceCap], else kInvalidInput). `pair` (if given) gets the colliding pair on kInCollision,
+//! else -1. A free result means the real geometry is at least clearance + margin apart.
+Status configuration_clearance(const JointVector& q, double cap, double* clearance, std::int32_t* pair = nullptr,
+                               MotionWork* work = nullptr) noexcept;
+
+//! V = sum_j R_j |max_speed_j| [m/s]: no point of the arm moves faster, relative to the static body or to another
+//! arm link, while every joint speed stays within max_speed (R_j: motion_model::kJointReach).
+double motion_speed_bound(const JointVector& max_speed) noexcept;
+
+//! Samples a continuous check needs at most for this duration [s] and speed bound V [m/s]:
+//! floor(duration * V / (2 kMargin)) + 2 (every step at least 2 kMargin / V, plus the end); saturates at 2^32 - 1.
+std::uint32_t motion_sample_bound(double duration, double speed_bound) noexcept;
+
+//! Continuous check of q(t), t in [0, duration] [s], given by `sampler`, under the caller's guarantee that
+//! |dq_j/dt| <= max_speed_j [rad/s] throughout. Samples t_0 = 0, t_{i+1} = min(duration, t_i + (c_i + 2 kMargin) / V)
+//! with c_i the sample's clearance: the real geometry stays free between samples (docs/collision.md). Stops at the
+//! first colliding sample. kInvalidInput for a null sampler/out, a duration outside [0, kMaxMotionDuration], a
+//! negative or non-finite speed, or a cap outside [0, kMaxClearanceCap]; kBudgetExhausted if the sample bound
+//! exceeds kMaxMotionSamples.
+Status check_motion(MotionSampler sampler, const void* context, double duration, const JointVector& max_speed,
+                    const MotionCheckOptions& options, MotionCheckResult* out) noexcept;
+
+//! The largest |cruise velocity| of each joint over a trajectory made by time_path (its blends only interpolate
+//! between adjacent cruise velocities, and it starts and ends at rest) [rad/s]. kInvalidInput if malformed.
+Status trajectory_max_speed(const Trajectory& trajectory, JointVector* max_speed) noexcept;
+
+//! Continuous check of a trajectory made by time_path (sampled with pavise::sample, speed from
+//! trajectory_max_speed). Same contract as check_motion.
+Status check_trajectory(const Trajectory& trajectory, const MotionCheckOptions& options,
+                        MotionCheckResult* out) noexcept;
+
+}  // namespace pavise

@@ -8,8 +8,8 @@
 #include <pavise/motion_check.hpp>
 #include <pavise/robot.hpp>
 
-#include "pr2_constants.hpp"
-#include "pr2_motion_model.hpp"
+#include <pavise/gen/pr2_constants.hpp>
+#include <pavise/gen/pr2_motion_model.hpp>
 
 namespace pavise {
 namespace {
@@ -363,7 +363,7 @@ void pair_motion(const JointVector& max_speed, double cap, PairMotion& pm) noexc
 Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, double* clearance, double* step,
                  std::int32_t* pair, MotionWork& work) noexcept {
   ArmPoses fk;
-  if (arm_poses(q, fk) != Status::kOk) return Status::kInvalidInput;
+  if (arm_poses(q, &fk) != Status::kOk) return Status::kInvalidInput;
   ++work.samples;
   Posed moving[kMoving];
   for (int i = 0; i < kMoving; ++i) {  // bounded: mm::kMovingElementCount
@@ -542,7 +542,7 @@ Status trajectory_max_speed(const Trajectory& trajectory, JointVector* max_speed
 namespace {
 Status sample_trajectory(const void* context, double t, JointVector* q) noexcept {
   TrajectorySample s;
-  const Status st = sample(*static_cast<const Trajectory*>(context), t, s);
+  const Status st = sample(*static_cast<const Trajectory*>(context), t, &s);
   if (st == Status::kOk) *q = s.position;
   return st;
 }

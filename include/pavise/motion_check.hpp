@@ -12,7 +12,7 @@
 #include <pavise/trajectory.hpp>
 #include <pavise/types.hpp>
 
-#include "pr2_motion_model.hpp"
+#include <pavise/gen/pr2_motion_model.hpp>
 
 namespace pavise {
 

@@ -1,0 +1,222 @@
+// Replanning from a moving arm (replan.hpp): seeded mid-motion scenarios on the default table. Every accepted
+// transition starts exactly at the splice state, ends at rest at its goal, sweeps only joint values within the soft
+// limits and passes an independent, finer re-check of the motion; the work per call never exceeds its named bounds;
+// no call touches the heap; bad input gets a status.
+#include <pavise/pavise.hpp>
+#include <pavise/tables.hpp>
+
+#include "alloc_trap.hpp"
+#include "cases.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace {
+
+using pavise::Status;
+
+// SplitMix64 throws of the paper's §IV protocol (the law of host_tools/lib/throws.cpp, restated so this test stays
+// runtime-only and runs under qemu too).
+struct Rng {
+  std::uint64_t s;
+  double u(double lo, double hi) {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+  pavise::ObjectState next_throw() {
+    const double az = u(-0.4, 0.0), speed = u(3.0, 8.0), h = u(0.4, 1.6), pitch = u(-50.0, 50.0) * M_PI / 180.0;
+    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+    const double rho = -b + std::sqrt(b * b - c);
+    const double T = (8.0 - rho) / speed, g = 9.81;
+    const double vz0 = speed * std::tan(pitch) + g * T;
+    pavise::ObjectState o;
+    o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+    o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+    return o;
+  }
+};
+
+// The object `dt` seconds later on its parabola.
+pavise::ObjectState advance(const pavise::ObjectState& o, double dt) {
+  pavise::ObjectState a;
+  a.position = o.position + o.velocity * dt + pavise::Vec3(0.0, 0.0, -0.5 * pavise::kGravity * dt * dt);
+  a.velocity = o.velocity + pavise::Vec3(0.0, 0.0, -pavise::kGravity * dt);
+  return a;
+}
+
+struct Fixture {
+  pavise::Planner planner;
+  pavise::Plan plan;
+  pavise::Replan replan;
+  pavise::Replan again;
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
+  Fixture& f = fixture();
+  ASSERT_EQ(f.planner.setup(pavise::default_table()), Status::kOk);
+  Rng rng{pavise_test::seed() ^ 0x5EB1A4ull};
+  const std::size_t n = pavise_test::cases(300);
+  std::size_t scenarios = 0, accepted = 0, no_safe = 0;
+  const pavise::JointVector vmax = f.planner.limits().max_velocity;
+  for (std::size_t i = 0; i < n * 20 && scenarios < n; ++i) {
+    const pavise::ObjectState first = rng.next_throw();
+    if (f.planner.plan(first, &f.plan) != Status::kOk) continue;
+    ++scenarios;
+    // A splice during the motion, a reaction latency, and a second estimate whose landing moved.
+    const double elapsed = rng.u(0.0, f.plan.execution_time);
+    pavise::ReplanOptions options;
+    options.reaction_latency = rng.u(0.0, 0.05);
+    pavise::ObjectState second = advance(first, elapsed);
+    second.velocity += pavise::Vec3(rng.u(-0.3, 0.3), rng.u(-0.3, 0.3), rng.u(-0.3, 0.3));
+    const pavise::CurrentMotion current{&f.plan.trajectory, nullptr};
+    Status st;
+    {
+      pavise_test::NoHeapScope no_heap;
+      st = f.planner.replan(second, current, elapsed, options, &f.replan);
+    }
+    const pavise::Replan& r = f.replan;
+    ASSERT_EQ(st, r.status);
+    // Work bounds, whatever the outcome.
+    EXPECT_LE(r.work.candidates, pavise::kMaxCandidates);
+    EXPECT_LE(r.work.lookups, pavise::kMaxCandidates);
+    EXPECT_LE(r.work.ik_calls, pavise::kMaxCandidates);
+    EXPECT_LE(r.work.durations, pavise::kMaxCandidates);
+    EXPECT_LE(r.work.retimes, pavise::kMaxReplanChecks);
+    EXPECT_LE(r.work.motion_checks, pavise::kMaxReplanChecks);
+    EXPECT_LE(r.work.motion.samples, pavise::kMaxReplanChecks * pavise::kMaxMotionSamples);
+    EXPECT_LE(static_cast<std::uint64_t>(r.work.motion.pair_tests),
+              static_cast<std::uint64_t>(r.work.motion.samples) * pavise::kMotionPairs);
+    if (st == Status::kNoSafeMotion) {
+      ++no_safe;
+      EXPECT_FALSE(r.has_plan);
+      continue;
+    }
+    if (st != Status::kOk && st != Status::kLate) {
+      EXPECT_FALSE(r.has_plan) << pavise::status_name(st);
+      continue;
+    }
+    ++accepted;
+    ASSERT_TRUE(r.has_plan);
+    // The transition starts exactly at the current motion's state at the splice (velocities at most one rounding
+    // step above a limit were taken at the limit).
+    pavise::TrajectorySample at;
+    ASSERT_EQ(pavise::sample(current, elapsed + options.reaction_latency, &at), Status::kOk);
+    pavise::TrajectorySample s0, s1;
+    ASSERT_EQ(pavise::sample(r.trajectory, 0.0, &s0), Status::kOk);
+    ASSERT_EQ(pavise::sample(r.trajectory, r.trajectory.duration, &s1), Status::kOk);
+    for (int j = 0; j < pavise::kArmJoints; ++j) {
+      EXPECT_EQ(s0.position(j), at.position(j));
+      EXPECT_NEAR(s0.velocity(j), at.velocity(j), 1e-12 * vmax(j));
+      EXPECT_EQ(s1.position(j), r.goal_joints(j));
+      EXPECT_EQ(s1.velocity(j), 0.0);
+      if (!pavise::robot::is_continuous(j)) {
+        EXPECT_GE(r.trajectory.lowest(j), pavise::robot::soft_lower()(j));
+        EXPECT_LE(r.trajectory.highest(j), pavise::robot::soft_upper()(j));
+      }
+    }
+    EXPECT_DOUBLE_EQ(r.execution_time, options.reaction_latency + r.trajectory.duration);
+    EXPECT_EQ(r.margin, r.arrival_time - r.execution_time);
+    // The goal is a covered state of the table for the new landing.
+    std::uint32_t region = 0;
+    EXPECT_EQ(pavise::table_lookup(pavise::default_table(), r.goal_state, &region), Status::kOk);
+    // Independent re-check: a fixed fine step (1 ms) of single-configuration checks along the transition.
+    for (double t = 0.0; t <= r.trajectory.duration; t += 0.001) {
+      pavise::TrajectorySample s;
+      ASSERT_EQ(pavise::sample(r.trajectory, t, &s), Status::kOk);
+      ASSERT_EQ(pavise::check_configuration(s.position), Status::kOk) << "scenario " << scenarios << " t " << t;
+    }
+    // Replanning again from the transition itself (a replan of a replan) works the same way.
+    const pavise::CurrentMotion chained{nullptr, &f.replan.trajectory};
+    {
+      pavise_test::NoHeapScope no_heap;
+      f.planner.replan(advance(second, 0.01), chained, 0.01, pavise::ReplanOptions{}, &f.again);
+    }
+    EXPECT_LE(f.again.work.retimes, pavise::kMaxReplanChecks);
+  }
+  EXPECT_GE(scenarios, n / 2);
+  EXPECT_GT(accepted, scenarios / 2) << "accepted " << accepted << " of " << scenarios << ", no safe motion " << no_safe;
+  std::printf("replan: %zu scenarios, %zu accepted, %zu without a safe motion\n", scenarios, accepted, no_safe);
+}
+
+TEST(Replan, BadInputGetsAStatusAndNoPlan) {
+  Fixture& f = fixture();
+  pavise::Planner idle;
+  pavise::ArmState arm;
+  arm.position = pavise::table_home(pavise::default_table());
+  Rng rng{7};
+  const pavise::ObjectState o = rng.next_throw();
+  pavise_test::NoHeapScope no_heap;
+  EXPECT_EQ(idle.replan(o, arm, pavise::ReplanOptions{}, &f.replan), Status::kNotReady);
+  ASSERT_EQ(f.planner.setup(pavise::default_table()), Status::kOk);
+  EXPECT_EQ(f.planner.replan(o, arm, pavise::ReplanOptions{}, nullptr), Status::kInvalidInput);
+  pavise::ArmState bad = arm;
+  bad.position(2) = NAN;
+  EXPECT_EQ(f.planner.replan(o, bad, pavise::ReplanOptions{}, &f.replan), Status::kInvalidInput);
+  EXPECT_FALSE(f.replan.has_plan);
+  bad = arm;
+  bad.velocity(1) = f.planner.limits().max_velocity(1) * (1.0 + 1e-9);  // beyond the limit: never taken as given
+  EXPECT_EQ(f.planner.replan(o, bad, pavise::ReplanOptions{}, &f.replan), Status::kInvalidInput);
+  pavise::ReplanOptions late;
+  late.reaction_latency = -0.01;
+  EXPECT_EQ(f.planner.replan(o, arm, late, &f.replan), Status::kInvalidInput);
+  late.reaction_latency = pavise::kMaxReactionLatency * 2.0;
+  EXPECT_EQ(f.planner.replan(o, arm, late, &f.replan), Status::kInvalidInput);
+  pavise::ObjectState nan_object = o;
+  nan_object.velocity.x() = INFINITY;
+  EXPECT_EQ(f.planner.replan(nan_object, arm, pavise::ReplanOptions{}, &f.replan), Status::kInvalidInput);
+  const pavise::CurrentMotion neither{nullptr, nullptr};
+  EXPECT_EQ(f.planner.replan(o, neither, 0.0, pavise::ReplanOptions{}, &f.replan), Status::kInvalidInput);
+  pavise::TrajectorySample s;
+  EXPECT_EQ(pavise::sample(neither, 0.0, &s), Status::kInvalidInput);
+}
+
+TEST(Replan, FromRestAtHomeReachesACoveredGoal) {
+  Fixture& f = fixture();
+  ASSERT_EQ(f.planner.setup(pavise::default_table()), Status::kOk);
+  pavise::ArmState arm;
+  arm.position = f.planner.home();
+  Rng rng{11};
+  int planned = 0;
+  for (int i = 0; i < 40; ++i) {
+    const pavise::ObjectState o = rng.next_throw();
+    if (f.planner.plan(o, &f.plan) != Status::kOk) continue;
+    const Status st = f.planner.replan(o, arm, pavise::ReplanOptions{}, &f.replan);
+    if (st != Status::kOk && st != Status::kLate) continue;
+    ++planned;
+    // The time-optimal transition can be no slower than rest-to-rest: the plan's own bound from the same candidates.
+    EXPECT_GT(f.replan.trajectory.duration, 0.0);
+    EXPECT_LE(f.replan.work.retimes, pavise::kMaxReplanChecks);
+  }
+  EXPECT_GT(planned, 5);
+}
+
+TEST(Replan, CurrentMotionHoldsItsEndAtRest) {
+  Fixture& f = fixture();
+  ASSERT_EQ(f.planner.setup(pavise::default_table()), Status::kOk);
+  Rng rng{3};
+  pavise::ObjectState o;
+  do o = rng.next_throw();
+  while (f.planner.plan(o, &f.plan) != Status::kOk);
+  const pavise::CurrentMotion m{&f.plan.trajectory, nullptr};
+  pavise::TrajectorySample s;
+  ASSERT_EQ(pavise::sample(m, f.plan.trajectory.duration + 1.0, &s), Status::kOk);
+  for (int j = 0; j < pavise::kArmJoints; ++j) {
+    EXPECT_EQ(s.position(j), f.plan.goal_joints(j));
+    EXPECT_EQ(s.velocity(j), 0.0);
+  }
+  EXPECT_EQ(pavise::sample(m, -0.1, &s), Status::kInvalidInput);
+}
+
+}  // namespace

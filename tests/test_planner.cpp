@@ -91,6 +91,38 @@ TEST(Planner, DefaultTableValidates) {
   }
 }
 
+// The table codecs (ctmp/table_index.hpp) against their restatements in this file: every stored extra key and
+// position code decodes to the state the restatement gives, and encoding it again gives the stored value back.
+TEST(Planner, CodecsAgreeWithTheirRestatementAndRoundTrip) {
+  const pavise::Table& t = pavise::default_table();
+  for (std::uint32_t k = 0; k < t.extra_count; ++k) {
+    const pavise::LatticeState s = pavise::extra_key_state(t.extra_key[k]);
+    ASSERT_EQ(s, from_extra_key(t.extra_key[k])) << k;
+    ASSERT_EQ(pavise::extra_order_key(s), t.extra_key[k]) << k;
+    ASSERT_EQ(pavise::extra_pose_prefix(t.extra_key[k]), t.extra_key[k] >> 14) << k;
+  }
+  const pavise::LatticeAxis& ay = t.spec.axis[pavise::kAxisY];
+  const pavise::LatticeAxis& az = t.spec.axis[pavise::kAxisZ];
+  for (std::uint32_t k = 0; k < t.state_count; k += 97) {
+    const std::int32_t code = t.position_code[k];
+    pavise::LatticeState s;
+    pavise::position_from_code(t.spec, t.position_code[k], &s);
+    ASSERT_EQ(s.i[pavise::kAxisZ], az.min_index + code % az.count);
+    ASSERT_EQ(s.i[pavise::kAxisY], ay.min_index + (code / az.count) % ay.count);
+    ASSERT_EQ(s.i[pavise::kAxisX], t.spec.axis[pavise::kAxisX].min_index + code / az.count / ay.count);
+    ASSERT_EQ(pavise::position_code(t.spec, s), t.position_code[k]);
+    const std::uint16_t w = t.state_region[k];
+    ASSERT_EQ(pavise::region_word(pavise::region_of_word(w), pavise::direct_of_word(w)), w);
+  }
+  for (std::int32_t r = -1; r <= pavise::kRollMaskBits; ++r) {
+    const std::uint64_t mask = 0x8000000000000005ull;  // rolls 0, 2 and 63
+    const bool has = r == 0 || r == 2 || r == 63;
+    EXPECT_EQ(pavise::roll_mask_has(mask, r), has) << r;
+    EXPECT_EQ(pavise::roll_mask_rank(mask, r), has ? (r == 0 ? 0 : r == 2 ? 1 : 2) : -1) << r;
+  }
+  EXPECT_EQ(pavise::roll_mask_count(0x8000000000000005ull), 3);
+}
+
 // Every covered goal state of the default table: the walk reaches the attractor within the region's bound, and
 // that bound within the table's.
 TEST(Planner, EveryCoveredStateWalksWithinItsBound) {

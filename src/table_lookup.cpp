@@ -66,8 +66,9 @@ Status validate_table(const Table& t) noexcept {
       static_cast<std::int64_t>(kMaxCandidates)) {
     return Status::kTableMismatch;
   }
-  if (static_cast<std::size_t>(1 + (t.max_path_count > 0 ? t.max_path_count : 1) + t.max_chain) >
-      kMaxTrajectoryWaypoints) {
+  // In 64 bits: a corrupt table's bounds near 2^32 must not wrap around to a small sum.
+  const std::uint64_t stored = t.max_path_count > 0 ? t.max_path_count : 1u;
+  if (1u + stored + static_cast<std::uint64_t>(t.max_chain) > kMaxTrajectoryWaypoints) {
     return Status::kTableMismatch;
   }
   if (position_code_count(t.spec) > kMaxPositionCodes) return Status::kTableMismatch;

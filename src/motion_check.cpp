@@ -50,23 +50,8 @@ Mat3 element_rotation(const mm::Element& e) noexcept {
 
 double clamp01(double x) noexcept { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
 
-//! Squared distance from p to the segment [a, b].
-double point_segment_sq(const Vec3& p, const Vec3& a, const Vec3& b) noexcept {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? clamp01((p - a).dot(ab) / len2) : 0.0;
-  return (a + t * ab - p).squaredNorm();
-}
-
-//! Squared distance between the segments [p0, p1] and [q0, q1]: the closest parameters clamped in numerator /
-//! denominator form, so that the two divisions are independent (D. Sunday's formulation of the classic method). For
-//! nearly parallel segments (sin^2 of the angle below 1e-14) s is fixed at 0 and t optimised: the result then exceeds
-//! the true distance by at most length * 1e-7, far below kAllowance for links under a metre.
-double segment_segment_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) noexcept {
-  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
-  const double a = u.dot(u), b = u.dot(v), c = v.dot(v), d = u.dot(w), e = v.dot(w);
-  if (!(a > 0.0)) return point_segment_sq(p0, q0, q1);
-  if (!(c > 0.0)) return point_segment_sq(q0, p0, p1);
+//! The clamped closest-point parameters of two non-degenerate segments (see segment_lower_bound).
+void closest_parameters(double a, double b, double c, double d, double e, double* s_out, double* t_out) noexcept {
   const double D = a * c - b * b;
   double sN, sD = D, tN, tD = D;
   if (!(D > 1e-14 * a * c)) {
@@ -108,8 +93,33 @@ double segment_segment_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const 
       sD = a;
     }
   }
-  const double sc = sN / sD, tc = tN / tD;
-  return (w + sc * u - tc * v).squaredNorm();
+  *s_out = sN / sD;
+  *t_out = tN / tD;
+}
+
+//! A proven lower bound on the distance between the segments [p0, p1] and [q0, q1] [m] (negative when they may
+//! touch). The closest points come from the classic clamped closed form (D. Sunday's numerator / denominator
+//! formulation; nearly parallel segments: s = 0, t optimised), which rounding can leave slightly off the optimum,
+//! so the answer is not their distance but the gap between the two segments along the direction joining them:
+//! every point pair is at least that far apart, whatever the accuracy of the direction.
+double segment_lower_bound(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) noexcept {
+  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
+  const double a = u.dot(u), b = u.dot(v), c = v.dot(v), d = u.dot(w), e = v.dot(w);
+  double sc = 0.0, tc = 0.0;
+  if (!(a > 0.0) && !(c > 0.0)) {
+    // two points
+  } else if (!(a > 0.0)) {
+    tc = clamp01(e / c);
+  } else if (!(c > 0.0)) {
+    sc = clamp01(-d / a);
+  } else {
+    closest_parameters(a, b, c, d, e, &sc, &tc);
+  }
+  const Vec3 n = (w + sc * u) - tc * v;  // from the point on [q0, q1] to the point on [p0, p1]
+  const double len = n.norm();
+  if (!(len > 0.0)) return 0.0;
+  const double a0 = n.dot(p0), a1 = n.dot(p1), b0 = n.dot(q0), b1 = n.dot(q1);
+  return ((a0 < a1 ? a0 : a1) - (b0 > b1 ? b0 : b1)) / len;
 }
 
 // ---- GJK on the cores ------------------------------------------------------------------------------------------
@@ -130,14 +140,17 @@ struct Core {
       }
       return s;
     }
-    // Cylinder along the local z axis: the rim point farthest along u.
-    const Vec3 axis = rotation.col(2);
-    const double ua = axis.dot(u);
-    const Vec3 radial = u - ua * axis;
-    const double rn = radial.norm();
-    Vec3 s = centre + (ua >= 0.0 ? half(2) : -half(2)) * axis;
-    if (rn > 0.0) s += (half(0) / rn) * radial;
-    return s;
+    // Cylinder along the local z axis: the rim point farthest along u, computed in the element frame so that it lies
+    // on the cylinder (up to rounding) even when u is nearly axial. A point outside the core would break the lower
+    // bound GJK relies on.
+    const Vec3 l = rotation.transpose() * u;
+    const double rho = std::sqrt(l.x() * l.x() + l.y() * l.y());
+    Vec3 local(0.0, 0.0, l.z() >= 0.0 ? half(2) : -half(2));
+    if (rho > 0.0) {
+      local.x() = half(0) * (l.x() / rho);
+      local.y() = half(0) * (l.y() / rho);
+    }
+    return centre + rotation * local;
   }
 };
 
@@ -411,13 +424,13 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
     // 2. Enclosing capsules.
     ++work.capsule_tests;
     const double rc = ea.capsule_radius + eb.capsule_radius;
-    const double s2 = b_moves ? segment_segment_sq(pa.cap_a, pa.cap_b, moving[ib].cap_a, moving[ib].cap_b)
-                              : segment_segment_sq(pa.cap_a, pa.cap_b, v3(eb.position) - v3(eb.capsule_axis),
-                                                   v3(eb.position) + v3(eb.capsule_axis));
+    const double lower = b_moves ? segment_lower_bound(pa.cap_a, pa.cap_b, moving[ib].cap_a, moving[ib].cap_b)
+                                 : segment_lower_bound(pa.cap_a, pa.cap_b, v3(eb.position) - v3(eb.capsule_axis),
+                                                       v3(eb.position) + v3(eb.capsule_axis));
     const double free_at = rc + kAllowance;
     double c = 0.0;
-    if (s2 > free_at * free_at) {
-      c = std::sqrt(s2) - free_at;
+    if (lower > free_at) {
+      c = lower - free_at;
     } else {
       // 3. Exact cores: separation by more than the two inflations, proven by GJK's lower bound. Refined only as
       // far as this pair could still shorten the step (or lower the clearance).
@@ -468,9 +481,9 @@ Status configuration_clearance(const JointVector& q, double cap, double* clearan
 }
 
 double motion_speed_bound(const JointVector& max_speed) noexcept {
-  double v = 0.0;
-  for (int j = 0; j < kArmJoints; ++j) v += mm::kJointReach[j] * std::fabs(max_speed(j));  // bounded: kArmJoints
-  return v;
+  PairMotion pm;
+  pair_motion(max_speed, 0.0, pm);
+  return pm.max_speed;
 }
 
 std::uint32_t motion_sample_bound(double duration, double speed_bound) noexcept {

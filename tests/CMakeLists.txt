@@ -49,6 +49,7 @@ pavise_add_test(NAME test_landing SOURCES test_landing.cpp LABELS runtime)
 pavise_add_test(NAME test_kinematics SOURCES test_kinematics.cpp LABELS runtime)
 pavise_add_test(NAME test_lattice SOURCES test_lattice.cpp LABELS runtime)
 pavise_add_test(NAME test_planner SOURCES test_planner.cpp LABELS runtime)
+pavise_add_test(NAME test_motion_check SOURCES test_motion_check.cpp LABELS runtime)
 
 # ---- cross-architecture digest: same bits on x86-64 and aarch64 (see crossarch/CMakeLists.txt) ----------------
 add_subdirectory(crossarch)

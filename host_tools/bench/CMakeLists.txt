@@ -20,6 +20,8 @@ endfunction()
 # ---- benchmarks, one line each --------------------------------------------------------------------------------
 pavise_add_benchmark(NAME bench_quartic SOURCES bench_quartic.cpp)
 pavise_add_benchmark(NAME bench_collision SOURCES bench_collision.cpp LIBS fcl)
+# The runtime motion check vs FCL on the same configurations, segments and planned trajectories.
+pavise_add_benchmark(NAME bench_motion_check SOURCES bench_motion_check.cpp LIBS fcl)
 # Analytic IK vs KDL NR_JL (TRAC-IK methodology) + Google Benchmarks of FK/IK. Full run: bench_ik (10,000 poses).
 find_package(orocos_kdl REQUIRED)
 find_package(kdl_parser REQUIRED)

@@ -165,7 +165,7 @@ std::string emit_motion_model(const CollisionWorld& world, const MotionModelInpu
     << basename_of(wo.robot_params_path) << " (" << hex64(fnv1a64(params_text)) << "); margin " << num(inputs.margin)
     << " m.\n"
     << "// Regenerate: cmake --build build/<dir> --target regen_motion_model\n"
-    << "// tests/host/test_motion_check.cpp fails when this file differs from what the inputs give.\n"
+    << "// tests/host/test_motion_check_fcl.cpp fails when this file differs from what the inputs give.\n"
     << "// The runtime motion check's geometry (docs/collision.md, \"Runtime motion check\"): one element per "
        "collision\n"
     << "// primitive of the tables' world that takes part in a checked pair. Element = core (point, cylinder along "

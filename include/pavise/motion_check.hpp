@@ -75,8 +75,10 @@ Status check_configuration(const JointVector& q, MotionWork* work = nullptr) noe
 Status configuration_clearance(const JointVector& q, double cap, double* clearance, std::int32_t* pair = nullptr,
                                MotionWork* work = nullptr) noexcept;
 
-//! V = sum_j R_j |max_speed_j| [m/s]: no point of the arm moves faster, relative to the static body or to another
-//! arm link, while every joint speed stays within max_speed (R_j: motion_model::kJointReach).
+//! The speed bound a continuous check steps by [m/s]: the largest over the checked pairs of V_p, the speed at which
+//! the two elements of pair p can approach each other while every |dq_j/dt| <= max_speed_j (the moving element's
+//! reach about the joints between the two, times those joints' speeds; motion_model::Element::reach). At most
+//! sum_j R_j max_speed_j with R_j = motion_model::kJointReach, the generator's motion bound.
 double motion_speed_bound(const JointVector& max_speed) noexcept;
 
 //! Samples a continuous check needs at most for this duration [s] and speed bound V [m/s]:
@@ -84,8 +86,10 @@ double motion_speed_bound(const JointVector& max_speed) noexcept;
 std::uint32_t motion_sample_bound(double duration, double speed_bound) noexcept;
 
 //! Continuous check of q(t), t in [0, duration] [s], given by `sampler`, under the caller's guarantee that
-//! |dq_j/dt| <= max_speed_j [rad/s] throughout. Samples t_0 = 0, t_{i+1} = min(duration, t_i + (c_i + 2 kMargin) / V)
-//! with c_i the sample's clearance: the real geometry stays free between samples (docs/collision.md). Stops at the
+//! |dq_j/dt| <= max_speed_j [rad/s] throughout. Samples t_0 = 0, t_{i+1} = min(duration, t_i + min_p (c_p + 2 m_p) /
+//! V_p) with c_p the sample's clearance of pair p (capped at options.clearance_cap), m_p the margin (twice it when
+//! both elements move) and V_p the pair's speed bound: the real geometry stays free between samples
+//! (docs/collision.md). At most motion_sample_bound(duration, motion_speed_bound(max_speed)) samples. Stops at the
 //! first colliding sample. kInvalidInput for a null sampler/out, a duration outside [0, kMaxMotionDuration], a
 //! negative or non-finite speed, or a cap outside [0, kMaxClearanceCap]; kBudgetExhausted if the sample bound
 //! exceeds kMaxMotionSamples.

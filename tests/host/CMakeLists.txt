@@ -14,6 +14,10 @@ pavise_add_test(NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS 
 # ---- collision world (FCL primitives from the URDF, ACM, segment checks) ------------------------------------------
 pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host fcl LABELS host)
 
+# ---- runtime motion check vs the collision world: model fresh and enclosing, zero misses on random configurations
+# and segments, false-alarm rates (docs/collision.md, "Runtime motion check") --------------------------------------
+pavise_add_test(NAME test_motion_check_fcl SOURCES test_motion_check_fcl.cpp LIBS pavise_host fcl LABELS host)
+
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
 pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
 

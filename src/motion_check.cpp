@@ -36,8 +36,8 @@ Vec3 v3(const double* p) noexcept { return Vec3(p[0], p[1], p[2]); }
 //! A moving element posed in base_footprint for one configuration.
 struct Posed {
   Vec3 centre;
-  Vec3 cap_a, cap_b;
-  Mat3 rotation;  // filled lazily: only the exact test needs it
+  double cap_a[3], cap_b[3];  // enclosing capsule end points
+  Mat3 rotation;              // filled lazily: only the exact test needs it
   bool has_rotation;
 };
 
@@ -101,10 +101,17 @@ void closest_parameters(double a, double b, double c, double d, double e, double
 //! touch). The closest points come from the classic clamped closed form (D. Sunday's numerator / denominator
 //! formulation; nearly parallel segments: s = 0, t optimised), which rounding can leave slightly off the optimum,
 //! so the answer is not their distance but the gap between the two segments along the direction joining them:
-//! every point pair is at least that far apart, whatever the accuracy of the direction.
-double segment_lower_bound(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) noexcept {
-  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
-  const double a = u.dot(u), b = u.dot(v), c = v.dot(v), d = u.dot(w), e = v.dot(w);
+//! every point pair is at least that far apart, whatever the accuracy of the direction. Plain doubles: it runs for
+//! every pair whose bounding spheres meet.
+double segment_lower_bound(const double* p0, const double* p1, const double* q0, const double* q1) noexcept {
+  const double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+  const double v[3] = {q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]};
+  const double w[3] = {p0[0] - q0[0], p0[1] - q0[1], p0[2] - q0[2]};
+  const double a = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  const double b = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  const double c = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const double d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+  const double e = v[0] * w[0] + v[1] * w[1] + v[2] * w[2];
   double sc = 0.0, tc = 0.0;
   if (!(a > 0.0) && !(c > 0.0)) {
     // two points
@@ -115,11 +122,13 @@ double segment_lower_bound(const Vec3& p0, const Vec3& p1, const Vec3& q0, const
   } else {
     closest_parameters(a, b, c, d, e, &sc, &tc);
   }
-  const Vec3 n = (w + sc * u) - tc * v;  // from the point on [q0, q1] to the point on [p0, p1]
-  const double len = n.norm();
-  if (!(len > 0.0)) return 0.0;
-  const double a0 = n.dot(p0), a1 = n.dot(p1), b0 = n.dot(q0), b1 = n.dot(q1);
-  return ((a0 < a1 ? a0 : a1) - (b0 > b1 ? b0 : b1)) / len;
+  // n: from the point on [q0, q1] to the point on [p0, p1].
+  const double n[3] = {w[0] + sc * u[0] - tc * v[0], w[1] + sc * u[1] - tc * v[1], w[2] + sc * u[2] - tc * v[2]};
+  const double len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+  if (!(len2 > 0.0)) return 0.0;
+  const double a0 = n[0] * p0[0] + n[1] * p0[1] + n[2] * p0[2], a1 = n[0] * p1[0] + n[1] * p1[1] + n[2] * p1[2];
+  const double b0 = n[0] * q0[0] + n[1] * q0[1] + n[2] * q0[2], b1 = n[0] * q1[0] + n[1] * q1[1] + n[2] * q1[2];
+  return ((a0 < a1 ? a0 : a1) - (b0 > b1 ? b0 : b1)) / std::sqrt(len2);
 }
 
 // ---- GJK on the cores ------------------------------------------------------------------------------------------
@@ -314,47 +323,72 @@ Core static_core(const mm::Element& e) noexcept {
   return Core{e.shape, v3(e.position), element_rotation(e), v3(e.half)};
 }
 
-//! The first stage in structure-of-arrays form (so that it vectorises): per pair the partner's centre (NaN for a
-//! moving partner, which the second pass handles) and the sum of the two bounding radii; pairs of moving element a
-//! are [first[a], first[a + 1]) (kPairs is sorted by a).
-struct BroadPhase {
-  double x[kPairs], y[kPairs], z[kPairs], reach[kPairs];
+//! The per-pair constants in flat arrays (structure of arrays: the first stage is one pass that vectorises). Pairs
+//! of moving element a are [first[a], first[a + 1]) (kPairs is sorted by a, and by b within, so the moving partners
+//! come first: [first[a], first_static[a])).
+struct PairTable {
+  double bx[kPairs], by[kPairs], bz[kPairs];  // a static partner's centre (base_footprint) [m]
+  double b0[kPairs][3], b1[kPairs][3];        // a static partner's capsule end points [m]
+  double reach[kPairs];                       // sum of the two bounding radii [m]
+  double capsule_free[kPairs];                // sum of the two capsule radii + kAllowance [m]
+  double core_free[kPairs];                   // sum of the two inflations + kAllowance [m]
   int first[kMoving + 1];
+  int first_static[kMoving];
 };
 
-constexpr BroadPhase make_broad_phase() {
-  BroadPhase b{};
-  for (int a = 0; a <= kMoving; ++a) b.first[a] = kPairs;  // bounded: mm::kMovingElementCount
-  for (int k = kPairs - 1; k >= 0; --k) {                  // bounded: kMotionPairs
-    const mm::Element& e = mm::kElements[mm::kPairs[k].b];
-    const bool moves = mm::kPairs[k].b < kMoving;
-    const double nan = __builtin_nan("");
-    b.x[k] = moves ? nan : e.position[0];
-    b.y[k] = moves ? nan : e.position[1];
-    b.z[k] = moves ? nan : e.position[2];
-    b.reach[k] = mm::kElements[mm::kPairs[k].a].bound_radius + e.bound_radius;
-    b.first[mm::kPairs[k].a] = k;
+constexpr PairTable make_pair_table() {
+  PairTable t{};
+  for (int a = 0; a <= kMoving; ++a) t.first[a] = kPairs;  // bounded: mm::kMovingElementCount
+  for (int a = 0; a < kMoving; ++a) t.first_static[a] = kPairs;
+  for (int k = kPairs - 1; k >= 0; --k) {  // bounded: kMotionPairs
+    const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
+    const mm::Element &ea = mm::kElements[ia], &eb = mm::kElements[ib];
+    t.bx[k] = eb.position[0];
+    t.by[k] = eb.position[1];
+    t.bz[k] = eb.position[2];
+    for (int i = 0; i < 3; ++i) {  // bounded: 3 coordinates
+      t.b0[k][i] = eb.position[i] - eb.capsule_axis[i];
+      t.b1[k][i] = eb.position[i] + eb.capsule_axis[i];
+    }
+    t.reach[k] = ea.bound_radius + eb.bound_radius;
+    t.capsule_free[k] = ea.capsule_radius + eb.capsule_radius + kAllowance;
+    t.core_free[k] = ea.radius + eb.radius + kAllowance;
+    t.first[ia] = k;
+    if (ib >= kMoving) t.first_static[ia] = k;
   }
-  for (int a = kMoving - 1; a >= 0; --a)  // bounded: mm::kMovingElementCount; elements without pairs
-    if (b.first[a] > b.first[a + 1]) b.first[a] = b.first[a + 1];
-  return b;
+  for (int a = kMoving - 1; a >= 0; --a) {  // bounded: mm::kMovingElementCount; elements without pairs
+    if (t.first[a] > t.first[a + 1]) t.first[a] = t.first[a + 1];
+    if (t.first_static[a] > t.first[a + 1]) t.first_static[a] = t.first[a + 1];
+  }
+  return t;
 }
-constexpr BroadPhase kBroad = make_broad_phase();
-static_assert(kBroad.first[0] == 0, "motion model pairs must be sorted by their moving element");
+constexpr PairTable kTable = make_pair_table();
+static_assert(kTable.first[0] == 0, "motion model pairs must be sorted by their moving element");
+
+constexpr bool pairs_sorted() {
+  for (int k = 1; k < kPairs; ++k) {  // bounded: kMotionPairs
+    const auto& p = mm::kPairs[k - 1];
+    const auto& q = mm::kPairs[k];
+    if (p.a > q.a || (p.a == q.a && p.b >= q.b)) return false;
+  }
+  return true;
+}
+static_assert(pairs_sorted(), "motion model pairs must be sorted by (a, b)");
 
 //! Per continuous check: each pair's speed bound and the time windows it grants (docs/collision.md). V_p bounds how
 //! fast any point of one element of pair p moves relative to the other: for a static partner the moving element's
 //! reach about the joints that carry it, for two moving elements the distal one's reach about the joints between
 //! their bodies (in the proximal body's frame, only those move it).
 struct PairMotion {
-  double inv_speed[kPairs];   // 1 / V_p [s/m] (+inf for a pair that cannot move)
-  double inflation[kPairs];   // m_p: the margin, or twice it when both elements move [m]
-  double far_window[kPairs];  // (cap + 2 m_p) / V_p: the step a pair allows when it is more than cap apart [s]
-  double max_speed;           // max_p V_p [m/s]
+  double inv_speed[kPairs];  // 1 / V_p [s/m] (+inf for a pair that cannot move)
+  double inflation[kPairs];  // m_p: the margin, or twice it when both elements move [m]
+  double min_far_window;     // min_p (cap + 2 m_p) / V_p: the step if no pair came closer than the cap [s]
+  double max_speed;          // max_p V_p [m/s]
 };
 
 void pair_motion(const JointVector& max_speed, double cap, PairMotion& pm) noexcept {
   pm.max_speed = 0.0;
+  pm.min_far_window = __builtin_inf();
   for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
     const mm::Element& ea = mm::kElements[mm::kPairs[k].a];
     const bool b_moves = mm::kPairs[k].b < kMoving;
@@ -364,9 +398,88 @@ void pair_motion(const JointVector& max_speed, double cap, PairMotion& pm) noexc
     for (int j = first_joint; j < kArmJoints; ++j) v += moved.reach[j] * std::fabs(max_speed(j));  // bounded: 7
     pm.inflation[k] = b_moves ? 2.0 * mm::kMargin : mm::kMargin;
     pm.inv_speed[k] = v > 0.0 ? 1.0 / v : __builtin_inf();
-    pm.far_window[k] = (cap + 2.0 * pm.inflation[k]) * pm.inv_speed[k];
+    const double w = (cap + 2.0 * pm.inflation[k]) * pm.inv_speed[k];
+    if (w < pm.min_far_window) pm.min_far_window = w;
     if (v > pm.max_speed) pm.max_speed = v;
   }
+}
+
+//! Proven lower bound on the distance between the enclosing capsules of pair k (minus nothing: raw) [m].
+double capsule_lower_bound(int k, const Posed* moving) noexcept {
+  const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
+  return ib < kMoving ? segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, moving[ib].cap_a, moving[ib].cap_b)
+                      : segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, kTable.b0[k], kTable.b1[k]);
+}
+
+//! The step after a free sample: min over pairs of (c_p + 2 m_p) / V_p, with the clearances of the pairs that limit
+//! it refined (bounding spheres -> capsules -> GJK) while that can lengthen it, at most kMaxStepRefinements times.
+//! The kMaxStepRefinements + 1 smallest windows are kept sorted; every pair outside that list has a window of at least
+//! `floor`, so the answer is a valid step whatever the refinements achieved.
+double refine_step(const PairMotion& motion, double* pc, std::uint8_t* level, Posed* moving, const ArmPoses& fk,
+                   MotionWork& work) noexcept {
+  constexpr int kTop = static_cast<int>(kMaxStepRefinements) + 1;
+  double top_w[kTop];
+  int top_k[kTop];
+  int n = 0;
+  double floor = __builtin_inf();
+  auto insert = [&](double w, int k) {
+    if (n == kTop && !(w < top_w[n - 1])) {
+      if (w < floor) floor = w;
+      return;
+    }
+    if (n == kTop) {
+      if (top_w[n - 1] < floor) floor = top_w[n - 1];
+      --n;
+    }
+    int i = n;
+    while (i > 0 && top_w[i - 1] > w) {  // bounded: kTop
+      top_w[i] = top_w[i - 1];
+      top_k[i] = top_k[i - 1];
+      --i;
+    }
+    top_w[i] = w;
+    top_k[i] = k;
+    ++n;
+  };
+  for (int k = 0; k < kPairs; ++k)  // bounded: kMotionPairs
+    insert((pc[k] + 2.0 * motion.inflation[k]) * motion.inv_speed[k], k);
+  for (std::uint32_t r = 0; r < kMaxStepRefinements && n > 0; ++r) {  // bounded: kMaxStepRefinements
+    const int k = top_k[0];
+    if (!(top_w[0] < floor) || level[k] == 2) break;  // the limiting window is final
+    const double next = n > 1 && top_w[1] < floor ? top_w[1] : floor;
+    double c = pc[k];
+    if (level[k] == 0) {
+      ++work.capsule_tests;
+      const double lower = capsule_lower_bound(k, moving) - kTable.capsule_free[k];
+      if (lower > c) c = lower;
+      level[k] = 1;
+    }
+    if (level[k] == 1 && !((c + 2.0 * motion.inflation[k]) * motion.inv_speed[k] >= next)) {
+      // GJK, stopped once the window no longer limits (or at the cap). A failed proof keeps the capsules' bound.
+      ++work.exact_tests;
+      const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
+      const Core ca = moving_core(mm::kElements[ia], moving[ia], fk);
+      const Core cb = ib < kMoving ? moving_core(mm::kElements[ib], moving[ib], fk) : static_core(mm::kElements[ib]);
+      const double threshold = kTable.core_free[k];
+      double target = next / motion.inv_speed[k] - 2.0 * motion.inflation[k];
+      target = target < kMaxClearanceCap ? target : kMaxClearanceCap;
+      const GjkResult g = gjk(ca, cb, threshold, threshold + target);
+      work.gjk_iterations += g.iterations;
+      if (g.separated && g.lower - threshold > c) c = g.lower - threshold;
+      level[k] = 2;
+    }
+    pc[k] = c < kMaxClearanceCap ? c : kMaxClearanceCap;
+    for (int i = 1; i < n; ++i) {  // bounded: kTop; drop the head
+      top_w[i - 1] = top_w[i];
+      top_k[i - 1] = top_k[i];
+    }
+    --n;
+    const double w = (pc[k] + 2.0 * motion.inflation[k]) * motion.inv_speed[k];
+    if (w < floor) {
+      insert(w, k);
+    }
+  }
+  return n > 0 && top_w[0] < floor ? top_w[0] : floor;
 }
 
 //! The pair loop shared by every check. Returns kOk with *clearance (a lower bound on the smallest distance between
@@ -385,79 +498,90 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
     // The capsule is centred on the element origin: centre +- half axis.
     moving[i].centre = f.rotation * v3(e.position) + f.position;
     const Vec3 half = f.rotation * v3(e.capsule_axis);
-    moving[i].cap_a = moving[i].centre - half;
-    moving[i].cap_b = moving[i].centre + half;
+    for (int c = 0; c < 3; ++c) {  // bounded: 3 coordinates
+      moving[i].cap_a[c] = moving[i].centre(c) - half(c);
+      moving[i].cap_b[c] = moving[i].centre(c) + half(c);
+    }
     moving[i].has_rotation = false;
   }
-  // 1. Bounding spheres more than `cap` apart: nothing more to learn from the pair. A flat pass that vectorises.
-  double ax[kPairs], ay[kPairs], az[kPairs], excess[kPairs];
-  for (int a = 0; a < kMoving; ++a) {                              // bounded: mm::kMovingElementCount
-    for (int k = kBroad.first[a]; k < kBroad.first[a + 1]; ++k) {  // bounded: kMotionPairs in all
-      ax[k] = moving[a].centre.x();
-      ay[k] = moving[a].centre.y();
-      az[k] = moving[a].centre.z();
-    }
-  }
-  const double extra = cap + kAllowance;
-  for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
-    const double dx = ax[k] - kBroad.x[k], dy = ay[k] - kBroad.y[k], dz = az[k] - kBroad.z[k];
-    const double r = kBroad.reach[k] + extra;
-    excess[k] = dx * dx + dy * dy + dz * dz - r * r;  // NaN for a moving partner: decided in the loop below
-  }
   work.pair_tests += kMotionPairs;
-  double clear = cap;
-  double best_step = __builtin_inf();
+  const double extra = cap + kAllowance;
+  // A first guess of the step, only to stop GJK early in the loop below (refine_step computes the real one).
+  double best_step = motion != nullptr ? motion->min_far_window : __builtin_inf();
+  // 1. Bounding spheres more than `cap` apart: nothing more to learn from the pair (in motion, it allows its far
+  // window). The others go to a short list, in pair order. Flat passes without branches.
+  double d2[kPairs];                   // squared centre distances
+  for (int a = 0; a < kMoving; ++a) {  // bounded: mm::kMovingElementCount
+    const double cx = moving[a].centre.x(), cy = moving[a].centre.y(), cz = moving[a].centre.z();
+    for (int k = kTable.first[a]; k < kTable.first_static[a]; ++k)  // bounded: kMotionPairs in all
+      d2[k] = (moving[a].centre - moving[mm::kPairs[k].b].centre).squaredNorm();
+    const int k0 = kTable.first_static[a], k1 = kTable.first[a + 1];
+    for (int k = k0; k < k1; ++k) {  // bounded: kMotionPairs in all; vectorises
+      const double dx = cx - kTable.bx[k], dy = cy - kTable.by[k], dz = cz - kTable.bz[k];
+      d2[k] = dx * dx + dy * dy + dz * dz;
+    }
+  }
+  int near[kPairs];
+  int n_near = 0;
   for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
+    const double r = kTable.reach[k] + extra;
+    const bool is_near = !(d2[k] > r * r);
+    near[n_near] = k;
+    n_near += is_near;
+  }
+  // Per pair, in motion: the proven clearance and how it was obtained (0 bounding spheres, 1 capsules, 2 GJK).
+  double pc[kPairs];
+  std::uint8_t level[kPairs];
+  if (motion != nullptr) {
+    for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
+      pc[k] = cap;
+      level[k] = 0;
+    }
+  }
+  double clear = cap;
+  for (int i = 0; i < n_near; ++i) {  // bounded: kMotionPairs
+    const int k = near[i];
     const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
-    const mm::Element &ea = mm::kElements[ia], &eb = mm::kElements[ib];
-    const bool b_moves = ib < kMoving;  // static elements are posed in base_footprint already
+    const bool b_moves = ib < kMoving;
     Posed& pa = moving[ia];
-    bool far = excess[k] > 0.0;
-    if (b_moves) {
-      const double reach = ea.bound_radius + eb.bound_radius + extra;
-      far = (pa.centre - moving[ib].centre).squaredNorm() > reach * reach;
-    }
-    if (far) {
-      if (motion != nullptr && motion->far_window[k] < best_step) best_step = motion->far_window[k];
-      continue;
-    }
-    // 2. Enclosing capsules.
+    // 2. Enclosing capsules, a proven lower bound on their distance.
     ++work.capsule_tests;
-    const double rc = ea.capsule_radius + eb.capsule_radius;
-    const double lower = b_moves ? segment_lower_bound(pa.cap_a, pa.cap_b, moving[ib].cap_a, moving[ib].cap_b)
-                                 : segment_lower_bound(pa.cap_a, pa.cap_b, v3(eb.position) - v3(eb.capsule_axis),
-                                                       v3(eb.position) + v3(eb.capsule_axis));
-    const double free_at = rc + kAllowance;
+    const double lower = capsule_lower_bound(k, moving);
     double c = 0.0;
-    if (lower > free_at) {
-      c = lower - free_at;
+    std::uint8_t how = 1;
+    if (lower > kTable.capsule_free[k]) {
+      c = lower - kTable.capsule_free[k];
     } else {
       // 3. Exact cores: separation by more than the two inflations, proven by GJK's lower bound. Refined only as
       // far as this pair could still shorten the step (or lower the clearance).
       ++work.exact_tests;
+      const mm::Element &ea = mm::kElements[ia], &eb = mm::kElements[ib];
       const Core ca = moving_core(ea, pa, fk);
-      const Core cbc = b_moves ? moving_core(eb, moving[ib], fk) : static_core(eb);
-      const double threshold = ea.radius + eb.radius + kAllowance;
+      const Core cb = b_moves ? moving_core(eb, moving[ib], fk) : static_core(eb);
+      const double threshold = kTable.core_free[k];
       double target = clear;
       if (motion != nullptr) {
         const double useful = best_step / motion->inv_speed[k] - 2.0 * motion->inflation[k];
         target = useful < cap ? (useful > 0.0 ? useful : 0.0) : cap;
       }
-      const GjkResult g = gjk(ca, cbc, threshold, threshold + target);
+      const GjkResult g = gjk(ca, cb, threshold, threshold + target);
       work.gjk_iterations += g.iterations;
       if (!g.separated) {
         if (pair != nullptr) *pair = k;
         return Status::kInCollision;
       }
       c = g.lower - threshold;
+      how = 2;
     }
-    if (c > cap) c = cap;
-    if (c < clear) clear = c;
+    if (c < clear) clear = c < cap ? c : cap;
     if (motion != nullptr) {
-      const double w = (c + 2.0 * motion->inflation[k]) * motion->inv_speed[k];
+      pc[k] = c < kMaxClearanceCap ? c : kMaxClearanceCap;
+      level[k] = how;
+      const double w = (pc[k] + 2.0 * motion->inflation[k]) * motion->inv_speed[k];
       if (w < best_step) best_step = w;
     }
   }
+  if (motion != nullptr) best_step = refine_step(*motion, pc, level, moving, fk, work);
   *clearance = clear;
   if (step != nullptr) *step = best_step;
   return Status::kOk;

@@ -20,6 +20,8 @@ namespace pavise {
 inline constexpr std::uint32_t kMotionPairs = static_cast<std::uint32_t>(motion_model::kPairCount);
 //! Iterations of one exact element test (GJK); a test that has not decided by then counts as a collision.
 inline constexpr std::uint32_t kMaxGjkIterations = 32;
+//! Pairs whose clearance a continuous check refines after a sample (capsules, then GJK) to lengthen the next step.
+inline constexpr std::uint32_t kMaxStepRefinements = 8;
 //! Configurations one continuous check may sample. A trajectory whose worst case (motion_sample_bound) exceeds it is
 //! refused with kBudgetExhausted before any sampling.
 inline constexpr std::uint32_t kMaxMotionSamples = 8192;
@@ -34,10 +36,13 @@ inline constexpr double kMaxJointSpeed = 100.0;
 
 //! Work done by a check: the quantities the worst-case bounds count (tests assert them, not time).
 struct MotionWork {
-  std::uint32_t samples = 0;         //!< configurations tested (<= kMaxMotionSamples per continuous check)
-  std::uint32_t pair_tests = 0;      //!< element pairs examined (<= samples * kMotionPairs)
-  std::uint32_t capsule_tests = 0;   //!< pairs whose bounding spheres overlapped: enclosing-capsule distance
-  std::uint32_t exact_tests = 0;     //!< pairs whose capsules overlapped: exact GJK test
+  std::uint32_t samples = 0;     //!< configurations tested (<= kMaxMotionSamples per continuous check)
+  std::uint32_t pair_tests = 0;  //!< element pairs examined (<= samples * kMotionPairs)
+  //! Enclosing-capsule distances: pairs whose bounding spheres met, plus step refinements
+  //! (<= samples * (kMotionPairs + kMaxStepRefinements)).
+  std::uint32_t capsule_tests = 0;
+  //! Exact GJK tests: pairs whose capsules met, plus step refinements (<= the same bound).
+  std::uint32_t exact_tests = 0;
   std::uint32_t gjk_iterations = 0;  //!< <= exact_tests * kMaxGjkIterations
 };
 
@@ -45,7 +50,7 @@ struct MotionWork {
 struct MotionCheckOptions {
   //! A sample's clearance is refined up to this much [m]: the step after a sample is (clearance + 2 margin) / V, so a
   //! larger cap gives longer steps far from contact at the price of more exact tests per sample. In [0, 1].
-  double clearance_cap = 0.05;
+  double clearance_cap = 0.15;
 };
 
 //! The answer of a continuous check.

@@ -16,4 +16,5 @@
 #include <pavise/greedy_search.hpp>
 #include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
+#include <pavise/motion_check.hpp>
 #include <pavise/planner.hpp>

@@ -20,6 +20,8 @@ namespace pavise {
 inline constexpr std::uint32_t kMotionPairs = static_cast<std::uint32_t>(motion_model::kPairCount);
 //! Iterations of one exact element test (GJK); a test that has not decided by then counts as a collision.
 inline constexpr std::uint32_t kMaxGjkIterations = 32;
+//! Pairs whose clearance a continuous check refines after a sample (capsules, then GJK) to lengthen the next step.
+inline constexpr std::uint32_t kMaxStepRefinements = 8;
 //! Configurations one continuous check may sample. A trajectory whose worst case (motion_sample_bound) exceeds it is
 //! refused with kBudgetExhausted before any sampling.
 inline constexpr std::uint32_t kMaxMotionSamples = 8192;
@@ -34,10 +36,13 @@ inline constexpr double kMaxJointSpeed = 100.0;
 
 //! Work done by a check: the quantities the worst-case bounds count (tests assert them, not time).
 struct MotionWork {
-  std::uint32_t samples = 0;         //!< configurations tested (<= kMaxMotionSamples per continuous check)
-  std::uint32_t pair_tests = 0;      //!< element pairs examined (<= samples * kMotionPairs)
-  std::uint32_t capsule_tests = 0;   //!< pairs whose bounding spheres overlapped: enclosing-capsule distance
-  std::uint32_t exact_tests = 0;     //!< pairs whose capsules overlapped: exact GJK test
+  std::uint32_t samples = 0;     //!< configurations tested (<= kMaxMotionSamples per continuous check)
+  std::uint32_t pair_tests = 0;  //!< element pairs examined (<= samples * kMotionPairs)
+  //! Enclosing-capsule distances: pairs whose bounding spheres met, plus step refinements
+  //! (<= samples * (kMotionPairs + kMaxStepRefinements)).
+  std::uint32_t capsule_tests = 0;
+  //! Exact GJK tests: pairs whose capsules met, plus step refinements (<= the same bound).
+  std::uint32_t exact_tests = 0;
   std::uint32_t gjk_iterations = 0;  //!< <= exact_tests * kMaxGjkIterations
 };
 
@@ -45,7 +50,7 @@ struct MotionWork {
 struct MotionCheckOptions {
   //! A sample's clearance is refined up to this much [m]: the step after a sample is (clearance + 2 margin) / V, so a
   //! larger cap gives longer steps far from contact at the price of more exact tests per sample. In [0, 1].
-  double clearance_cap = 0.05;
+  double clearance_cap = 0.15;
 };
 
 //! The answer of a continuous check.
@@ -75,8 +80,10 @@ Status check_configuration(const JointVector& q, MotionWork* work = nullptr) noe
 Status configuration_clearance(const JointVector& q, double cap, double* clearance, std::int32_t* pair = nullptr,
                                MotionWork* work = nullptr) noexcept;
 
-//! V = sum_j R_j |max_speed_j| [m/s]: no point of the arm moves faster, relative to the static body or to another
-//! arm link, while every joint speed stays within max_speed (R_j: motion_model::kJointReach).
+//! The speed bound a continuous check steps by [m/s]: the largest over the checked pairs of V_p, the speed at which
+//! the two elements of pair p can approach each other while every |dq_j/dt| <= max_speed_j (the moving element's
+//! reach about the joints between the two, times those joints' speeds; motion_model::Element::reach). At most
+//! sum_j R_j max_speed_j with R_j = motion_model::kJointReach, the generator's motion bound.
 double motion_speed_bound(const JointVector& max_speed) noexcept;
 
 //! Samples a continuous check needs at most for this duration [s] and speed bound V [m/s]:
@@ -84,8 +91,10 @@ double motion_speed_bound(const JointVector& max_speed) noexcept;
 std::uint32_t motion_sample_bound(double duration, double speed_bound) noexcept;
 
 //! Continuous check of q(t), t in [0, duration] [s], given by `sampler`, under the caller's guarantee that
-//! |dq_j/dt| <= max_speed_j [rad/s] throughout. Samples t_0 = 0, t_{i+1} = min(duration, t_i + (c_i + 2 kMargin) / V)
-//! with c_i the sample's clearance: the real geometry stays free between samples (docs/collision.md). Stops at the
+//! |dq_j/dt| <= max_speed_j [rad/s] throughout. Samples t_0 = 0, t_{i+1} = min(duration, t_i + min_p (c_p + 2 m_p) /
+//! V_p) with c_p the sample's clearance of pair p (capped at options.clearance_cap), m_p the margin (twice it when
+//! both elements move) and V_p the pair's speed bound: the real geometry stays free between samples
+//! (docs/collision.md). At most motion_sample_bound(duration, motion_speed_bound(max_speed)) samples. Stops at the
 //! first colliding sample. kInvalidInput for a null sampler/out, a duration outside [0, kMaxMotionDuration], a
 //! negative or non-finite speed, or a cap outside [0, kMaxClearanceCap]; kBudgetExhausted if the sample bound
 //! exceeds kMaxMotionSamples.

@@ -8,11 +8,10 @@
 // minimum, found by a bracketed Newton iteration started from the quartic root. Every decision hinges on the sign
 // of f evaluated geometrically (|w|^2 - r^2, absolute error ~ eps r^2, i.e. ~1e-16 m in distance), so a micron
 // (or a nanometre) decides reliably between hit and miss.
-#include <pavise/landing.hpp>
-#include <pavise/quartic.hpp>
-
 #include <cmath>
 #include <limits>
+#include <pavise/landing.hpp>
+#include <pavise/quartic.hpp>
 
 namespace pavise {
 namespace {

@@ -1,18 +1,17 @@
 // Landing prediction: analytic cases, random throws verified independently (the point is on the sphere, the path
 // before it stays outside, by dense sampling), grazing throws at +-1 micron and +-1 nm, starts on the surface,
 // invalid input. Sizes: --cases=N, --seed=S.
-#include <pavise/landing.hpp>
-
-#include "alloc_trap.hpp"
-#include "cases.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <pavise/landing.hpp>
 #include <random>
+
+#include "alloc_trap.hpp"
+#include "cases.hpp"
 
 namespace {
 
@@ -86,7 +85,10 @@ double min_distance(const ObjectState& s, const SphericalCap& surf, double horiz
   double lo = std::max(0.0, best_t - horizon / kSamples), hi = std::min(horizon, best_t + horizon / kSamples);
   for (int i = 0; i < 100; ++i) {
     const double m1 = lo + (hi - lo) * 0.382, m2 = lo + (hi - lo) * 0.618;
-    if ((position_at(s, m1) - surf.centre).norm() < (position_at(s, m2) - surf.centre).norm()) hi = m2; else lo = m1;
+    if ((position_at(s, m1) - surf.centre).norm() < (position_at(s, m2) - surf.centre).norm())
+      hi = m2;
+    else
+      lo = m1;
   }
   return std::min(best, (position_at(s, 0.5 * (lo + hi)) - surf.centre).norm());
 }
@@ -229,8 +231,10 @@ TEST(Landing, ArbitraryThrowsAreConsistent) {
     } else {
       ASSERT_EQ(r.status, Status::kMissesSphere);
       // Independent: the path never comes within the sphere (until it has fallen far below it).
-      const double horizon = (std::max(s.velocity.z(), 0.0) + std::sqrt(s.velocity.z() * s.velocity.z() +
-                                                                         2 * kG * (s.position.z() + 5))) / kG + 0.1;
+      const double horizon =
+          (std::max(s.velocity.z(), 0.0) + std::sqrt(s.velocity.z() * s.velocity.z() + 2 * kG * (s.position.z() + 5))) /
+              kG +
+          0.1;
       EXPECT_GE(min_distance(s, surf, horizon), surf.radius - 1e-9);
       ++counts[2];
     }
@@ -339,7 +343,8 @@ TEST(Landing, InvalidInput) {
   EXPECT_EQ(predict(state(pavise::kMaxPositionNorm * 1.01, 0, 0, 0, 0, 0)).status, Status::kInvalidInput);
   EXPECT_EQ(predict(state(8, 0, 1, -pavise::kMaxSpeed * 1.01, 0, 0)).status, Status::kInvalidInput);
   // At the limits: still valid, still finite.
-  const LandingPrediction edge = predict(state(pavise::kMaxPositionNorm * 0.999, 0, 0, -pavise::kMaxSpeed * 0.999, 0, 0));
+  const LandingPrediction edge =
+      predict(state(pavise::kMaxPositionNorm * 0.999, 0, 0, -pavise::kMaxSpeed * 0.999, 0, 0));
   EXPECT_FALSE(pavise::is_misuse(edge.status));
   EXPECT_TRUE(finite(edge));
 

@@ -6,19 +6,18 @@
 //   build/<dir>/host_tools/bench/bench_quartic --benchmark_repetitions=5
 //   valgrind --tool=callgrind --callgrind-out-file=cg.out build/<dir>/host_tools/bench/bench_quartic --instructions
 //   callgrind_annotate --inclusive=yes cg.out | grep pass_      (inclusive Ir of each pass / 4096 = per solve)
-#include <pavise/landing.hpp>
-#include <pavise/quartic.hpp>
-
 #include <benchmark/benchmark.h>
-#include <unsupported/Eigen/Polynomials>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <pavise/landing.hpp>
+#include <pavise/quartic.hpp>
 #include <random>
 #include <string>
+#include <unsupported/Eigen/Polynomials>
 #include <vector>
 
 namespace {
@@ -166,9 +165,10 @@ void accuracy() {
     err(a, ours, ours_bad);
     err(b, eig, eig_bad);
   }
-  std::printf("accuracy on %zu chosen-root quartics: pavise max rel. error %.3g (%d wrong counts), "
-              "Eigen %.3g (%d wrong counts)\n",
-              kInputs, ours, ours_bad, eig, eig_bad);
+  std::printf(
+      "accuracy on %zu chosen-root quartics: pavise max rel. error %.3g (%d wrong counts), "
+      "Eigen %.3g (%d wrong counts)\n",
+      kInputs, ours, ours_bad, eig, eig_bad);
 }
 
 // One pass over a fixed input set per solver, in functions of their own: under

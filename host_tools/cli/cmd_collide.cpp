@@ -1,8 +1,7 @@
 // `pavise collide Q1..Q7`: one configuration check of the right arm + shield, as JSON.
-#include <nlohmann/json.hpp>
-
 #include <exception>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "collision_world.hpp"
@@ -39,7 +38,8 @@ void run(const CollideArgs& a) {
 
 const bool registered = pavise_cli::add([](CLI::App& app) {
   auto args = std::make_shared<CollideArgs>();
-  auto* c = app.add_subcommand("collide", "Collision check of a right-arm configuration (7 joint angles [rad]) -> JSON");
+  auto* c =
+      app.add_subcommand("collide", "Collision check of a right-arm configuration (7 joint angles [rad]) -> JSON");
   c->add_option("q", args->q, "Q1..Q7: r_shoulder_pan .. r_wrist_roll [rad]")->expected(7)->required();
   c->add_option("--urdf", args->urdf, "URDF (default host_tools/robot/pr2_shield.urdf)");
   c->add_option("--acm", args->acm, "allowed-collision file (default host_tools/robot/allowed_collisions.json)");

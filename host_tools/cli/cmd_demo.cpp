@@ -1,15 +1,14 @@
 // `pavise demo`: the README's main job. Throws drawn from the paper's §IV protocol, each planned on the default
 // table: where and when the object lands, which goal the shield takes, how long the arm needs, whether it is in
 // time, and how long planning took.
-#include <pavise/planner.hpp>
-#include <pavise/status.hpp>
-#include <pavise/tables.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <pavise/planner.hpp>
+#include <pavise/status.hpp>
+#include <pavise/tables.hpp>
 #include <string>
 #include <vector>
 
@@ -34,10 +33,12 @@ int run_demo(const DemoOptions& o) {
   pavise_host::ThrowSampler sampler(o.seed);
   std::printf("pavise demo: %zu throws of the paper's §IV protocol (seed %llu), planned on table %s\n", o.throws,
               static_cast<unsigned long long>(o.seed), table->name);
-  std::printf("surface: sphere centre (-0.7, 0, 0.9) m, radius 1.56 m, cap half-angle 0.4 rad about +x; "
-              "home shield (%.3f, %.2f, %.2f) m\n\n", table->home_shield[0], table->home_shield[1], table->home_shield[2]);
-  std::printf("%4s  %-21s %-21s %-12s %7s  %-21s %7s %7s %8s\n", "#", "start p [m]", "start v [m/s]", "status",
-              "t [s]", "landing point [m]", "exec[s]", "margin", "plan[us]");
+  std::printf(
+      "surface: sphere centre (-0.7, 0, 0.9) m, radius 1.56 m, cap half-angle 0.4 rad about +x; "
+      "home shield (%.3f, %.2f, %.2f) m\n\n",
+      table->home_shield[0], table->home_shield[1], table->home_shield[2]);
+  std::printf("%4s  %-21s %-21s %-12s %7s  %-21s %7s %7s %8s\n", "#", "start p [m]", "start v [m/s]", "status", "t [s]",
+              "landing point [m]", "exec[s]", "margin", "plan[us]");
   std::map<std::string, std::size_t> counts;
   std::vector<double> us, exec;
   static pavise::Plan plan;
@@ -54,7 +55,8 @@ int run_demo(const DemoOptions& o) {
     std::snprintf(p, sizeof p, "(%5.2f,%5.2f,%6.2f)", t.start.position.x(), t.start.position.y(), t.start.position.z());
     std::snprintf(v, sizeof v, "(%5.2f,%5.2f,%6.2f)", t.start.velocity.x(), t.start.velocity.y(), t.start.velocity.z());
     if (plan.landing.has_landing) {
-      std::snprintf(lp, sizeof lp, "(%5.3f,%6.3f,%5.3f)", plan.landing.point.x(), plan.landing.point.y(), plan.landing.point.z());
+      std::snprintf(lp, sizeof lp, "(%5.3f,%6.3f,%5.3f)", plan.landing.point.x(), plan.landing.point.y(),
+                    plan.landing.point.z());
       std::snprintf(ts, sizeof ts, "%7.3f", plan.landing.time);
     }
     if (plan.has_plan) {
@@ -76,8 +78,9 @@ int run_demo(const DemoOptions& o) {
   for (const auto& [name, n] : counts) std::printf("  %s %zu", name.c_str(), n);
   std::printf("\nplanning time [us]: p50 %.1f, max %.1f   mean execution time of the plans: %.3f s\n",
               us[us.size() / 2], us.back(), mean_exec);
-  std::printf("(ok: the shield is at the goal before the object arrives; late: a plan exists but arrives after it;\n"
-              " outside_cap: the object reaches the sphere above the cap's rim, docs/protocol.md)\n");
+  std::printf(
+      "(ok: the shield is at the goal before the object arrives; late: a plan exists but arrives after it;\n"
+      " outside_cap: the object reaches the sphere above the cap's rim, docs/protocol.md)\n");
   return 0;
 }
 

@@ -1,13 +1,11 @@
 // `pavise landing X Y Z VX VY VZ`: one JSON object with the landing prediction on the default surface.
 // Exit code 0 for every physics outcome (lands, misses, outside the cap, starts inside), 2 for invalid input.
-#include <pavise/landing.hpp>
-#include <pavise/status.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/status.hpp>
 
 #include "commands.hpp"
 #include "json_out.hpp"
@@ -19,7 +17,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "landing", "Predict where a thrown object enters the protective sphere (base_footprint frame, m and m/s)");
   const char* names[6] = {"X", "Y", "Z", "VX", "VY", "VZ"};
-  const char* help[6] = {"initial x [m]", "initial y [m]", "initial z [m]",
+  const char* help[6] = {"initial x [m]",    "initial y [m]",    "initial z [m]",
                          "initial vx [m/s]", "initial vy [m/s]", "initial vz [m/s]"};
   for (int i = 0; i < 6; ++i) cmd->add_option(names[i], (*values)[i], help[i])->required();
   cmd->callback([values]() {

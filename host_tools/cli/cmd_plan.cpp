@@ -1,13 +1,12 @@
 // `pavise plan [--table NAME] X Y Z VX VY VZ` and `pavise plan [--table NAME] --input FILE.jsonl`: one JSON object
 // per throw, in input order (docs/planner.md).
-#include <pavise/planner.hpp>
-#include <pavise/tables.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <pavise/planner.hpp>
+#include <pavise/tables.hpp>
 #include <string>
 #include <vector>
 
@@ -60,7 +59,8 @@ int run_plan(const PlanCliOptions& o) {
         }
         out = plan_one(*table, s, opt);
       } catch (const std::exception& e) {
-        out = {{"status", "invalid_input"}, {"message", std::string("line ") + std::to_string(lineno) + ": " + e.what()}};
+        out = {{"status", "invalid_input"},
+               {"message", std::string("line ") + std::to_string(lineno) + ": " + e.what()}};
       }
       std::cout << out.dump() << '\n';
     }
@@ -89,7 +89,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   auto given = std::make_shared<int>(0);
   static const char* names[6] = {"x", "y", "z", "vx", "vy", "vz"};
   for (int i = 0; i < 6; ++i) {
-    c->add_option(names[i], o->state[static_cast<std::size_t>(i)], "object state [m], [m/s]")->each([given](const std::string&) { ++*given; });
+    c->add_option(names[i], o->state[static_cast<std::size_t>(i)], "object state [m], [m/s]")
+        ->each([given](const std::string&) { ++*given; });
   }
   c->callback([o, given]() {
     if (o->input.empty() && *given != 6) o->state.clear();

@@ -3,12 +3,10 @@
 // verified independently (plan_verify.hpp), and the baselines side by side on the same throws in the same run:
 // OMPL RRTConnect online to the same goal configuration, the paper's first-candidate choice, and KDL's numeric IK
 // for goal generation. Host only; single-threaded so that the timings do not compete with each other.
+#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/table.hpp>
-
-#include <nlohmann/json.hpp>
-
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,16 +15,16 @@
 namespace pavise_host {
 
 struct EvaluationOptions {
-  std::size_t throws = 200;        //!< per table (the paper: 200)
-  std::uint64_t seed = 1;          //!< of the throw sequence (the same throws for every table)
-  int timing_repeats = 5;          //!< each timed runtime call is repeated; the median is reported
-  bool verify = true;              //!< independent verification of every plan
-  bool ompl = true;                //!< baseline 1
-  double ompl_time_cap = 2.0;      //!< [s] per RRTConnect call
-  bool first_candidate = true;     //!< baseline 2
-  bool paper_method = true;        //!< also plan each throw the paper's way (first candidate, walk + stored path)
-  bool kdl = true;                 //!< baseline 3
-  double kdl_timeout = 5e-3;       //!< [s] per KDL solve (TRAC-IK's methodology)
+  std::size_t throws = 200;     //!< per table (the paper: 200)
+  std::uint64_t seed = 1;       //!< of the throw sequence (the same throws for every table)
+  int timing_repeats = 5;       //!< each timed runtime call is repeated; the median is reported
+  bool verify = true;           //!< independent verification of every plan
+  bool ompl = true;             //!< baseline 1
+  double ompl_time_cap = 2.0;   //!< [s] per RRTConnect call
+  bool first_candidate = true;  //!< baseline 2
+  bool paper_method = true;     //!< also plan each throw the paper's way (first candidate, walk + stored path)
+  bool kdl = true;              //!< baseline 3
+  double kdl_timeout = 5e-3;    //!< [s] per KDL solve (TRAC-IK's methodology)
   //! The ceiling of any goal choice: per planned throw, the fastest verified direct segment home -> goal over
   //! the 9 orientations x all 36 rolls x all free angles of the lattice (what a table holding every one could give).
   bool ceiling = true;
@@ -38,13 +36,13 @@ struct ThrowRecord {
   std::uint64_t index = 0;
   Throw th;
   pavise::Status status = pavise::Status::kInvalidInput;  //!< pavise (earliest arrival)
-  bool on_cap = false;        //!< the object reaches the cap: something to block
-  bool covered = false;       //!< on the cap and a candidate of its landing is covered by the table
+  bool on_cap = false;                                    //!< the object reaches the cap: something to block
+  bool covered = false;  //!< on the cap and a candidate of its landing is covered by the table
   bool planned = false, in_time = false, direct = false;
   std::uint32_t greedy_steps = 0, candidate = 0;
-  double plan_us = 0.0;       //!< plan_block, landing to timed trajectory (median of the repeats)
-  double query_us = 0.0;      //!< landing prediction + goal candidates + their table lookups
-  double search_us = 0.0;     //!< greedy walk of the chosen goal to its attractor + timing the joined path
+  double plan_us = 0.0;    //!< plan_block, landing to timed trajectory (median of the repeats)
+  double query_us = 0.0;   //!< landing prediction + goal candidates + their table lookups
+  double search_us = 0.0;  //!< greedy walk of the chosen goal to its attractor + timing the joined path
   double execution_s = 0.0, arrival_s = 0.0;
   double path_length = 0.0, extra_length = 0.0;  //!< joint-space [rad]; extra = path - straight home -> goal
   // verification

@@ -89,8 +89,8 @@ HomePath plan_joint_path(const CollisionWorld& world, const ArmConfig& start, co
 //! the same bounded simplification. Measures speed; its path is not required to be reproducible.
 struct BaselineResult {
   HomePathStatus status = HomePathStatus::kInvalidInput;  //!< kOk, kTimeCap (no solution in time), or an input error
-  double setup_us = 0.0;           //!< building the space, checkers, problem and planner [us]
-  double solve_us = 0.0;           //!< RRTConnect::solve to its first solution [us]
+  double setup_us = 0.0;                                  //!< building the space, checkers, problem and planner [us]
+  double solve_us = 0.0;                                  //!< RRTConnect::solve to its first solution [us]
   double first_solution_us = 0.0;  //!< setup_us + solve_us: online time to the first solution [us]
   double simplify_us = 0.0;        //!< the bounded simplification rounds [us]
   double with_shortcut_us = 0.0;   //!< first_solution_us + simplify_us [us]

@@ -1,8 +1,8 @@
 #include "home_planner_hook.hpp"
 
-#include "home_planner.hpp"
-
 #include <stdexcept>
+
+#include "home_planner.hpp"
 
 namespace pavise_host {
 

@@ -1,8 +1,7 @@
 #pragma once
 // Shared JSON helpers for the CLI: lossless doubles and Eigen vectors as arrays.
-#include <nlohmann/json.hpp>
-
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace pavise_host {
 

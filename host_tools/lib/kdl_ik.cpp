@@ -1,16 +1,14 @@
 #include "kdl_ik.hpp"
 
-#include <pavise/kinematics.hpp>
-#include <pavise/robot.hpp>
-
+#include <ctime>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-
-#include <ctime>
+#include <pavise/kinematics.hpp>
+#include <pavise/robot.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -53,17 +51,16 @@ KdlIk::KdlIk() : impl_(std::make_unique<Impl>()) {
 
 KdlIk::~KdlIk() = default;
 
-pavise::JointVector KdlIk::mid_limits() {
-  return 0.5 * (pavise::robot::soft_lower() + pavise::robot::soft_upper());
-}
+pavise::JointVector KdlIk::mid_limits() { return 0.5 * (pavise::robot::soft_lower() + pavise::robot::soft_upper()); }
 
 KdlIk::Result KdlIk::solve(const pavise::Pose& shield, const pavise::JointVector& seed, double eps,
                            double timeout) const {
   // The chain starts at torso_lift_link, a pure translation of base_footprint.
   const pavise::Vec3 p = shield.position - pavise::torso_pose().position;
   const pavise::Mat3& r = shield.rotation;
-  const KDL::Frame target(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
-                          KDL::Vector(p.x(), p.y(), p.z()));
+  const KDL::Frame target(
+      KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+      KDL::Vector(p.x(), p.y(), p.z()));
   // A solver per call: NR_JL keeps state, and the evaluation may call from several threads.
   KDL::ChainIkSolverPos_NR_JL kdl(impl_->chain, impl_->lower, impl_->upper, *impl_->fk, *impl_->vel, 1, eps);
   KDL::JntArray q(pavise::kArmJoints), result = to_kdl(seed);

@@ -3,9 +3,8 @@
 // iteration per call, restarted from its own result until it converges to the full 6-D pose at `eps` or the
 // timeout passes (thread CPU time). The baseline the analytic IK is compared with (bench_ik, pavise simulate).
 // Host only.
-#include <pavise/types.hpp>
-
 #include <memory>
+#include <pavise/types.hpp>
 
 namespace pavise_host {
 

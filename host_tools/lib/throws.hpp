@@ -1,24 +1,23 @@
 #pragma once
 // The throw distribution of the paper's §IV (see docs/protocol.md for every interpretation made here).
-#include <pavise/types.hpp>
-
 #include <cstdint>
+#include <pavise/types.hpp>
 #include <vector>
 
 namespace pavise_host {
 
 //! Parameters of the §IV protocol. Defaults are the paper's.
 struct ThrowDistribution {
-  double arc_radius = 8.0;          //!< [m] start distance from the robot (base_footprint origin), horizontally
-  double azimuth_min = -0.4;        //!< [rad] right half of the arc of "radian alpha" (alpha = 0.4)
-  double azimuth_max = 0.0;         //!< [rad]
-  double speed_min = 3.0;           //!< [m/s] horizontal speed
-  double speed_max = 8.0;           //!< [m/s]
-  double height_min = 0.4;          //!< [m] height at which the object reaches the surface
-  double height_max = 1.6;          //!< [m]
+  double arc_radius = 8.0;    //!< [m] start distance from the robot (base_footprint origin), horizontally
+  double azimuth_min = -0.4;  //!< [rad] right half of the arc of "radian alpha" (alpha = 0.4)
+  double azimuth_max = 0.0;   //!< [rad]
+  double speed_min = 3.0;     //!< [m/s] horizontal speed
+  double speed_max = 8.0;     //!< [m/s]
+  double height_min = 0.4;    //!< [m] height at which the object reaches the surface
+  double height_max = 1.6;    //!< [m]
   double pitch_min = -50.0 * 3.14159265358979323846 / 180.0;  //!< [rad] elevation of the velocity at arrival
   double pitch_max = 50.0 * 3.14159265358979323846 / 180.0;   //!< [rad]
-  double gravity = 9.81;            //!< [m/s^2]
+  double gravity = 9.81;                                      //!< [m/s^2]
   // The sphere the object is aimed at (the default protective surface).
   pavise::Vec3 centre{-0.7, 0.0, 0.9};  //!< [m]
   double radius = 1.56;                 //!< [m]
@@ -26,14 +25,14 @@ struct ThrowDistribution {
 
 //! One sampled throw: the start state and the arrival the sampler aimed for.
 struct Throw {
-  std::uint64_t index = 0;          //!< position in the seeded sequence
-  pavise::ObjectState start;        //!< the object state handed to the planner
-  double azimuth = 0.0;             //!< [rad]
-  double speed = 0.0;               //!< [m/s] horizontal
-  double height = 0.0;              //!< [m] aimed arrival height
-  double pitch = 0.0;               //!< [rad] aimed arrival elevation
+  std::uint64_t index = 0;                          //!< position in the seeded sequence
+  pavise::ObjectState start;                        //!< the object state handed to the planner
+  double azimuth = 0.0;                             //!< [rad]
+  double speed = 0.0;                               //!< [m/s] horizontal
+  double height = 0.0;                              //!< [m] aimed arrival height
+  double pitch = 0.0;                               //!< [rad] aimed arrival elevation
   pavise::Vec3 aimed_point = pavise::Vec3::Zero();  //!< [m] where the sampler aimed on the sphere
-  double aimed_time = 0.0;          //!< [s] flight time to the aimed point
+  double aimed_time = 0.0;                          //!< [s] flight time to the aimed point
 };
 
 //! Where a thrown object is t seconds after `start`: free flight, p0 + v0 t - g/2 t^2 e_z [m] (no drag, no floor;

@@ -2,12 +2,12 @@
 // the runtime), so the CMake target regen_constants works even when the committed header is stale or broken.
 //   pavise_emit_constants --urdf F --config F --out F [--check]
 // --check: write nothing; exit 1 if F differs from what the inputs give.
-#include "emit_constants.hpp"
-
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
+
+#include "emit_constants.hpp"
 
 int main(int argc, char** argv) {
   std::string urdf, config, out;

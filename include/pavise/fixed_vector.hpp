@@ -3,10 +3,9 @@
 //! A vector whose capacity is part of its type: storage is inline (N * sizeof(T) bytes plus one size field),
 //! nothing is ever allocated, and a full vector refuses push_back instead of growing.
 
-#include <pavise/assert.hpp>
-
 #include <array>
 #include <cstddef>
+#include <pavise/assert.hpp>
 
 namespace pavise {
 

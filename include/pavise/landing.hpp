@@ -3,18 +3,18 @@
 //! Where and when a thrown object (point mass, gravity only) first enters the protective sphere, and whether that
 //! point lies on the protective cap: eq. (1)-(4) of the paper. Interpretation and contract: docs/landing.md.
 
+#include <array>
 #include <pavise/status.hpp>
 #include <pavise/types.hpp>
 
-#include <array>
-
 namespace pavise {
 
-inline constexpr double kGravity = 9.81;             //!< [m/s^2], acting along -z of base_footprint
-inline constexpr double kMaxPositionNorm = 1.0e3;    //!< [m] larger |position| is kInvalidInput (far beyond sensing)
-inline constexpr double kMaxSpeed = 1.0e3;           //!< [m/s] larger |velocity| is kInvalidInput (no shield blocks it)
-inline constexpr double kMaxSurfaceRadius = 1.0e2;   //!< [m] larger sphere radius is kInvalidSurface
-inline constexpr double kAxisNormTolerance = 1.0e-9; //!< allowed | |axis| - 1 | of the cap axis (it is never normalised)
+inline constexpr double kGravity = 9.81;            //!< [m/s^2], acting along -z of base_footprint
+inline constexpr double kMaxPositionNorm = 1.0e3;   //!< [m] larger |position| is kInvalidInput (far beyond sensing)
+inline constexpr double kMaxSpeed = 1.0e3;          //!< [m/s] larger |velocity| is kInvalidInput (no shield blocks it)
+inline constexpr double kMaxSurfaceRadius = 1.0e2;  //!< [m] larger sphere radius is kInvalidSurface
+inline constexpr double kAxisNormTolerance =
+    1.0e-9;  //!< allowed | |axis| - 1 | of the cap axis (it is never normalised)
 //! [m] an object whose distance to the sphere is at most this at t = 0 counts as "on the surface"; it then
 //! starts inside when it moves inward (or tangentially with gravity pulling it in), otherwise it is tracked until
 //! it re-enters.
@@ -22,10 +22,10 @@ inline constexpr double kOnSurfaceTolerance = 1.0e-9;
 
 //! The protective surface: the part of the sphere |p - centre| = radius within half_angle of axis (eq. 1).
 struct SphericalCap {
-  Vec3 centre = Vec3::Zero();           //!< [m], base_footprint
-  double radius = 0.0;                  //!< [m], in (0, kMaxSurfaceRadius]
-  Vec3 axis = Vec3::UnitX();            //!< unit vector, base_footprint
-  double half_angle = 0.0;              //!< [rad], in (0, pi]
+  Vec3 centre = Vec3::Zero();  //!< [m], base_footprint
+  double radius = 0.0;         //!< [m], in (0, kMaxSurfaceRadius]
+  Vec3 axis = Vec3::UnitX();   //!< unit vector, base_footprint
+  double half_angle = 0.0;     //!< [rad], in (0, pi]
 };
 
 //! The paper's surface, eq. (5) read with x_org = -0.7: centre (-0.7, 0, 0.9), radius 1.56, 0.4 rad about +x.

@@ -17,8 +17,8 @@ using JointVector = Eigen::Matrix<double, kArmJoints, 1>;  //!< Right-arm joint 
 
 //! A rigid pose: rotation then translation (x_world = rotation * x_local + position).
 struct Pose {
-  Vec3 position = Vec3::Zero();         //!< [m]
-  Mat3 rotation = Mat3::Identity();     //!< columns are the local axes in the parent frame
+  Vec3 position = Vec3::Zero();      //!< [m]
+  Mat3 rotation = Mat3::Identity();  //!< columns are the local axes in the parent frame
 };
 
 //! Position and velocity of a point object.

@@ -2,9 +2,6 @@
 // world at (and below) its 1 cm motion bound, goal unwrapping on the continuous joints, determinism (repeat, threads,
 // a second process), input errors, and the time-based baseline. Random pair statistics: run with --cases=N.
 #include <gtest/gtest.h>
-
-#include <pavise/robot.hpp>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <pavise/robot.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -253,9 +251,10 @@ TEST(HomePlanner, SecondProcessGivesSameDigest) {
   ASSERT_GT(n, 0);
   const std::string file = testing::TempDir() + "home_planner_digest_" + std::to_string(getpid()) + ".txt";
   std::remove(file.c_str());
-  const std::string cmd = std::string(kDigestEnv) + "='" + file + "' '" + exe +
-                          "' --gtest_filter=HomePlannerChild.WriteDigest --seed=" +
-                          std::to_string(pavise_test::seed()) + " > /dev/null 2>&1";
+  const std::string cmd =
+      std::string(kDigestEnv) + "='" + file + "' '" + exe +
+      "' --gtest_filter=HomePlannerChild.WriteDigest --seed=" + std::to_string(pavise_test::seed()) +
+      " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::uint64_t child = 0;
   std::ifstream(file) >> child;
@@ -333,10 +332,11 @@ TEST(HomePlanner, BaselineFindsVerifiedPaths) {
     EXPECT_LE(b.simplified_length, b.raw_length + 1e-9);
     EXPECT_GT(b.first_solution_us, 0.0);
     EXPECT_GE(b.with_shortcut_us, b.first_solution_us);
-    std::printf("baseline: first solution %.0f us (setup %.0f), with shortcut %.0f us, %zu -> %zu waypoints, "
-                "length %.3f -> %.3f rad\n",
-                b.first_solution_us, b.setup_us, b.with_shortcut_us, b.raw_waypoints, b.simplified_waypoints,
-                b.raw_length, b.simplified_length);
+    std::printf(
+        "baseline: first solution %.0f us (setup %.0f), with shortcut %.0f us, %zu -> %zu waypoints, "
+        "length %.3f -> %.3f rad\n",
+        b.first_solution_us, b.setup_us, b.with_shortcut_us, b.raw_waypoints, b.simplified_waypoints, b.raw_length,
+        b.simplified_length);
   }
 }
 
@@ -388,11 +388,12 @@ TEST(HomePlanner, RandomPairs) {
     max_it = std::max(max_it, p.iterations);
   }
   const double m = rrt > 0 ? static_cast<double>(rrt) : 1.0;
-  std::printf("random valid pairs: %zu, straight %zu (mean %.0f us), RRTConnect %zu (%.1f %%): time mean %.0f us, "
-              "max %.0f us; waypoints mean %.2f; iterations mean %.1f, max %llu\n",
-              n, n - rrt, straight_us / std::max<double>(1.0, static_cast<double>(n - rrt)), rrt,
-              100.0 * static_cast<double>(rrt) / static_cast<double>(n), sum_us / m, max_us, sum_wp / m, sum_it / m,
-              static_cast<unsigned long long>(max_it));
+  std::printf(
+      "random valid pairs: %zu, straight %zu (mean %.0f us), RRTConnect %zu (%.1f %%): time mean %.0f us, "
+      "max %.0f us; waypoints mean %.2f; iterations mean %.1f, max %llu\n",
+      n, n - rrt, straight_us / std::max<double>(1.0, static_cast<double>(n - rrt)), rrt,
+      100.0 * static_cast<double>(rrt) / static_cast<double>(n), sum_us / m, max_us, sum_wp / m, sum_it / m,
+      static_cast<unsigned long long>(max_it));
   std::printf("baseline RRTConnect, all pairs: first solution %s; with shortcut %s\n", timing(base_first).c_str(),
               timing(base_short).c_str());
   std::printf("baseline RRTConnect, pairs needing RRT: first solution %s; with shortcut %s\n",

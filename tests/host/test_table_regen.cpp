@@ -2,10 +2,10 @@
 // with the shipped lattice metric (and extra goal states), and a patch with the paper's joint-space metric.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "emit_constants.hpp"
 #include "generator.hpp"
-
-#include <string>
 
 namespace {
 

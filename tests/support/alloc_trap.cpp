@@ -1,11 +1,11 @@
 #include "alloc_trap.hpp"
 
-#include <Eigen/Core>
+#include <unistd.h>
 
+#include <Eigen/Core>
 #include <atomic>
 #include <cstdlib>
 #include <new>
-#include <unistd.h>
 
 // The C allocation functions are intercepted with the linker's --wrap (see tests/CMakeLists.txt): every call
 // to malloc from an object in the test executable, the runtime library included, lands in __wrap_malloc.

@@ -1,10 +1,10 @@
 // gtest main that also takes the suite-size flags of cases.hpp.
-#include "cases.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <cstring>
+
+#include "cases.hpp"
 
 namespace {
 std::size_t g_cases_override = 0;
@@ -33,9 +33,12 @@ int main(int argc, char** argv) {
   GTEST_FLAG_SET(death_test_style, PAVISE_DEATH_TEST_STYLE);
   ::testing::InitGoogleTest(&argc, argv);
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--cases=", 8) == 0) g_cases_override = std::strtoull(argv[i] + 8, nullptr, 10);
-    else if (std::strncmp(argv[i], "--scale=", 8) == 0) g_scale = std::strtod(argv[i] + 8, nullptr);
-    else if (std::strncmp(argv[i], "--seed=", 7) == 0) g_seed = std::strtoull(argv[i] + 7, nullptr, 10);
+    if (std::strncmp(argv[i], "--cases=", 8) == 0)
+      g_cases_override = std::strtoull(argv[i] + 8, nullptr, 10);
+    else if (std::strncmp(argv[i], "--scale=", 8) == 0)
+      g_scale = std::strtod(argv[i] + 8, nullptr);
+    else if (std::strncmp(argv[i], "--seed=", 7) == 0)
+      g_seed = std::strtoull(argv[i] + 7, nullptr, 10);
   }
   return RUN_ALL_TESTS();
 }

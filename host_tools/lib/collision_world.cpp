@@ -21,6 +21,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "hash.hpp"
+
 #ifndef PAVISE_SOURCE_DIR
 #define PAVISE_SOURCE_DIR "."
 #endif
@@ -74,11 +76,7 @@ ArmConfig sample_config(std::uint64_t& state, const ArmConfig& lo, const ArmConf
   ArmConfig q;
   for (int j = 0; j < kArmJoints; ++j) {
     // splitmix64: portable, so the committed ACM does not depend on the standard library's distributions.
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    const double u = static_cast<double>(z >> 11) * 0x1.0p-53;
+    const double u = splitmix64_unit(state);
     q(j) = lo(j) + u * (hi(j) - lo(j));
   }
   return q;
@@ -88,14 +86,6 @@ namespace {
 
 using Iso = Eigen::Isometry3d;
 using Vec3 = Eigen::Vector3d;
-
-std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001B3ull;
-  }
-  return h;
-}
 
 std::string fmt17(double v) {
   char buf[64];
@@ -521,14 +511,14 @@ void CollisionWorld::Impl::load() {
   }
 
   // The key: everything the ACM depends on.
-  std::uint64_t h = fnv1a(0xCBF29CE484222325ull, urdf_bytes);
-  for (const auto& kv : fixed_values) h = fnv1a(h, "|" + kv.first + "=" + fmt17(kv.second));
+  std::uint64_t h = fnv1a64(kFnv1aOffset, urdf_bytes);
+  for (const auto& kv : fixed_values) h = fnv1a64(h, "|" + kv.first + "=" + fmt17(kv.second));
   for (const auto& kv : opt.joint_origins) {
-    h = fnv1a(h, "|origin:" + kv.first);
+    h = fnv1a64(h, "|origin:" + kv.first);
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) h = fnv1a(h, "," + fmt17(kv.second.matrix()(r, c)));
+      for (int c = 0; c < 4; ++c) h = fnv1a64(h, "," + fmt17(kv.second.matrix()(r, c)));
   }
-  h = fnv1a(h, "|padding=" + fmt17(opt.padding));
+  h = fnv1a64(h, "|padding=" + fmt17(opt.padding));
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   key = buf;

@@ -11,6 +11,7 @@
 #include "collision_world.hpp"
 #include "ctmp_preprocess.hpp"
 #include "emit_constants.hpp"
+#include "hash.hpp"
 #include "home_planner_hook.hpp"
 #include "progress.hpp"
 
@@ -53,14 +54,6 @@ Status state_joints(const pavise::LatticeSpec& spec, const LatticeState& s, Join
 
 int yaw_index(int deg) { return ((deg / 10) % 36 + 36) % 36; }
 int pitch_index(int deg) { return (deg + 90) / 10; }
-
-// SplitMix64, for the seeded order of the component seeds.
-std::uint64_t splitmix(std::uint64_t& s) {
-  std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 // f(k) for k in [0, n) on `threads` threads, interleaved: each index is computed by exactly one thread, into its
 // own slot, so results do not depend on the thread count. Small jobs stay on the calling thread.
@@ -650,7 +643,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   params.seeds = window_states;
   std::uint64_t rng = c.seed;
   for (std::size_t k = params.seeds.size(); k > 1; --k) {
-    std::swap(params.seeds[k - 1], params.seeds[splitmix(rng) % k]);
+    std::swap(params.seeds[k - 1], params.seeds[splitmix64(rng) % k]);
   }
   for (std::uint64_t k : extra_keys) params.seeds.push_back(LatticeState::from_key(k));
   ProgressBar bar("generate " + c.name, goal_states.size(), show_progress);

@@ -38,6 +38,8 @@
 #include <mutex>
 #include <set>
 
+#include "hash.hpp"
+
 namespace pavise_host {
 
 const char* to_string(HomePathStatus s) {
@@ -72,13 +74,10 @@ double elapsed_us(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-//! splitmix64 finaliser: decorrelated 32-bit seeds per (seed, stream), never 0.
+//! One splitmix64 step from (seed, stream): decorrelated 32-bit seeds per (seed, stream), never 0.
 std::uint32_t derive_seed(std::uint32_t seed, std::uint32_t stream) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32 | stream) + 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  const auto s = static_cast<std::uint32_t>(z);
+  std::uint64_t state = static_cast<std::uint64_t>(seed) << 32 | stream;
+  const auto s = static_cast<std::uint32_t>(splitmix64(state));
   return s == 0 ? 1u : s;
 }
 
@@ -361,16 +360,13 @@ ArmConfig unwrap_goal(const ArmConfig& start, const ArmConfig& goal) {
 }
 
 std::uint64_t path_digest(const std::vector<ArmConfig>& waypoints) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+  std::uint64_t h = kFnv1aOffset;
   for (const ArmConfig& q : waypoints) {
     for (int j = 0; j < kArmJoints; ++j) {
       std::uint64_t bits;
       const double v = q(j);
       std::memcpy(&bits, &v, sizeof bits);
-      for (int b = 0; b < 8; ++b) {
-        h ^= (bits >> (8 * b)) & 0xffu;
-        h *= 0x100000001b3ULL;
-      }
+      h = fnv1a64_le(h, bits);
     }
   }
   return h;

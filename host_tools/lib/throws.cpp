@@ -4,18 +4,15 @@
 
 #include <cmath>
 
+#include "hash.hpp"
+
 namespace pavise_host {
 
 ThrowSampler::ThrowSampler(std::uint64_t seed, ThrowDistribution dist) : state_(seed), dist_(dist) {}
 
 double ThrowSampler::uniform(double lo, double hi) {
-  // SplitMix64 (Steele, Lea, Flood 2014): tiny, statistically sound for this use, and identical everywhere.
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  const double u = static_cast<double>(z >> 11) * 0x1.0p-53;  // exact: 53 random bits in [0, 1)
-  return lo + (hi - lo) * u;
+  // SplitMix64: tiny, statistically sound for this use, and identical everywhere.
+  return lo + (hi - lo) * splitmix64_unit(state_);
 }
 
 Throw ThrowSampler::next() {

@@ -5,6 +5,9 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(pavise_emit STATIC emit_constants.cpp)
 target_include_directories(pavise_emit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The host's header-only hash (host_tools/lib/hash.hpp): the emitter includes that one header from lib/ and links
+# nothing of pavise_host.
+target_include_directories(pavise_emit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lib)
 target_link_libraries(pavise_emit PUBLIC urdfdom::urdfdom_model PRIVATE nlohmann_json::nlohmann_json)
 pavise_target_warnings(pavise_emit)
 pavise_sanitize(pavise_emit)

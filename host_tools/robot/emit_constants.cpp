@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hash.hpp"
+
 namespace pavise_host {
 namespace {
 
@@ -111,15 +113,6 @@ struct ArmJoint {
 };
 
 }  // namespace
-
-std::uint64_t fnv1a64(const std::string& bytes) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 std::string read_file_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -8,9 +8,6 @@
 
 namespace pavise_host {
 
-//! FNV-1a 64-bit hash of a byte string (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
-std::uint64_t fnv1a64(const std::string& bytes) noexcept;
-
 //! The whole text of gen/pr2_constants.hpp for these inputs. Deterministic: no timestamps, no absolute paths.
 //! Throws std::runtime_error when a file cannot be read or the URDF does not have the structure the runtime FK/IK
 //! assumes (arm joint order and axes, identity origin rotations, lift/elbow/wrist offsets along x, ...).

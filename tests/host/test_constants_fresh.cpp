@@ -1,6 +1,7 @@
 // gen/pr2_constants.hpp must be exactly what the emitter gives for the committed URDF and config (the URDF is the
 // single source of truth), and the emitter must refuse models the closed-form IK cannot follow.
 #include "emit_constants.hpp"
+#include "hash.hpp"
 
 #include "pr2_constants.hpp"
 

@@ -16,6 +16,7 @@ struct DeriveArgs {
 };
 
 void run(const DeriveArgs& a) {
+  pavise_cli::require_output_folder(a.out, "--out");  // before the sampling, not after
   pavise_host::CollisionWorldOptions o;
   o.urdf_path = a.urdf;
   o.acm_source = pavise_host::AcmSource::kNone;
@@ -28,7 +29,7 @@ void run(const DeriveArgs& a) {
   std::ofstream f(out, std::ios::binary);
   f << pavise_host::acm_to_json(acm, display);
   if (!f) {
-    std::cerr << "derive-acm: cannot write " << out << "\n";
+    std::cerr << "pavise derive-acm: cannot write " << out << "\n";
     pavise_cli::exit_code_ref() = 1;
     return;
   }
@@ -49,7 +50,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
     try {
       run(*args);
     } catch (const std::exception& e) {
-      std::cerr << "derive-acm: " << e.what() << "\n";
+      std::cerr << "pavise derive-acm: " << e.what() << "\n";
       pavise_cli::exit_code_ref() = 2;
     }
   });

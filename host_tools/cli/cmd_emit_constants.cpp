@@ -44,7 +44,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
     try {
       run(*args);
     } catch (const std::exception& e) {
-      std::cerr << e.what() << "\n";
+      std::cerr << "pavise emit-constants: " << e.what() << "\n";
       pavise_cli::exit_code_ref() = 2;
     }
   });

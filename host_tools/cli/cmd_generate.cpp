@@ -22,6 +22,7 @@ int run_generate(const GenerateOptions& o) {
     pavise_host::GeneratorConfig cfg =
         pavise_host::GeneratorConfig::from_json(nlohmann::json::parse(pavise_host::read_file_text(o.config)));
     if (o.threads > 0) cfg.threads = o.threads;
+    pavise_cli::require_directory(o.out, "--out");  // before minutes of generation, not after
     const pavise_host::GeneratedTable t = pavise_host::generate_table(cfg, !o.quiet);
     const std::string stem = o.out + "/table_" + cfg.name;
     pavise_host::write_if_changed(stem + ".cpp", pavise_host::emit_table_source(t, o.config));

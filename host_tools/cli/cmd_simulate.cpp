@@ -40,6 +40,11 @@ bool write_file(const std::string& path, const std::string& text) {
 }
 
 int run_simulate(SimulateOptions o) {
+  // Outputs are written after the whole run: refuse missing folders before it.
+  pavise_cli::require_output_folder(o.markdown_path, "--markdown");
+  pavise_cli::require_output_folder(o.json_path, "--json");
+  pavise_cli::require_output_folder(o.export_path, "--export");
+  if (!o.plots_dir.empty()) pavise_cli::require_directory(o.plots_dir, "--plots");
   std::vector<const pavise::Table*> tables;
   if (o.tables.empty()) {
     for (std::size_t i = 0; i < pavise::table_count(); ++i) tables.push_back(pavise::table_at(i));

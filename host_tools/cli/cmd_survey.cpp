@@ -110,9 +110,9 @@ int run_survey(const SurveyOptions& o) {
 const bool registered = pavise_cli::add([](CLI::App& app) {
   auto o = std::make_shared<SurveyOptions>();
   CLI::App* c = app.add_subcommand("survey-free-angles", "Valid goal states per free-angle index (JSON)");
-  c->add_option("--stride", o->stride, "subsample the goal region's states");
-  c->add_option("--window", o->window, "window width for the suggested free-angle range");
-  c->add_option("--threads", o->threads, "worker threads");
+  c->add_option("--stride", o->stride, "subsample the goal region's states")->check(CLI::Range(1, 1000000));
+  c->add_option("--window", o->window, "window width for the suggested free-angle range")->check(CLI::Range(1, 102));
+  c->add_option("--threads", o->threads, "worker threads")->check(CLI::Range(1, 64));
   c->add_option("--mount-offset", o->mount_offset,
                 "study another shield mount: disc centre this far ahead of the tool frame along tool x [m]")
       ->check(CLI::Range(0.0, 0.5));

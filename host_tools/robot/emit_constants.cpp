@@ -116,7 +116,7 @@ struct ArmJoint {
 
 std::string read_file_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) fail("cannot read '" + path + "'");
+  if (!f) throw std::runtime_error("cannot read '" + path + "'");
   std::ostringstream ss;
   ss << f.rdbuf();
   return ss.str();
@@ -132,9 +132,9 @@ bool write_if_changed(const std::string& path, const std::string& text) {
     }
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail("cannot write '" + path + "'");
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
   out << text;
-  if (!out) fail("write to '" + path + "' failed");
+  if (!out) throw std::runtime_error("write to '" + path + "' failed");
   return true;
 }
 

@@ -24,7 +24,19 @@ pavise_add_benchmark(NAME bench_collision SOURCES bench_collision.cpp LIBS fcl)
 find_package(orocos_kdl REQUIRED)
 find_package(kdl_parser REQUIRED)
 pavise_add_benchmark(NAME bench_ik SOURCES bench_ik.cpp LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
-                     SMOKE_ARGS --poses=50 --benchmark_min_time=0.001)
+                     SMOKE_ARGS --poses 50 --benchmark_min_time=0.001)
+if(PAVISE_BUILD_TESTS)
+  set_tests_properties(smoke_bench_ik PROPERTIES PASS_REGULAR_EXPRESSION "comparison: 50 random reachable poses")
+endif()
 target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 # plan_block latency p50/p99/max on the default table (a harness, not Google Benchmark: percentiles over throws).
-pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws=200)
+# Both spellings of its flags work (the README writes --throws=20000); the smoke runs check the count was taken.
+pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws 200)
+if(PAVISE_BUILD_TESTS)
+  add_test(NAME smoke_bench_plan_equals COMMAND bench_plan --throws=150 --seed=2)
+  set_tests_properties(smoke_bench_plan PROPERTIES PASS_REGULAR_EXPRESSION "200 throws of the")
+  set_tests_properties(smoke_bench_plan_equals PROPERTIES LABELS bench_smoke
+                       PASS_REGULAR_EXPRESSION "150 throws of the .* \\(seed 2\\)")
+  add_test(NAME bench_plan_refuses_unknown_flags COMMAND bench_plan --thrown=5)
+  set_tests_properties(bench_plan_refuses_unknown_flags PROPERTIES LABELS bench_smoke WILL_FAIL TRUE)
+endif()

@@ -3,12 +3,13 @@
 // at 1e-5, 5 ms timeout, KDL seeded at mid-limits, failures counted at their full time. The analytic solver gets the
 // sampled configuration's upper-arm roll as its free angle. Then Google Benchmarks of the analytic solve alone.
 //
-//   bench_ik [--poses=N] [--seed=S] [google benchmark flags]
+//   bench_ik [--poses N] [--seed S] [google benchmark flags] (own flags also as --poses=N, --seed=S)
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
 #include <pavise/robot.hpp>
 
 #include <benchmark/benchmark.h>
+#include "bench_args.hpp"
 #include "kdl_ik.hpp"
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -202,10 +203,11 @@ int main(int argc, char** argv) {
   // Own flags first; the rest go to Google Benchmark.
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--poses=", 8) == 0) {
-      g_poses = std::strtoull(argv[i] + 8, nullptr, 10);
-    } else if (std::strncmp(argv[i], "--seed=", 7) == 0) {
-      g_seed = std::strtoull(argv[i] + 7, nullptr, 10);
+    std::string v;
+    if (pavise_bench::flag_value(argc, argv, i, "--poses", &v)) {
+      g_poses = pavise_bench::parse_count(argv[0], "--poses", v);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--seed", &v)) {
+      g_seed = pavise_bench::parse_count(argv[0], "--seed", v);
     } else {
       rest.push_back(argv[i]);
     }

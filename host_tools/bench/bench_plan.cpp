@@ -1,6 +1,6 @@
 // Planning latency of plan_block on the default table: p50 / p99 / max over seeded §IV throws, the paper's
 // first-candidate choice side by side with pavise's earliest-arrival choice on the same throws, in one run.
-// Usage: bench_plan [--throws N] [--seed S] [--table NAME]
+// Usage: bench_plan [--throws N] [--seed S] [--table NAME] (each also as --flag=VALUE)
 #include <pavise/planner.hpp>
 #include <pavise/tables.hpp>
 
@@ -8,10 +8,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "throws.hpp"
 
 namespace {
@@ -40,13 +40,28 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string table_name;
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--throws=", 9) == 0) n = std::strtoull(argv[i] + 9, nullptr, 10);
-    else if (std::strncmp(argv[i], "--seed=", 7) == 0) seed = std::strtoull(argv[i] + 7, nullptr, 10);
-    else if (std::strncmp(argv[i], "--table=", 8) == 0) table_name = argv[i] + 8;
-    else if (std::strncmp(argv[i], "--benchmark", 11) == 0) n = 200;  // ctest smoke run
+    std::string v;
+    if (pavise_bench::flag_value(argc, argv, i, "--throws", &v)) {
+      n = pavise_bench::parse_count(argv[0], "--throws", v);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--seed", &v)) {
+      seed = pavise_bench::parse_count(argv[0], "--seed", v);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--table", &v)) {
+      table_name = v;
+    } else {
+      std::fprintf(stderr, "%s: unknown argument '%s' (usage: bench_plan [--throws N] [--seed S] [--table NAME])\n",
+                   argv[0], argv[i]);
+      return 2;
+    }
+  }
+  if (n == 0) {
+    std::fprintf(stderr, "%s: --throws must be at least 1\n", argv[0]);
+    return 2;
   }
   const pavise::Table* t = table_name.empty() ? &pavise::default_table() : pavise::find_table(table_name.c_str());
-  if (t == nullptr) return 2;
+  if (t == nullptr) {
+    std::fprintf(stderr, "%s: no table named '%s'\n", argv[0], table_name.c_str());
+    return 2;
+  }
   pavise_host::ThrowSampler sampler(seed);
   const std::vector<pavise_host::Throw> throws = sampler.take(n);
   static pavise::Plan plan;

@@ -1102,12 +1102,7 @@ std::string emit_report(const GeneratedTable& t, const std::string& config_path)
     << "| longest stored path [waypoints after home] | " << t.max_path_count << " |\n"
     << "| mean home path length [rad, joint space] | " << s.value("mean_home_path_length_rad", 0.0) << " |\n"
     << "| table bytes (arrays + header) | " << s.value("table_bytes", 0) << " |\n"
-    << "| re-verified through the runtime lookup + greedy walk | " << s.value("reverified_states", 0) << " |\n"
-    << "| generation time [s] (this run; the only line that differs between reruns) | " << [&]() {
-         char b[32];
-         std::snprintf(b, sizeof b, "%.1f", t.seconds);
-         return std::string(b);
-       }() << " |\n\n";
+    << "| re-verified through the runtime lookup + greedy walk | " << s.value("reverified_states", 0) << " |\n\n";
   // Histograms: std::map with integer keys serialises as [[key, count], ...], with string keys as an object.
   auto histogram = [&o](const nlohmann::json& h) {
     if (h.is_object()) {

@@ -84,7 +84,7 @@ struct GeneratedTable {
   // report
   nlohmann::json stats;
   std::vector<CoverageCell> coverage;
-  double seconds = 0.0;
+  double seconds = 0.0;  //!< wall time of this run [s]: `pavise generate` prints it, no committed file holds it
   //! A Table view of the vectors above (valid while this object lives), for verification and tests.
   pavise::Table view() const;
 };

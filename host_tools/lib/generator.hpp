@@ -89,6 +89,11 @@ struct GeneratedTable {
   pavise::Table view() const;
 };
 
+//! The table's inputs hash (Table::inputs_hash, the banner of gen/table_<name>.cpp): FNV-1a 64 over the config as
+//! to_json() writes it, the URDF, the allowed-collision list, the robot parameters and the generator's version
+//! string. A committed table whose hash differs from this was made from other inputs (tests/host/test_tables_fresh).
+std::uint64_t table_inputs_hash(const GeneratorConfig& config);
+
 //! Runs the whole generation. Throws std::runtime_error on an impossible configuration or a failed proof.
 GeneratedTable generate_table(const GeneratorConfig& config, bool show_progress);
 

@@ -1,0 +1,140 @@
+// The generator's robot oracle (runtime IK + the FCL collision world) and the choice of the home configuration.
+#include <pavise/ik.hpp>
+#include <pavise/kinematics.hpp>
+#include <pavise/robot.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "generate_stages.hpp"
+
+namespace pavise_host {
+namespace generate {
+
+using pavise::JointVector;
+using pavise::LatticeState;
+using pavise::Status;
+// Continuous joints take the short way, exactly as the runtime planner unwraps consecutive waypoints.
+using pavise::robot::unwrap_toward;
+
+Status state_joints(const pavise::LatticeSpec& spec, const LatticeState& s, JointVector* q) {
+  pavise::Pose pose;
+  double fa = 0.0;
+  const Status st = pavise::state_to_pose(spec, s, &pose, &fa);
+  if (st != Status::kOk) return st;
+  return pavise::ik_selected(pose, fa, *q);
+}
+
+RobotOracle::RobotOracle(const pavise::LatticeSpec& spec, const CollisionWorld& world, const JointVector& home,
+                         int threads, const HomePlannerHook& planner)
+    : spec_(spec), world_(world), home_(home), threads_(std::max(1, threads)), planner_(planner) {}
+
+bool RobotOracle::valid(const LatticeState& s) {
+  JointVector q;
+  if (state_joints(spec_, s, &q) != Status::kOk) return false;
+  return world_.is_valid(q);
+}
+
+bool RobotOracle::edge_ok(const LatticeState& s, const LatticeState& t) {
+  JointVector a, b;
+  if (state_joints(spec_, s, &a) != Status::kOk || state_joints(spec_, t, &b) != Status::kOk) return false;
+  // Symmetric: the segment t->s is the same set of configurations shifted by whole turns on continuous joints.
+  return world_.check_segment(a, unwrap_toward(a, b), false).valid;
+}
+
+bool RobotOracle::plan_home(const LatticeState& attractor, std::vector<JointVector>* path) {
+  JointVector q;
+  if (state_joints(spec_, attractor, &q) != Status::kOk) return false;
+  const JointVector goal = unwrap_toward(home_, q);
+  path->clear();
+  ++home_calls_;
+  if (world_.check_segment(home_, goal, false).valid) {
+    ++straight_;
+    return true;  // empty stored path: the straight segment home -> IK(attractor), short way round
+  }
+  if (!planner_) return false;
+  std::vector<JointVector> waypoints;
+  if (!planner_(world_, home_, goal, &waypoints) || waypoints.size() < 2) return false;
+  // Stored as executed: every waypoint after home, the last one the attractor (unwrapped along the path).
+  // Re-check every stored segment at the motion-check resolution.
+  for (std::size_t k = 0; k + 1 < waypoints.size(); ++k) {
+    if (!world_.check_segment(waypoints[k], waypoints[k + 1], true).valid) return false;
+  }
+  path->assign(waypoints.begin() + 1, waypoints.end());
+  ++planned_;
+  return true;
+}
+
+void RobotOracle::valid_batch(const std::vector<LatticeState>& states, std::vector<std::uint8_t>* out) {
+  out->assign(states.size(), 0);
+  parallel_for(states.size(), threads_, [&](std::size_t k) {
+    if (cache_keys_ != nullptr) {
+      const std::uint64_t key = states[k].key();
+      const auto it = std::lower_bound(cache_keys_->begin(), cache_keys_->end(), key);
+      if (it != cache_keys_->end() && *it == key) {
+        (*out)[k] = (*cache_valid_)[static_cast<std::size_t>(it - cache_keys_->begin())];
+        return;
+      }
+    }
+    (*out)[k] = valid(states[k]) ? 1 : 0;
+  });
+}
+
+void RobotOracle::set_validity_cache(const std::vector<std::uint64_t>* keys, const std::vector<std::uint8_t>* valid) {
+  cache_keys_ = keys;
+  cache_valid_ = valid;
+}
+
+void RobotOracle::edge_batch(const std::vector<std::pair<LatticeState, LatticeState>>& edges,
+                             std::vector<std::uint8_t>* out) {
+  out->assign(edges.size(), 0);
+  parallel_for(edges.size(), threads_,
+               [&](std::size_t k) { (*out)[k] = edge_ok(edges[k].first, edges[k].second) ? 1 : 0; });
+}
+
+// The home configuration of a shield pose: among the collision-free IK solutions (runtime rule) over the free
+// angles of the lattice with at least kHomeMinClearance to the nearest collision, the one whose free angle is
+// nearest the middle of the table's free-angle window (every goal configuration has a free angle in that window,
+// so a home in the same arm posture family keeps every home path short); ties to the larger clearance, then the
+// lower free angle. If none has that clearance, the largest clearance wins. With the disc 0.22 m ahead of the
+// wrist, the PR2 cannot fold its elbow (soft limit -2.12 rad) far enough for the paper's nearest homes: if the
+// requested pose has no collision-free solution, the home moves forward along +x in 1 mm steps (orientation and
+// y, z kept) to the first pose that has one. The table and its report state the pose actually used.
+constexpr double kHomeMinClearance = 0.01;  // [m]
+
+JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spec, const CollisionWorld& world,
+                        double* clearance, double* used_x) {
+  pavise::Pose pose;
+  pose.rotation = pavise::rotation_zyx(c.home_shield[3] * kDeg, c.home_shield[4] * kDeg, c.home_shield[5] * kDeg);
+  const pavise::LatticeAxis& fa = spec.axis[pavise::kAxisFree];
+  const double target = 0.5 * (pavise::axis_value(fa, c.free_min) + pavise::axis_value(fa, c.free_max));
+  for (int mm = 0; mm <= 300; ++mm) {
+    const double x = c.home_shield[0] + 0.001 * mm;
+    pose.position = pavise::Vec3(x, c.home_shield[1], c.home_shield[2]);
+    bool found = false, found_clear = false;
+    double best_clear = -1e300, best_gap = 1e300, best_any = -1e300;
+    JointVector q_clear = JointVector::Zero(), q_any = JointVector::Zero();
+    for (int i = 0; i < fa.count; ++i) {
+      JointVector q;
+      const double f = pavise::axis_value(fa, i);
+      if (pavise::ik_selected(pose, f, q) != Status::kOk || !world.is_valid(q)) continue;
+      const double d = world.min_distance(q);
+      found = true;
+      if (d > best_any) best_any = d, q_any = q;
+      if (d < kHomeMinClearance) continue;
+      const double gap = std::fabs(f - target);
+      if (!found_clear || gap < best_gap || (gap == best_gap && d > best_clear)) {
+        found_clear = true, best_gap = gap, best_clear = d, q_clear = q;
+      }
+    }
+    if (found) {
+      *clearance = found_clear ? best_clear : best_any;
+      *used_x = x;
+      return found_clear ? q_clear : q_any;
+    }
+  }
+  throw std::runtime_error("no collision-free IK solution for the home shield pose within 0.3 m ahead of it");
+}
+
+}  // namespace generate
+}  // namespace pavise_host

@@ -1,14 +1,11 @@
-// Collision world: URDF primitives -> FCL shapes, a cached tree walk for link poses, bounding-capsule prefilter,
-// FCL narrow phase, the ACM derivation and the segment check. Design and bounds: docs/collision.md.
+// Collision world: URDF primitives -> FCL shapes (loaded by collision_world_load.cpp), a cached tree walk for link
+// poses, bounding-capsule prefilter, FCL narrow phase, the ACM derivation and the segment check. Design and
+// bounds: docs/collision.md.
 #include "collision_world.hpp"
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <nlohmann/json.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +18,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "collision_world_impl.hpp"
 #include "hash.hpp"
 
 #ifndef PAVISE_SOURCE_DIR
@@ -82,23 +80,7 @@ ArmConfig sample_config(std::uint64_t& state, const ArmConfig& lo, const ArmConf
   return q;
 }
 
-namespace {
-
-using Iso = Eigen::Isometry3d;
-using Vec3 = Eigen::Vector3d;
-
-std::string fmt17(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-Iso to_iso(const urdf::Pose& p) {
-  Iso t = Iso::Identity();
-  t.translation() = Vec3(p.position.x, p.position.y, p.position.z);
-  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  return t;
-}
+namespace collision_internal {
 
 //! Squared distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection §5.1.9).
 double segment_distance_sq(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
@@ -129,93 +111,7 @@ double segment_distance_sq(const Vec3& p1, const Vec3& q1, const Vec3& p2, const
   return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
 }
 
-double distance_to_axis(const Vec3& p, const Vec3& axis_unit) { return (p - p.dot(axis_unit) * axis_unit).norm(); }
-
-}  // namespace
-
-struct CollisionWorld::Impl {
-  struct ArmJoint {
-    int parent_body = -1;  // -1 = world
-    Iso c = Iso::Identity();  // F_parent -> joint frame before its rotation
-    Vec3 axis = Vec3::UnitZ();
-  };
-  struct Link {
-    std::string name;
-    int body = -1;  // -1 static, else the last arm joint moving it
-    Iso offset = Iso::Identity();  // from F_body (or world) to the link frame
-    bool has_geometry = false;
-    int parent = -1;  // parent link index
-  };
-  struct Geom {
-    std::string name;  // "link/collision-name" (or "link/#i" when unnamed): the ACM's unit
-    int link = -1;
-    int body = -1;
-    std::shared_ptr<fcl::CollisionGeometry<double>> shape;
-    Iso offset = Iso::Identity();  // F_body (or world) -> geometry frame
-    Vec3 cap_axis = Vec3::UnitZ();  // bounding capsule axis (geometry frame)
-    double cap_half = 0.0;  // [m]
-    double cap_radius = 0.0;  // [m]
-  };
-  struct Capsule {
-    Vec3 p0, p1, mid;
-    double radius, bound;  // bound = half length + radius (bounding sphere about mid)
-  };
-  struct Pair {
-    int g1, g2;
-    int link_pair;  // index into link_pairs
-  };
-  struct Scratch {
-    std::array<Iso, kArmJoints> frames;
-    std::array<Iso, kMaxCollisionGeoms> tf;
-    std::array<Capsule, kMaxCollisionGeoms> cap;
-  };
-
-  CollisionWorldOptions opt;
-  urdf::ModelInterfaceSharedPtr model;
-  std::string urdf_bytes;
-  std::string root;
-  std::array<ArmJoint, kArmJoints> arm{};
-  ArmConfig lo, hi, reach;
-  std::vector<Link> links;
-  std::map<std::string, int> link_index;
-  std::vector<Geom> geoms;
-  std::map<std::string, double> fixed_values;
-  std::string key;
-  AllowedCollisions acm;
-  // Candidate geometry pairs (different links, at least one moving, different bodies), sorted by name.
-  std::vector<std::pair<int, int>> candidate_pairs;
-  std::vector<std::vector<int>> adjacent_links;  // per link, the adjacent links
-  std::vector<std::string> dropped_geoms;
-  std::vector<std::pair<std::string, std::string>> link_pairs;  // checked pairs (a < b), sorted
-  std::vector<Pair> pairs;  // checked geometry pairs, sorted by link pair
-  std::array<Iso, kMaxCollisionGeoms> static_tf;
-  std::array<Capsule, kMaxCollisionGeoms> static_cap;
-
-  void load();
-  void build_pairs();
-  void compute(const ArmConfig& q, Scratch& s) const;
-  const Iso& tf(const Scratch& s, int g) const { return geoms[g].body < 0 ? static_tf[g] : s.tf[g]; }
-  const Capsule& cap(const Scratch& s, int g) const { return s.cap[g]; }  // compute() fills static ones too
-  double lower_bound(const Scratch& s, int g1, int g2) const {
-    const Capsule& a = cap(s, g1);
-    const Capsule& b = cap(s, g2);
-    return std::sqrt(segment_distance_sq(a.p0, a.p1, b.p0, b.p1)) - a.radius - b.radius;
-  }
-  bool sphere_apart(const Scratch& s, int g1, int g2, double margin) const {
-    const Capsule& a = cap(s, g1);
-    const Capsule& b = cap(s, g2);
-    const double r = a.bound + b.bound + margin;
-    return (a.mid - b.mid).squaredNorm() > r * r;
-  }
-  bool collide(const Scratch& s, int g1, int g2) const;
-  double distance(const Scratch& s, int g1, int g2) const;
-  bool pair_collides(const Scratch& s, int g1, int g2) const {
-    if (!opt.prefilter) return collide(s, g1, g2);
-    if (sphere_apart(s, g1, g2, 1e-9)) return false;
-    if (lower_bound(s, g1, g2) > 1e-9) return false;
-    return collide(s, g1, g2);
-  }
-};
+}  // namespace collision_internal
 
 bool CollisionWorld::Impl::collide(const Scratch& s, int g1, int g2) const {
   fcl::CollisionRequest<double> req;
@@ -255,294 +151,6 @@ void CollisionWorld::Impl::compute(const ArmConfig& q, Scratch& s) const {
     c.radius = gm.cap_radius;
     c.bound = gm.cap_half + gm.cap_radius;
   }
-}
-
-void CollisionWorld::Impl::load() {
-  if (opt.urdf_path.empty()) opt.urdf_path = default_urdf_path();
-  if (opt.acm_path.empty()) opt.acm_path = default_acm_path();
-  if (opt.robot_params_path.empty()) opt.robot_params_path = default_robot_params_path();
-  double torso_default = 0.0;
-  {
-    std::ifstream in(opt.robot_params_path);
-    if (in) {
-      const auto j = nlohmann::json::parse(in);
-      if (j.contains("torso_lift")) torso_default = j.at("torso_lift").get<double>();
-    }
-  }
-  {
-    std::ifstream in(opt.urdf_path, std::ios::binary);
-    if (!in) throw std::runtime_error("collision world: cannot read URDF " + opt.urdf_path);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    urdf_bytes = ss.str();
-  }
-  model = urdf::parseURDF(urdf_bytes);
-  if (!model) throw std::runtime_error("collision world: cannot parse URDF " + opt.urdf_path);
-  const urdf::LinkConstSharedPtr root_link = model->getRoot();
-  root = root_link->name;
-
-  // Resolve every movable non-arm joint to one value (mimic joints after their masters).
-  std::map<std::string, int> arm_index;
-  for (int k = 0; k < kArmJoints; ++k) arm_index[kRightArmJointNames[k]] = k;
-  for (const auto& kv : opt.joint_positions) {
-    if (!model->getJoint(kv.first)) throw std::runtime_error("collision world: unknown joint " + kv.first);
-    if (arm_index.count(kv.first)) throw std::runtime_error("collision world: arm joint in joint_positions: " + kv.first);
-  }
-  for (const auto& kv : opt.joint_origins)
-    if (!model->getJoint(kv.first)) throw std::runtime_error("collision world: unknown joint " + kv.first);
-  std::map<std::string, urdf::JointSharedPtr> joints(model->joints_.begin(), model->joints_.end());
-  for (const auto& kv : joints) {
-    const urdf::Joint& jt = *kv.second;
-    if (jt.type == urdf::Joint::FIXED || arm_index.count(jt.name) || jt.mimic) continue;
-    double v = 0.0;
-    auto it = opt.joint_positions.find(jt.name);
-    if (it != opt.joint_positions.end()) {
-      v = it->second;
-    } else {
-      if (jt.name == "torso_lift_joint") v = torso_default;
-      for (int k = 0; k < kArmJoints; ++k) {
-        std::string left = kRightArmJointNames[k];
-        left[0] = 'l';
-        if (jt.name == left) v = kLeftTucked[k];
-      }
-      if (jt.limits && jt.type != urdf::Joint::CONTINUOUS) v = std::clamp(v, jt.limits->lower, jt.limits->upper);
-    }
-    fixed_values[jt.name] = v;
-  }
-  for (const auto& kv : joints) {
-    const urdf::Joint& jt = *kv.second;
-    if (!jt.mimic || jt.type == urdf::Joint::FIXED) continue;
-    auto m = fixed_values.find(jt.mimic->joint_name);
-    if (m == fixed_values.end())
-      throw std::runtime_error("collision world: mimic joint " + jt.name + " follows an arm or unknown joint");
-    fixed_values[jt.name] = m->second * jt.mimic->multiplier + jt.mimic->offset;
-  }
-
-  // Arm joints: types, axes and soft limits.
-  for (int k = 0; k < kArmJoints; ++k) {
-    urdf::JointConstSharedPtr jt = model->getJoint(kRightArmJointNames[k]);
-    if (!jt) throw std::runtime_error(std::string("collision world: URDF lacks ") + kRightArmJointNames[k]);
-    if (jt->type != urdf::Joint::REVOLUTE && jt->type != urdf::Joint::CONTINUOUS)
-      throw std::runtime_error(std::string("collision world: arm joint is not revolute: ") + jt->name);
-    arm[k].axis = Vec3(jt->axis.x, jt->axis.y, jt->axis.z).normalized();
-    if (jt->type == urdf::Joint::CONTINUOUS) {
-      lo(k) = -M_PI;
-      hi(k) = M_PI;
-    } else if (jt->safety) {
-      lo(k) = jt->safety->soft_lower_limit;
-      hi(k) = jt->safety->soft_upper_limit;
-    } else {
-      lo(k) = jt->limits->lower;
-      hi(k) = jt->limits->upper;
-    }
-  }
-
-  // Tree walk in a deterministic order (children sorted by name).
-  std::vector<std::pair<urdf::LinkConstSharedPtr, int>> stack{{root_link, -1}};
-  std::vector<bool> arm_seen(kArmJoints, false);
-  while (!stack.empty()) {
-    auto [lk, parent] = stack.back();
-    stack.pop_back();
-    Link L;
-    L.name = lk->name;
-    L.parent = parent;
-    if (parent >= 0) {
-      const urdf::Joint& jt = *lk->parent_joint;
-      const Link& P = links[parent];
-      Iso origin = to_iso(jt.parent_to_joint_origin_transform);
-      auto ov = opt.joint_origins.find(jt.name);
-      if (ov != opt.joint_origins.end()) origin = ov->second;
-      auto ai = arm_index.find(jt.name);
-      if (ai != arm_index.end()) {
-        const int k = ai->second;
-        arm[k].parent_body = P.body;
-        arm[k].c = P.offset * origin;
-        arm_seen[k] = true;
-        L.body = k;
-        L.offset = Iso::Identity();
-      } else {
-        Iso motion = Iso::Identity();
-        const Vec3 axis = Vec3(jt.axis.x, jt.axis.y, jt.axis.z);
-        if (jt.type != urdf::Joint::FIXED) {
-          const double v = fixed_values.at(jt.name);
-          if (jt.type == urdf::Joint::REVOLUTE || jt.type == urdf::Joint::CONTINUOUS)
-            motion.linear() = Eigen::AngleAxisd(v, axis.normalized()).toRotationMatrix();
-          else if (jt.type == urdf::Joint::PRISMATIC)
-            motion.translation() = axis.normalized() * v;
-          else if (v != 0.0)
-            throw std::runtime_error("collision world: unsupported joint type for " + jt.name);
-        }
-        L.body = P.body;
-        L.offset = P.offset * origin * motion;
-      }
-    }
-    const int me = static_cast<int>(links.size());
-    link_index[L.name] = me;
-    for (const auto& col : lk->collision_array) {
-      if (!col || !col->geometry) continue;
-      Geom g;
-      g.name = L.name + "/" + (col->name.empty() ? "#" + std::to_string(&col - &lk->collision_array[0]) : col->name);
-      g.link = me;
-      g.body = L.body;
-      g.offset = L.offset * to_iso(col->origin);
-      const double pad = opt.padding;
-      switch (col->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(*col->geometry);
-          const Vec3 d(b.dim.x + 2 * pad, b.dim.y + 2 * pad, b.dim.z + 2 * pad);
-          g.shape = std::make_shared<fcl::Box<double>>(d.x(), d.y(), d.z());
-          int ax = 0;
-          d.maxCoeff(&ax);
-          g.cap_axis = Vec3::Unit(ax);
-          g.cap_half = 0.5 * d(ax);
-          double r2 = 0.0;
-          for (int i = 0; i < 3; ++i)
-            if (i != ax) r2 += 0.25 * d(i) * d(i);
-          g.cap_radius = std::sqrt(r2);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
-          g.shape = std::make_shared<fcl::Cylinder<double>>(c.radius + pad, c.length + 2 * pad);
-          g.cap_axis = Vec3::UnitZ();
-          g.cap_half = 0.5 * c.length + pad;
-          g.cap_radius = c.radius + pad;
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto& sp = static_cast<const urdf::Sphere&>(*col->geometry);
-          g.shape = std::make_shared<fcl::Sphere<double>>(sp.radius + pad);
-          g.cap_half = 0.0;
-          g.cap_radius = sp.radius + pad;
-          break;
-        }
-        default:
-          throw std::runtime_error("collision world: link " + L.name + " has a non-primitive collision geometry");
-      }
-      geoms.push_back(g);
-      L.has_geometry = true;
-    }
-    links.push_back(L);
-    std::vector<urdf::LinkSharedPtr> kids(lk->child_links.begin(), lk->child_links.end());
-    std::sort(kids.begin(), kids.end(), [](const auto& a, const auto& b) { return a->name > b->name; });
-    for (const auto& c : kids) stack.push_back({c, me});
-  }
-  for (int k = 0; k < kArmJoints; ++k) {
-    if (!arm_seen[k]) throw std::runtime_error("collision world: arm joint not reachable from the root");
-    if (arm[k].parent_body != k - 1)
-      throw std::runtime_error("collision world: the arm joints must form a serial chain in URDF order");
-  }
-  // A sphere centred on, or a cylinder coaxial with, the axis of the joint that moves it occupies the same volume at
-  // every angle of that joint: move it to the parent body (exact; e.g. the shoulder turret becomes static).
-  for (Geom& g : geoms) {
-    while (g.body >= 0) {
-      const ArmJoint& jt = arm[g.body];
-      const Vec3 c = g.offset.translation();
-      const bool on_axis = distance_to_axis(c, jt.axis) < 1e-12;
-      const bool symmetric =
-          g.cap_half == 0.0 ||
-          (dynamic_cast<const fcl::Cylinder<double>*>(g.shape.get()) != nullptr &&
-           (g.offset.linear().col(2).cross(jt.axis)).norm() < 1e-12);
-      if (!on_axis || !symmetric || dynamic_cast<const fcl::Box<double>*>(g.shape.get()) != nullptr) break;
-      g.offset = jt.c * g.offset;
-      g.body = jt.parent_body;
-    }
-  }
-  // Drop a cylinder lying inside a coaxial cylinder of the same body (the URDF's upper-arm-roll housing inside the
-  // upper arm): the occupied volume is unchanged, and the inner one would otherwise be checked against links the
-  // outer one is allowed to overlap.
-  for (std::size_t i = 0; i < geoms.size(); ++i) {
-    const auto* ci = dynamic_cast<const fcl::Cylinder<double>*>(geoms[i].shape.get());
-    if (!ci) continue;
-    for (std::size_t k = 0; k < geoms.size(); ++k) {
-      const auto* ck = dynamic_cast<const fcl::Cylinder<double>*>(geoms[k].shape.get());
-      if (k == i || !ck || geoms[k].body != geoms[i].body || ck->radius < ci->radius) continue;
-      const Vec3 ak = geoms[k].offset.linear().col(2), ai = geoms[i].offset.linear().col(2);
-      const Vec3 d = geoms[i].offset.translation() - geoms[k].offset.translation();
-      if (ak.cross(ai).norm() > 1e-12 || (d - d.dot(ak) * ak).norm() > 1e-12) continue;
-      if (std::abs(d.dot(ak)) + 0.5 * ci->lz > 0.5 * ck->lz) continue;
-      if (ck->radius == ci->radius && ck->lz == ci->lz && k > i) continue;  // identical: keep the first
-      dropped_geoms.push_back(geoms[i].name + " (inside " + geoms[k].name + ")");
-      geoms.erase(geoms.begin() + static_cast<std::ptrdiff_t>(i));
-      --i;
-      break;
-    }
-  }
-  for (Link& l : links) l.has_geometry = false;
-  for (const Geom& g : geoms) links[g.link].has_geometry = true;
-  {
-    std::set<std::string> names;
-    for (const Geom& g : geoms)
-      if (!names.insert(g.name).second) throw std::runtime_error("collision world: duplicate collision name " + g.name);
-  }
-  if (geoms.size() > static_cast<std::size_t>(kMaxCollisionGeoms))
-    throw std::runtime_error("collision world: more than kMaxCollisionGeoms primitives");
-
-  for (std::size_t g = 0; g < geoms.size(); ++g) {
-    if (geoms[g].body >= 0) continue;
-    static_tf[g] = geoms[g].offset;
-    Capsule& c = static_cap[g];
-    const Vec3 h = geoms[g].offset.linear() * (geoms[g].cap_axis * geoms[g].cap_half);
-    c.mid = geoms[g].offset.translation();
-    c.p0 = c.mid - h;
-    c.p1 = c.mid + h;
-    c.radius = geoms[g].cap_radius;
-    c.bound = geoms[g].cap_half + geoms[g].cap_radius;
-  }
-
-  // R_j (docs/collision.md §motion bound). |t(C_i)| is the constant distance between consecutive joint origins.
-  for (int j = 0; j < kArmJoints; ++j) {
-    double r = 0.0;
-    for (const Geom& g : geoms) {
-      if (g.body < j) continue;
-      const Vec3 e0 = g.offset * (-g.cap_half * g.cap_axis), e1 = g.offset * (g.cap_half * g.cap_axis);
-      double bound;
-      if (g.body == j) {
-        bound = std::max(distance_to_axis(e0, arm[j].axis), distance_to_axis(e1, arm[j].axis)) + g.cap_radius;
-      } else {
-        double path = 0.0;
-        for (int i = j + 2; i <= g.body; ++i) path += arm[i].c.translation().norm();
-        bound = distance_to_axis(arm[j + 1].c.translation(), arm[j].axis) + path + std::max(e0.norm(), e1.norm()) +
-                g.cap_radius;
-      }
-      r = std::max(r, bound);
-    }
-    reach(j) = r;
-  }
-
-  // The key: everything the ACM depends on.
-  std::uint64_t h = fnv1a64(kFnv1aOffset, urdf_bytes);
-  for (const auto& kv : fixed_values) h = fnv1a64(h, "|" + kv.first + "=" + fmt17(kv.second));
-  for (const auto& kv : opt.joint_origins) {
-    h = fnv1a64(h, "|origin:" + kv.first);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) h = fnv1a64(h, "," + fmt17(kv.second.matrix()(r, c)));
-  }
-  h = fnv1a64(h, "|padding=" + fmt17(opt.padding));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  key = buf;
-
-  // Adjacency: joined by one joint, links without geometry transparent (nearest ancestor with geometry).
-  adjacent_links.assign(links.size(), {});
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    if (!links[i].has_geometry) continue;
-    int p = links[i].parent;
-    while (p >= 0 && !links[p].has_geometry) p = links[p].parent;
-    if (p >= 0) {
-      adjacent_links[i].push_back(p);
-      adjacent_links[p].push_back(static_cast<int>(i));
-    }
-  }
-  std::vector<int> order(geoms.size());
-  for (std::size_t i = 0; i < geoms.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return geoms[a].name < geoms[b].name; });
-  for (std::size_t x = 0; x < order.size(); ++x)
-    for (std::size_t y = x + 1; y < order.size(); ++y) {
-      const Geom &a = geoms[order[x]], &b = geoms[order[y]];
-      if (a.link == b.link) continue;  // one rigid part
-      candidate_pairs.push_back({order[x], order[y]});
-    }
 }
 
 void CollisionWorld::Impl::build_pairs() {
@@ -736,20 +344,82 @@ std::vector<std::string> CollisionWorld::collision_links() const {
   return out;
 }
 
-AllowedCollisions CollisionWorld::derive_acm(std::uint64_t samples, std::uint64_t seed, double never_margin) const {
-  const Impl& m = *impl_;
-  AllowedCollisions out;
-  out.key = m.key;
-  out.samples = samples;
-  out.seed = seed;
-  out.never_margin = never_margin;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::map<std::pair<std::string, std::string>, AcmEntry> e;
-  // Structural: adjacent links, static (neither moves), rigid (same moving body).
-  Impl::Scratch s0;
-  m.compute(ArmConfig::Zero(), s0);
-  // Sampled pairs. 'always' is decided per link pair (some sampled primitive pair of the two links collides in every
-  // sample: overlapping by construction, as MoveIt's ACM), 'never' per primitive pair.
+namespace {
+
+// Sampled pairs. 'always' is decided per link pair (some sampled primitive pair of the two links collides in every
+// sample: overlapping by construction, as MoveIt's ACM), 'never' per primitive pair.
+constexpr std::size_t kRefineStarts = 8;
+constexpr int kMaxRefineEvaluations = 4000;
+
+class AcmDerivation {
+ public:
+  explicit AcmDerivation(const CollisionWorld::Impl& m) : m_(m) {}
+
+  // Structural: adjacent links, static (neither moves), rigid (same moving body). The other pairs are sampled.
+  void classify_structural() {
+    CollisionWorld::Impl::Scratch s0;
+    m_.compute(ArmConfig::Zero(), s0);
+    for (const auto& cp : m_.candidate_pairs) {
+      const CollisionWorld::Impl::Geom &a = m_.geoms[cp.first], &b = m_.geoms[cp.second];
+      const auto& adj = m_.adjacent_links[a.link];
+      if (std::find(adj.begin(), adj.end(), b.link) != adj.end()) {
+        put(cp.first, cp.second, AcmReason::kAdjacent, kNan);
+      } else if (a.body == b.body) {
+        put(cp.first, cp.second, a.body < 0 ? AcmReason::kStatic : AcmReason::kRigid,
+            m_.distance(s0, cp.first, cp.second));
+      } else {
+        GStat t;
+        t.g = cp;
+        ls_[std::minmax(a.link, b.link)].members.push_back(static_cast<int>(gs_.size()));
+        gs_.push_back(t);
+      }
+    }
+  }
+
+  void sample(std::uint64_t samples, std::uint64_t seed, double never_margin) {
+    std::uint64_t rng = seed;
+    CollisionWorld::Impl::Scratch s;
+    for (std::uint64_t n = 0; n < samples; ++n) {
+      const ArmConfig q = sample_config(rng, m_.lo, m_.hi);
+      m_.compute(q, s);
+      for (auto& kv : ls_) {
+        LStat& l = kv.second;
+        bool coll = false;
+        for (int gi : l.members) {
+          GStat& t = gs_[gi];
+          if (l.ever_free && t.ever_close) continue;
+          coll = record(s, q, never_margin, t) || coll;
+        }
+        if (!coll) l.ever_free = true;
+      }
+    }
+  }
+
+  // 'always' link pairs, and the 'never' candidates: the closest samples refined by a deterministic pattern search
+  // on the exact distance, so a near miss between samples is not mistaken for a pair that never touches.
+  void decide_sampled(double never_margin) {
+    for (const auto& kv : ls_) {
+      for (int gi : kv.second.members) {
+        const GStat& t = gs_[gi];
+        if (!kv.second.ever_free) {
+          put(t.g.first, t.g.second, AcmReason::kAlways, kNan);
+          continue;
+        }
+        if (t.ever_close) continue;
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& start : t.closest) best = std::min(best, refine(t, start.second));
+        if (best > never_margin) put(t.g.first, t.g.second, AcmReason::kNever, best);
+      }
+    }
+  }
+
+  std::vector<AcmEntry> entries() const {
+    std::vector<AcmEntry> out;
+    for (const auto& kv : e_) out.push_back(kv.second);
+    return out;
+  }
+
+ private:
   struct GStat {
     std::pair<int, int> g;
     bool ever_close = false;
@@ -757,106 +427,86 @@ AllowedCollisions CollisionWorld::derive_acm(std::uint64_t samples, std::uint64_
   };
   struct LStat {
     bool ever_free = false;
-    std::vector<int> members;  // indices into gs
+    std::vector<int> members;  // indices into gs_
   };
-  constexpr std::size_t kRefineStarts = 8;
-  std::vector<GStat> gs;
-  std::map<std::pair<int, int>, LStat> ls;
-  auto put = [&](int g1, int g2, AcmReason r, double d) {
-    auto p = ordered(m.geoms[g1].name, m.geoms[g2].name);
-    e[p] = AcmEntry{p.first, p.second, r, d};
-  };
-  for (const auto& cp : m.candidate_pairs) {
-    const Impl::Geom &a = m.geoms[cp.first], &b = m.geoms[cp.second];
-    const auto& adj = m.adjacent_links[a.link];
-    if (std::find(adj.begin(), adj.end(), b.link) != adj.end()) {
-      put(cp.first, cp.second, AcmReason::kAdjacent, nan);
-    } else if (a.body == b.body) {
-      put(cp.first, cp.second, a.body < 0 ? AcmReason::kStatic : AcmReason::kRigid,
-          m.distance(s0, cp.first, cp.second));
-    } else {
-      GStat t;
-      t.g = cp;
-      ls[std::minmax(a.link, b.link)].members.push_back(static_cast<int>(gs.size()));
-      gs.push_back(t);
-    }
+  static constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+  void put(int g1, int g2, AcmReason r, double d) {
+    auto p = ordered(m_.geoms[g1].name, m_.geoms[g2].name);
+    e_[p] = AcmEntry{p.first, p.second, r, d};
   }
-  std::uint64_t rng = seed;
-  Impl::Scratch s;
-  for (std::uint64_t n = 0; n < samples; ++n) {
-    const ArmConfig q = sample_config(rng, m.lo, m.hi);
-    m.compute(q, s);
-    for (auto& kv : ls) {
-      LStat& l = kv.second;
-      bool coll = false;
-      for (int gi : l.members) {
-        GStat& t = gs[gi];
-        if (l.ever_free && t.ever_close) continue;
-        const double lb = m.lower_bound(s, t.g.first, t.g.second);
-        double d = lb;
-        if (lb <= never_margin) {
-          if (m.collide(s, t.g.first, t.g.second)) {
-            coll = true;
-            d = 0.0;
-          } else if (!t.ever_close) {
-            d = m.distance(s, t.g.first, t.g.second);
-          }
-        }
-        if (d <= never_margin) t.ever_close = true;
-        if (!t.ever_close && (t.closest.size() < kRefineStarts || d < t.closest.back().first)) {
-          if (t.closest.size() == kRefineStarts) t.closest.pop_back();
-          auto it = std::upper_bound(t.closest.begin(), t.closest.end(), d,
-                                     [](double v, const auto& c) { return v < c.first; });
-          t.closest.insert(it, {d, q});
-        }
-      }
-      if (!coll) l.ever_free = true;
-    }
-  }
-  // 'never' candidates: refine the closest samples by a deterministic pattern search on the exact distance, so a
-  // near miss between samples is not mistaken for a pair that never touches.
-  auto pair_distance = [&](const GStat& t, const ArmConfig& q) {
-    Impl::Scratch sc;
-    m.compute(q, sc);
-    return m.distance(sc, t.g.first, t.g.second);
-  };
-  constexpr int kMaxRefineEvaluations = 4000;
-  if (samples > 0)
-    for (const auto& kv : ls) {
-      for (int gi : kv.second.members) {
-        const GStat& t = gs[gi];
-        if (!kv.second.ever_free) {
-          put(t.g.first, t.g.second, AcmReason::kAlways, nan);
-          continue;
-        }
-        if (t.ever_close) continue;
-        double best = std::numeric_limits<double>::infinity();
-        for (const auto& start : t.closest) {
-          ArmConfig q = start.second;
-          double f = pair_distance(t, q);
-          int evals = 1;
-          for (double step = 0.2; step >= 1e-3 && evals < kMaxRefineEvaluations;) {
-            bool improved = false;
-            for (int j = 0; j < kArmJoints; ++j)
-              for (double sg : {-1.0, 1.0}) {
-                ArmConfig qn = q;
-                qn(j) = std::clamp(q(j) + sg * step, m.lo(j), m.hi(j));
-                const double fn = pair_distance(t, qn);
-                ++evals;
-                if (fn < f) {
-                  f = fn;
-                  q = qn;
-                  improved = true;
-                }
-              }
-            if (!improved) step *= 0.5;
-          }
-          best = std::min(best, f);
-        }
-        if (best > never_margin) put(t.g.first, t.g.second, AcmReason::kNever, best);
+
+  // One sample of one primitive pair; true if it collides there.
+  bool record(const CollisionWorld::Impl::Scratch& s, const ArmConfig& q, double never_margin, GStat& t) const {
+    bool coll = false;
+    const double lb = m_.lower_bound(s, t.g.first, t.g.second);
+    double d = lb;
+    if (lb <= never_margin) {
+      if (m_.collide(s, t.g.first, t.g.second)) {
+        coll = true;
+        d = 0.0;
+      } else if (!t.ever_close) {
+        d = m_.distance(s, t.g.first, t.g.second);
       }
     }
-  for (auto& kv : e) out.entries.push_back(kv.second);
+    if (d <= never_margin) t.ever_close = true;
+    if (!t.ever_close && (t.closest.size() < kRefineStarts || d < t.closest.back().first)) {
+      if (t.closest.size() == kRefineStarts) t.closest.pop_back();
+      auto it =
+          std::upper_bound(t.closest.begin(), t.closest.end(), d, [](double v, const auto& c) { return v < c.first; });
+      t.closest.insert(it, {d, q});
+    }
+    return coll;
+  }
+
+  double pair_distance(const GStat& t, const ArmConfig& q) const {
+    CollisionWorld::Impl::Scratch sc;
+    m_.compute(q, sc);
+    return m_.distance(sc, t.g.first, t.g.second);
+  }
+
+  // Coordinate pattern search from `q`: the smallest exact distance found [m].
+  double refine(const GStat& t, ArmConfig q) const {
+    double f = pair_distance(t, q);
+    int evals = 1;
+    for (double step = 0.2; step >= 1e-3 && evals < kMaxRefineEvaluations;) {
+      bool improved = false;
+      for (int j = 0; j < kArmJoints; ++j)
+        for (double sg : {-1.0, 1.0}) {
+          ArmConfig qn = q;
+          qn(j) = std::clamp(q(j) + sg * step, m_.lo(j), m_.hi(j));
+          const double fn = pair_distance(t, qn);
+          ++evals;
+          if (fn < f) {
+            f = fn;
+            q = qn;
+            improved = true;
+          }
+        }
+      if (!improved) step *= 0.5;
+    }
+    return f;
+  }
+
+  const CollisionWorld::Impl& m_;
+  std::map<std::pair<std::string, std::string>, AcmEntry> e_;
+  std::vector<GStat> gs_;
+  std::map<std::pair<int, int>, LStat> ls_;
+};
+
+}  // namespace
+
+AllowedCollisions CollisionWorld::derive_acm(std::uint64_t samples, std::uint64_t seed, double never_margin) const {
+  AllowedCollisions out;
+  out.key = impl_->key;
+  out.samples = samples;
+  out.seed = seed;
+  out.never_margin = never_margin;
+  AcmDerivation d(*impl_);
+  d.classify_structural();
+  d.sample(samples, seed, never_margin);
+  if (samples > 0) d.decide_sampled(never_margin);
+  out.entries = d.entries();
   return out;
 }
 

@@ -116,11 +116,28 @@ class Engine {
     }
   }
 
+  // One sweep's bookkeeping.
+  struct SweepState {
+    HeuristicTarget target;
+    std::unordered_map<std::uint64_t, std::uint32_t> chain;  // GR: key -> worst-case steps to a
+    std::vector<std::uint64_t> gr_order;
+    std::unordered_set<std::uint64_t> seen;  // in OPEN, popped, or handed to the frontier
+    OpenSet open;
+    std::vector<LatticeState> undefined;  // neighbours whose h is undefined (no joints): frontier directly
+  };
   bool sweep(const LatticeState& a, CtmpRegion* region, std::vector<LatticeState>* frontier);
+  void sweep_expand(SweepState& w, const LatticeState& s);
+  bool greedy_verified(const SweepState& w, const LatticeState& s, std::uint32_t* worst);
+  void record_region(const SweepState& w, CtmpRegion* region) const;
   void prefetch_level(const OpenSet& open, const HeuristicTarget& target,
                       const std::unordered_map<std::uint64_t, std::uint32_t>& chain);
   void flood(const LatticeState& seed, std::vector<LatticeState>* frontier);
   void rescue();
+  // run()'s stages.
+  void grow_valid_regions();
+  void flood_invalid_regions();
+  bool open_next_component(std::size_t* next_seed);
+  CtmpResult collect_result();
 
   const LatticeSpec& spec_;
   const Heuristic& h_;
@@ -175,102 +192,99 @@ void Engine::prefetch_level(const OpenSet& open, const HeuristicTarget& target,
 // ReachabilitySearch(a). True when a region was produced (a valid, target prepared). The frontier is s_fail (or
 // the capped state) first, then OPEN in (rank, key) order, then neighbours without a defined h.
 bool Engine::sweep(const LatticeState& a, CtmpRegion* region, std::vector<LatticeState>* frontier) {
-  HeuristicTarget target;
-  if (pavise::prepare_target(spec_, h_, a, &target) != Status::kOk) return false;
+  SweepState w;
+  if (pavise::prepare_target(spec_, h_, a, &w.target) != Status::kOk) return false;
   ++result_.stats.sweeps;
-  std::unordered_map<std::uint64_t, std::uint32_t> chain;  // GR: key -> worst-case steps to a
-  std::vector<std::uint64_t> gr_order;
-  std::unordered_set<std::uint64_t> closed;
-  std::unordered_set<std::uint64_t> seen;  // in OPEN, closed, or handed to the frontier
-  OpenSet open;
-  std::vector<LatticeState> undefined;  // neighbours whose h is undefined (no joints): frontier directly
-
   const std::uint64_t ka = a.key();
-  chain.emplace(ka, 0);
-  gr_order.push_back(ka);
-  closed.insert(ka);
-  seen.insert(ka);
-
-  auto expand = [&](const LatticeState& s) {
-    for (int p = 0; p < kNumPrimitives; ++p) {
-      LatticeState t;
-      if (!pavise::apply_primitive(spec_, s, p, &t) || !in_goal(t)) continue;
-      const std::uint64_t kt = t.key();
-      if (!seen.insert(kt).second) continue;
-      HValue hv;
-      if (pavise::heuristic_to(spec_, h_, target, t, &hv)) {
-        open.emplace(rank_of(h_, hv), kt);
-      } else {
-        undefined.push_back(t);
-      }
-    }
-  };
-  expand(a);
+  w.chain.emplace(ka, 0);
+  w.gr_order.push_back(ka);
+  w.seen.insert(ka);
+  sweep_expand(w, a);
 
   region->attractor = ka;
   region->stop = SweepStop::kExhausted;
   region->radius = std::numeric_limits<double>::infinity();
   double last_rank = -1.0;
-  while (!open.empty()) {
-    if (params_.batch_edges && open.begin()->first != last_rank) {
-      last_rank = open.begin()->first;
-      prefetch_level(open, target, chain);
+  while (!w.open.empty()) {
+    if (params_.batch_edges && w.open.begin()->first != last_rank) {
+      last_rank = w.open.begin()->first;
+      prefetch_level(w.open, w.target, w.chain);
     }
-    const std::uint64_t ks = open.begin()->second;
-    open.erase(open.begin());
+    const std::uint64_t ks = w.open.begin()->second;
+    w.open.erase(w.open.begin());
     const LatticeState s = LatticeState::from_key(ks);
     ++result_.stats.sweep_pops;
     HValue hs;
-    pavise::heuristic_to(spec_, h_, target, s, &hs);
+    pavise::heuristic_to(spec_, h_, w.target, s, &hs);
     if (hs.h > params_.r_max) {  // [F] Algorithm 2: r := r_max, push s back, return
       region->stop = SweepStop::kCap;
       region->radius = params_.r_max;
       frontier->push_back(s);
       break;
     }
-    closed.insert(ks);
     if (!valid(s)) {  // the ball passes through invalid states
       explored_.insert(ks);
-      expand(s);
+      sweep_expand(w, s);
       continue;
     }
-    GreedyStep step;
-    bool ok = pavise::greedy_next(spec_, h_, goal_, target, s, &step) == Status::kOk && step.found();
     std::uint32_t worst = 0;
-    if (ok) {
-      if (step.ties != 0) ++result_.stats.marginal_ties;
-      // Every choice another platform could make (the chosen successor and every tie) must be verified.
-      const std::uint16_t mask = static_cast<std::uint16_t>(step.ties | (1u << step.primitive));
-      for (int p = 0; p < kNumPrimitives && ok; ++p) {
-        if ((mask & (1u << p)) == 0) continue;
-        LatticeState t;
-        pavise::apply_primitive(spec_, s, p, &t);
-        auto it = chain.find(t.key());
-        if (it == chain.end() || !edge(s, p, t)) {
-          ok = false;
-        } else {
-          worst = std::max(worst, it->second + 1);
-        }
-      }
-    }
-    if (!ok) {  // s_fail: a valid state that does not greedily reach a
+    if (!greedy_verified(w, s, &worst)) {  // s_fail: a valid state that does not greedily reach a
       region->stop = SweepStop::kFail;
       region->radius = hs.h;
       frontier->push_back(s);
       break;
     }
-    chain.emplace(ks, worst);
-    gr_order.push_back(ks);
-    expand(s);
+    w.chain.emplace(ks, worst);
+    w.gr_order.push_back(ks);
+    sweep_expand(w, s);
   }
-  for (const auto& entry : open) frontier->push_back(LatticeState::from_key(entry.second));
-  for (const LatticeState& t : undefined) frontier->push_back(t);
+  for (const auto& entry : w.open) frontier->push_back(LatticeState::from_key(entry.second));
+  for (const LatticeState& t : w.undefined) frontier->push_back(t);
+  record_region(w, region);
+  return true;
+}
 
-  region->verified = static_cast<std::uint32_t>(gr_order.size());
+// The neighbours of s in G_S not seen yet: into OPEN by rank, or straight to the frontier when h is undefined.
+void Engine::sweep_expand(SweepState& w, const LatticeState& s) {
+  for (int p = 0; p < kNumPrimitives; ++p) {
+    LatticeState t;
+    if (!pavise::apply_primitive(spec_, s, p, &t) || !in_goal(t)) continue;
+    const std::uint64_t kt = t.key();
+    if (!w.seen.insert(kt).second) continue;
+    HValue hv;
+    if (pavise::heuristic_to(spec_, h_, w.target, t, &hv)) {
+      w.open.emplace(rank_of(h_, hv), kt);
+    } else {
+      w.undefined.push_back(t);
+    }
+  }
+}
+
+// Does the greedy step from the valid state s lead into GR over valid edges, for the chosen successor and every
+// tie (every choice another platform could make)? *worst: the most steps to the attractor over those choices.
+bool Engine::greedy_verified(const SweepState& w, const LatticeState& s, std::uint32_t* worst) {
+  GreedyStep step;
+  if (pavise::greedy_next(spec_, h_, goal_, w.target, s, &step) != Status::kOk || !step.found()) return false;
+  if (step.ties != 0) ++result_.stats.marginal_ties;
+  const std::uint16_t mask = static_cast<std::uint16_t>(step.ties | (1u << step.primitive));
+  for (int p = 0; p < kNumPrimitives; ++p) {
+    if ((mask & (1u << p)) == 0) continue;
+    LatticeState t;
+    pavise::apply_primitive(spec_, s, p, &t);
+    auto it = w.chain.find(t.key());
+    if (it == w.chain.end() || !edge(s, p, t)) return false;
+    *worst = std::max(*worst, it->second + 1);
+  }
+  return true;
+}
+
+// The region's own states: GR without the states earlier regions own (first come), sorted, with their chains.
+void Engine::record_region(const SweepState& w, CtmpRegion* region) const {
+  region->verified = static_cast<std::uint32_t>(w.gr_order.size());
   std::vector<std::pair<std::uint64_t, std::uint16_t>> own;
-  for (std::uint64_t k : gr_order) {
+  for (std::uint64_t k : w.gr_order) {
     if (region_fast_.count(k) != 0) continue;
-    own.emplace_back(k, static_cast<std::uint16_t>(std::min<std::uint32_t>(chain[k], 0xFFFFu)));
+    own.emplace_back(k, static_cast<std::uint16_t>(std::min<std::uint32_t>(w.chain.at(k), 0xFFFFu)));
   }
   std::sort(own.begin(), own.end());
   for (const auto& [k, c] : own) {
@@ -278,7 +292,6 @@ bool Engine::sweep(const LatticeState& a, CtmpRegion* region, std::vector<Lattic
     region->chain.push_back(c);
     region->longest_chain = std::max<std::uint32_t>(region->longest_chain, c);
   }
-  return true;
 }
 
 // GoThroughInvalid(seed): best-first flood from an invalid frontier state over G_S, through invalid and covered
@@ -355,60 +368,76 @@ void Engine::rescue() {
 CtmpResult Engine::run() {
   if (params_.prefetch_validity && !params_.goal_states.empty()) prefetch_valid(params_.goal_states);
   std::size_t next_seed = 0;
-  std::vector<LatticeState> frontier;
-  for (;;) {
+  do {
     while (!v_.empty() || !i_.empty()) {
-      while (!v_.empty()) {
-        const std::uint64_t k = v_.front();
-        v_.pop_front();
-        queued_v_.erase(k);
-        if (covered(k) || bad_.count(k) != 0) continue;
-        const LatticeState s = LatticeState::from_key(k);
-        CtmpRegion region;
-        ++result_.stats.home_calls;
-        if (!oracle_.plan_home(s, &region.home_path)) {  // never an attractor; the flood goes on around it
-          bad_.insert(k);
-          classify_neighbours(s);
-          continue;
-        }
-        frontier.clear();
-        if (!sweep(s, &region, &frontier)) {
-          bad_.insert(k);
-          classify_neighbours(s);
-          continue;
-        }
-        const std::uint32_t id = static_cast<std::uint32_t>(result_.regions.size());
-        for (std::uint64_t c : region.covered) region_fast_.emplace(c, id);
-        result_.regions.push_back(std::move(region));
-        for (const LatticeState& t : frontier) classify(t);
-        if (params_.progress != nullptr) params_.progress(params_.progress_context, result_.regions.size(), region_fast_.size());
-      }
-      while (!i_.empty()) {
-        const std::uint64_t k = i_.front();
-        i_.pop_front();
-        queued_i_.erase(k);
-        if (explored_.count(k) != 0) continue;
-        frontier.clear();
-        flood(LatticeState::from_key(k), &frontier);
-        for (const LatticeState& t : frontier) classify(t);
-        if (!v_.empty()) break;  // back to growing valid regions
-      }
+      grow_valid_regions();
+      flood_invalid_regions();
     }
-    // Frontier exhausted: the next unsettled seed opens another component.
-    bool seeded = false;
-    while (next_seed < params_.seeds.size() && !seeded) {
-      const LatticeState s = params_.seeds[next_seed++];
-      if (!pavise::state_in_spec(spec_, s) || !in_goal(s)) continue;
-      const std::uint64_t k = s.key();
-      if (covered(k) || bad_.count(k) != 0 || explored_.count(k) != 0) continue;
-      classify(s);
-      seeded = !v_.empty() || !i_.empty();
-    }
-    if (!seeded) break;
-  }
-
+  } while (open_next_component(&next_seed));  // frontier exhausted: the next unsettled seed opens another component
   if (params_.rescue_bad) rescue();
+  return collect_result();
+}
 
+// Every queued valid state not yet settled becomes an attractor: its home path, then its sweep.
+void Engine::grow_valid_regions() {
+  std::vector<LatticeState> frontier;
+  while (!v_.empty()) {
+    const std::uint64_t k = v_.front();
+    v_.pop_front();
+    queued_v_.erase(k);
+    if (covered(k) || bad_.count(k) != 0) continue;
+    const LatticeState s = LatticeState::from_key(k);
+    CtmpRegion region;
+    ++result_.stats.home_calls;
+    if (!oracle_.plan_home(s, &region.home_path)) {  // never an attractor; the flood goes on around it
+      bad_.insert(k);
+      classify_neighbours(s);
+      continue;
+    }
+    frontier.clear();
+    if (!sweep(s, &region, &frontier)) {
+      bad_.insert(k);
+      classify_neighbours(s);
+      continue;
+    }
+    const std::uint32_t id = static_cast<std::uint32_t>(result_.regions.size());
+    for (std::uint64_t c : region.covered) region_fast_.emplace(c, id);
+    result_.regions.push_back(std::move(region));
+    for (const LatticeState& t : frontier) classify(t);
+    if (params_.progress != nullptr)
+      params_.progress(params_.progress_context, result_.regions.size(), region_fast_.size());
+  }
+}
+
+// Queued invalid states: floods through invalid space, until one finds valid states to grow again.
+void Engine::flood_invalid_regions() {
+  std::vector<LatticeState> frontier;
+  while (!i_.empty()) {
+    const std::uint64_t k = i_.front();
+    i_.pop_front();
+    queued_i_.erase(k);
+    if (explored_.count(k) != 0) continue;
+    frontier.clear();
+    flood(LatticeState::from_key(k), &frontier);
+    for (const LatticeState& t : frontier) classify(t);
+    if (!v_.empty()) break;  // back to growing valid regions
+  }
+}
+
+// The next seed in G_S that is not settled yet, queued; false when none is left.
+bool Engine::open_next_component(std::size_t* next_seed) {
+  while (*next_seed < params_.seeds.size()) {
+    const LatticeState s = params_.seeds[(*next_seed)++];
+    if (!pavise::state_in_spec(spec_, s) || !in_goal(s)) continue;
+    const std::uint64_t k = s.key();
+    if (covered(k) || bad_.count(k) != 0 || explored_.count(k) != 0) continue;
+    classify(s);
+    if (!v_.empty() || !i_.empty()) return true;
+  }
+  return false;
+}
+
+CtmpResult Engine::collect_result() {
   CtmpStats& st = result_.stats;
   for (const auto& [k, r] : region_fast_) result_.region_of.emplace(k, r);
   result_.bad_attractors.assign(bad_.begin(), bad_.end());

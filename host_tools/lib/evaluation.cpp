@@ -50,33 +50,171 @@ pavise::JointLimits moveit_limits() {
   return pavise::JointLimits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
 }
 
-void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& planning_world,
-                   const CollisionWorld& verify_world, const KdlIk* kdl, ThrowRecord& r) {
-  static pavise::Plan plan, fc;  // ~10 KiB each: off the stack, as a controller would keep them
-  const pavise::ObjectState& obj = r.th.start;
-  r.plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, pavise::PlanOptions{}, &plan); });
+// Everything a throw's measurements share: the table, its G_S and heuristic, the MoveIt limits.
+struct ThrowSetup {
+  const pavise::Table& table;
+  const EvaluationOptions& o;
+  const pavise::ObjectState& obj;
+  pavise::TableGoal region;  //!< G_S of the table (cap window + extra goal states): plan_block's predicate
+  pavise::Heuristic h;
+  pavise::JointLimits limits;
+};
+
+// pavise's plan (earliest arrival) and its query: what finds the subregions (landing prediction, candidates,
+// lookups), through the public API.
+void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
+  r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, pavise::PlanOptions{}, &plan); });
   r.status = plan.status;
   r.on_cap = plan.landing.has_landing && plan.landing.on_cap;
   r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered;
   r.planned = plan.has_plan;
   r.in_time = plan.status == pavise::Status::kOk;
   r.arrival_s = plan.landing.time;
-
-  // Query: what finds the subregions (landing prediction, candidates, lookups), through the public API.
-  // G_S of the table (cap window + extra goal states): the predicate plan_block's greedy walk uses.
-  pavise::TableGoal region;
-  if (pavise::table_goal(table, &region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
-  r.query_us = median_us(o.timing_repeats, [&] {
-    const pavise::LandingPrediction l = pavise::predict_landing(obj, region.cap.params.surface);
+  r.query_us = median_us(t.o.timing_repeats, [&] {
+    const pavise::LandingPrediction l = pavise::predict_landing(t.obj, t.region.cap.params.surface);
     pavise::LatticeState st[pavise::kMaxCandidates];
-    const std::size_t n = pavise::goal_candidates(table, l, st, pavise::kMaxCandidates);
+    const std::size_t n = pavise::goal_candidates(t.table, l, st, pavise::kMaxCandidates);
     std::uint64_t acc = n;
     for (std::size_t k = 0; k < n; ++k) {
       std::uint32_t reg = 0;
-      acc += pavise::table_lookup(table, st[k], &reg) == pavise::Status::kOk ? reg : 0u;
+      acc += pavise::table_lookup(t.table, st[k], &reg) == pavise::Status::kOk ? reg : 0u;
     }
     g_sink = g_sink + acc;
   });
+}
+
+// Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
+double search_us(const ThrowSetup& t, const pavise::Plan& p) {
+  const pavise::TableRegion& reg = t.table.regions[p.region];
+  const pavise::GoalPredicate goal = t.region.predicate();
+  return median_us(t.o.timing_repeats, [&] {
+    static pavise::GreedyChain chain;
+    static pavise::Trajectory timed;
+    if (!p.direct) {
+      pavise::greedy_walk(t.table.spec, t.h, goal, p.goal_state, pavise::LatticeState::from_key(reg.attractor),
+                          reg.chain_bound, &chain);
+    }
+    pavise::time_path(p.trajectory.waypoints.begin(), p.trajectory.waypoints.size(), t.limits, pavise::TimingOptions{},
+                      timed);
+    g_sink = g_sink + chain.size();
+  });
+}
+
+// The paper's method: the first candidate that plans, always the greedy walk joined to the stored home path.
+void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_world, ThrowRecord& r) {
+  static pavise::Plan pm;
+  pavise::PlanOptions po;
+  po.choice = pavise::Choice::kFirstCandidate;
+  po.direct_segments = false;
+  r.pm_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &pm); });
+  r.pm_planned = pm.has_plan;
+  if (!pm.has_plan) return;
+  r.pm_in_time = pm.status == pavise::Status::kOk;
+  r.pm_greedy_steps = static_cast<std::uint32_t>(pm.chain.size() - 1);
+  r.pm_search_us = search_us(t, pm);
+  r.pm_execution_s = pm.execution_time;
+  r.pm_path_length = joint_path_length(pm.trajectory);
+  r.pm_extra_length = r.pm_path_length - (pm.goal_joints - pm.trajectory.waypoints[0]).norm();
+  if (t.o.verify) r.pm_verified = verify_plan(verify_world, t.obj, pm).ok;
+}
+
+void measure_first_candidate(const ThrowSetup& t, ThrowRecord& r) {
+  static pavise::Plan fc;  // ~10 KiB: off the stack, as a controller would keep it
+  pavise::PlanOptions po;
+  po.choice = pavise::Choice::kFirstCandidate;
+  r.fc_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &fc); });
+  r.fc_status = fc.status;
+  r.fc_planned = fc.has_plan;
+  r.fc_in_time = fc.status == pavise::Status::kOk;
+  r.fc_execution_s = fc.execution_time;
+}
+
+void measure_ompl(const ThrowSetup& t, const CollisionWorld& planning_world, const pavise::Plan& plan, ThrowRecord& r) {
+  PlannerOptions po;
+  po.seed = static_cast<std::uint32_t>(r.index + 1);
+  po.time_cap = t.o.ompl_time_cap;
+  const BaselineResult b = rrt_connect_baseline(planning_world, pavise::table_home(t.table), plan.goal_joints, po);
+  r.ompl_run = true;
+  r.ompl_solved = b.status == HomePathStatus::kOk;
+  r.ompl_first_us = b.first_solution_us;
+  r.ompl_shortcut_us = b.with_shortcut_us;
+  r.ompl_length = b.simplified_length;
+  r.ompl_setup_us = b.setup_us;
+}
+
+// The ceiling: every (orientation, roll, free angle) of the landing's cell with an IK solution, fastest first; the
+// first one whose goal and straight segment from home are collision free.
+void measure_ceiling(const ThrowSetup& t, const CollisionWorld& planning_world, const pavise::Plan& plan,
+                     ThrowRecord& r) {
+  const pavise::JointVector home = pavise::table_home(t.table);
+  pavise::LatticeState st[pavise::kMaxCandidates];
+  const std::size_t n = pavise::goal_candidates(t.table, plan.landing, st, pavise::kMaxCandidates);
+  std::vector<std::pair<double, pavise::JointVector>> options;
+  std::vector<std::uint64_t> seen;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint64_t orientation = (static_cast<std::uint64_t>(st[k].i[pavise::kAxisYaw]) << 8) |
+                                      static_cast<std::uint64_t>(st[k].i[pavise::kAxisPitch]);
+    if (std::find(seen.begin(), seen.end(), orientation) != seen.end()) continue;
+    seen.push_back(orientation);
+    for (std::int16_t roll = 0; roll < static_cast<std::int16_t>(t.table.spec.axis[pavise::kAxisRoll].count); ++roll) {
+      for (std::int16_t fa = 0; fa < static_cast<std::int16_t>(t.table.spec.axis[pavise::kAxisFree].count); ++fa) {
+        pavise::LatticeState x = st[k];
+        x.i[pavise::kAxisRoll] = roll;
+        x.i[pavise::kAxisFree] = fa;
+        pavise::Pose pose;
+        double free_angle = 0.0;
+        pavise::JointVector q;
+        if (pavise::state_to_pose(t.table.spec, x, &pose, &free_angle) != pavise::Status::kOk ||
+            pavise::ik_selected(pose, free_angle, q) != pavise::Status::kOk) {
+          continue;
+        }
+        q = pavise::robot::unwrap_toward(home, q);
+        const pavise::JointVector w[2] = {home, q};
+        static pavise::Trajectory timed;
+        if (pavise::time_path(w, 2, t.limits, pavise::TimingOptions{}, timed) != pavise::Status::kOk) continue;
+        options.emplace_back(timed.duration, q);
+      }
+    }
+  }
+  std::sort(options.begin(), options.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& c : options) {
+    if (planning_world.is_valid(c.second) && planning_world.is_segment_valid(home, c.second)) {
+      r.ceiling_found = true;
+      r.ceiling_execution_s = c.first;
+      break;
+    }
+  }
+}
+
+// Goal generation: the joint configuration of every candidate pose of this landing, analytic IK vs KDL.
+void measure_goal_ik(const ThrowSetup& t, const KdlIk& kdl, const pavise::Plan& plan, ThrowRecord& r) {
+  pavise::LatticeState st[pavise::kMaxCandidates];
+  const std::size_t n = pavise::goal_candidates(t.table, plan.landing, st, pavise::kMaxCandidates);
+  std::vector<pavise::Pose> poses(n);
+  std::vector<double> free(n);
+  for (std::size_t k = 0; k < n; ++k) pavise::state_to_pose(t.table.spec, st[k], &poses[k], &free[k]);
+  r.ik_candidates = static_cast<std::uint32_t>(n);
+  std::uint32_t solved = 0;
+  r.analytic_us = median_us(t.o.timing_repeats, [&] {
+    solved = 0;
+    pavise::JointVector q;
+    for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], q) == pavise::Status::kOk;
+  });
+  r.analytic_solved = solved;
+  const pavise::JointVector seed = pavise::table_home(t.table);
+  for (std::size_t k = 0; k < n; ++k) {
+    const KdlIk::Result kr = kdl.solve(poses[k], seed, 1e-5, t.o.kdl_timeout);
+    r.kdl_us += kr.cpu_us;
+    r.kdl_solved += kr.solved;
+  }
+}
+
+void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& planning_world,
+                   const CollisionWorld& verify_world, const KdlIk* kdl, ThrowRecord& r) {
+  static pavise::Plan plan;  // ~10 KiB: off the stack, as a controller would keep it
+  ThrowSetup t{table, o, r.th.start, pavise::TableGoal{}, pavise::table_heuristic(table), moveit_limits()};
+  if (pavise::table_goal(table, &t.region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
+  measure_plan(t, r, plan);
   if (!plan.has_plan) return;
 
   r.direct = plan.direct;
@@ -85,134 +223,18 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   r.execution_s = plan.execution_time;
   r.path_length = joint_path_length(plan.trajectory);
   r.extra_length = r.path_length - (plan.goal_joints - plan.trajectory.waypoints[0]).norm();
-  // Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
-  const pavise::Heuristic h = pavise::table_heuristic(table);
-  const pavise::GoalPredicate goal = region.predicate();
-  const pavise::JointLimits limits = moveit_limits();
-  const auto search_time = [&](const pavise::Plan& p) {
-    const pavise::TableRegion& reg = table.regions[p.region];
-    return median_us(o.timing_repeats, [&] {
-      static pavise::GreedyChain chain;
-      static pavise::Trajectory timed;
-      if (!p.direct) {
-        pavise::greedy_walk(table.spec, h, goal, p.goal_state, pavise::LatticeState::from_key(reg.attractor),
-                            reg.chain_bound, &chain);
-      }
-      pavise::time_path(p.trajectory.waypoints.begin(), p.trajectory.waypoints.size(), limits,
-                        pavise::TimingOptions{}, timed);
-      g_sink = g_sink + chain.size();
-    });
-  };
-  r.search_us = search_time(plan);
-
-  if (o.paper_method) {
-    static pavise::Plan pm;
-    pavise::PlanOptions po;
-    po.choice = pavise::Choice::kFirstCandidate;
-    po.direct_segments = false;
-    r.pm_plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, po, &pm); });
-    r.pm_planned = pm.has_plan;
-    if (pm.has_plan) {
-      r.pm_in_time = pm.status == pavise::Status::kOk;
-      r.pm_greedy_steps = static_cast<std::uint32_t>(pm.chain.size() - 1);
-      r.pm_search_us = search_time(pm);
-      r.pm_execution_s = pm.execution_time;
-      r.pm_path_length = joint_path_length(pm.trajectory);
-      r.pm_extra_length = r.pm_path_length - (pm.goal_joints - pm.trajectory.waypoints[0]).norm();
-      if (o.verify) r.pm_verified = verify_plan(verify_world, obj, pm).ok;
-    }
-  }
+  r.search_us = search_us(t, plan);
+  if (o.paper_method) measure_paper_method(t, verify_world, r);
   if (o.verify) {
-    const VerifyResult v = verify_plan(verify_world, obj, plan);
+    const VerifyResult v = verify_plan(verify_world, t.obj, plan);
     r.verified = v.ok;
     r.verify_failure = v.failure;
     r.crossing_m = v.crossing;
   }
-  if (o.first_candidate) {
-    pavise::PlanOptions po;
-    po.choice = pavise::Choice::kFirstCandidate;
-    r.fc_plan_us = median_us(o.timing_repeats, [&] { pavise::plan_block(table, obj, po, &fc); });
-    r.fc_status = fc.status;
-    r.fc_planned = fc.has_plan;
-    r.fc_in_time = fc.status == pavise::Status::kOk;
-    r.fc_execution_s = fc.execution_time;
-  }
-  if (o.ompl) {
-    PlannerOptions po;
-    po.seed = static_cast<std::uint32_t>(r.index + 1);
-    po.time_cap = o.ompl_time_cap;
-    const BaselineResult b = rrt_connect_baseline(planning_world, pavise::table_home(table), plan.goal_joints, po);
-    r.ompl_run = true;
-    r.ompl_solved = b.status == HomePathStatus::kOk;
-    r.ompl_first_us = b.first_solution_us;
-    r.ompl_shortcut_us = b.with_shortcut_us;
-    r.ompl_length = b.simplified_length;
-    r.ompl_setup_us = b.setup_us;
-  }
-  if (o.ceiling) {
-    // Every (orientation, roll, free angle) of the landing's cell with an IK solution, fastest first; the first one
-    // whose goal and straight segment from home are collision free is the ceiling.
-    const pavise::JointVector home = pavise::table_home(table);
-    pavise::LatticeState st[pavise::kMaxCandidates];
-    const std::size_t n = pavise::goal_candidates(table, plan.landing, st, pavise::kMaxCandidates);
-    std::vector<std::pair<double, pavise::JointVector>> options;
-    std::vector<std::uint64_t> seen;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint64_t orientation = (static_cast<std::uint64_t>(st[k].i[pavise::kAxisYaw]) << 8) |
-                                        static_cast<std::uint64_t>(st[k].i[pavise::kAxisPitch]);
-      if (std::find(seen.begin(), seen.end(), orientation) != seen.end()) continue;
-      seen.push_back(orientation);
-      for (std::int16_t roll = 0; roll < static_cast<std::int16_t>(table.spec.axis[pavise::kAxisRoll].count); ++roll) {
-        for (std::int16_t fa = 0; fa < static_cast<std::int16_t>(table.spec.axis[pavise::kAxisFree].count); ++fa) {
-          pavise::LatticeState x = st[k];
-          x.i[pavise::kAxisRoll] = roll;
-          x.i[pavise::kAxisFree] = fa;
-          pavise::Pose pose;
-          double free_angle = 0.0;
-          pavise::JointVector q;
-          if (pavise::state_to_pose(table.spec, x, &pose, &free_angle) != pavise::Status::kOk ||
-              pavise::ik_selected(pose, free_angle, q) != pavise::Status::kOk) {
-            continue;
-          }
-          q = pavise::robot::unwrap_toward(home, q);
-          const pavise::JointVector w[2] = {home, q};
-          static pavise::Trajectory timed;
-          if (pavise::time_path(w, 2, limits, pavise::TimingOptions{}, timed) != pavise::Status::kOk) continue;
-          options.emplace_back(timed.duration, q);
-        }
-      }
-    }
-    std::sort(options.begin(), options.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& c : options) {
-      if (planning_world.is_valid(c.second) && planning_world.is_segment_valid(home, c.second)) {
-        r.ceiling_found = true;
-        r.ceiling_execution_s = c.first;
-        break;
-      }
-    }
-  }
-  if (kdl != nullptr) {
-    // Goal generation: the joint configuration of every candidate pose of this landing.
-    pavise::LatticeState st[pavise::kMaxCandidates];
-    const std::size_t n = pavise::goal_candidates(table, plan.landing, st, pavise::kMaxCandidates);
-    std::vector<pavise::Pose> poses(n);
-    std::vector<double> free(n);
-    for (std::size_t k = 0; k < n; ++k) pavise::state_to_pose(table.spec, st[k], &poses[k], &free[k]);
-    r.ik_candidates = static_cast<std::uint32_t>(n);
-    std::uint32_t solved = 0;
-    r.analytic_us = median_us(o.timing_repeats, [&] {
-      solved = 0;
-      pavise::JointVector q;
-      for (std::size_t k = 0; k < n; ++k) solved += pavise::ik_selected(poses[k], free[k], q) == pavise::Status::kOk;
-    });
-    r.analytic_solved = solved;
-    const pavise::JointVector seed = pavise::table_home(table);
-    for (std::size_t k = 0; k < n; ++k) {
-      const KdlIk::Result kr = kdl->solve(poses[k], seed, 1e-5, o.kdl_timeout);
-      r.kdl_us += kr.cpu_us;
-      r.kdl_solved += kr.solved;
-    }
-  }
+  if (o.first_candidate) measure_first_candidate(t, r);
+  if (o.ompl) measure_ompl(t, planning_world, plan, r);
+  if (o.ceiling) measure_ceiling(t, planning_world, plan, r);
+  if (kdl != nullptr) measure_goal_ik(t, *kdl, plan, r);
 }
 
 // ---- statistics -------------------------------------------------------------------------------------------------
@@ -378,8 +400,9 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
   return out;
 }
 
-std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
-  std::ostringstream m;
+namespace {
+
+void markdown_table2(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
   m << "### Table II, measured (" << o.throws << " throws of the §IV protocol per home, seed " << o.seed
     << "; times: median of " << o.timing_repeats << " repeats per throw, then mean (max) over throws)\n\n";
   m << "| home (x m) | subregions | query time [us] | search time [us] | plan time [us] | execution time [ms] |"
@@ -393,19 +416,24 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
       << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap)
       << " | " << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
   }
-  if (o.paper_method) {
-    m << "\nThe paper's method on the same tables and throws (the first candidate that plans; always the greedy walk "
-         "to its attractor joined to the stored home path, no direct segments):\n\n"
-         "| home | plan time [us] | search time [us] | execution time [ms] | extra path / path | planned / covered |"
-         " in time / on cap | with a greedy walk | verified / planned |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const TableEvaluation& t : ev) {
-      const Summary s = summarise(t.records);
-      m << "| " << t.table << " | " << mean_max(s.pm_plan_us) << " | " << mean_max(s.pm_search_us) << " | "
-        << mean_max(s.pm_exec_ms, 0) << " | " << f1(s.pm_length > 0 ? s.pm_extra / s.pm_length : 0.0, 3) << " | "
-        << pct(s.pm_planned, s.covered) << " | " << pct(s.pm_in_time, s.on_cap) << " | " << pct(s.pm_walked, s.pm_planned)
-        << " | " << (o.verify ? pct(s.pm_verified, s.pm_planned) : std::string("not run")) << " |\n";
-    }
+}
+
+// The paper's method on the same tables and throws.
+void markdown_paper_method(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
+  m << "\nThe paper's method on the same tables and throws (the first candidate that plans; always the greedy walk "
+       "to its attractor joined to the stored home path, no direct segments):\n\n"
+       "| home | plan time [us] | search time [us] | execution time [ms] | extra path / path | planned / covered |"
+       " in time / on cap | with a greedy walk | verified / planned |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const TableEvaluation& t : ev) {
+    const Summary s = summarise(t.records);
+    m << "| " << t.table << " | " << mean_max(s.pm_plan_us) << " | " << mean_max(s.pm_search_us) << " | "
+      << mean_max(s.pm_exec_ms, 0) << " | " << f1(s.pm_length > 0 ? s.pm_extra / s.pm_length : 0.0, 3) << " | "
+      << pct(s.pm_planned, s.covered) << " | " << pct(s.pm_in_time, s.on_cap) << " | " << pct(s.pm_walked, s.pm_planned)
+      << " | " << (o.verify ? pct(s.pm_verified, s.pm_planned) : std::string("not run")) << " |\n";
   }
+}
+
+void markdown_paper_reference(std::ostringstream& m) {
   m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there):\n\n"
        "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success |\n"
        "|---|---|---|---|---|---|---|\n"
@@ -413,7 +441,9 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
        "| 0.50, 0, 0.90 | 6534 | 0.87 (1.47) | 12 (21) | 1200 (1800) | 0.124 | 100 % |\n"
        "| 0.60, 0, 0.90 | 6534 | 0.82 (1.52) | 13 (21) | 1000 (1500) | 0.150 | 100 % |\n"
        "| 0.70, 0, 0.90 | 6534 | 0.79 (1.44) | 13 (21) | 1100 (1800) | 0.143 | 100 % |\n\n";
+}
 
+void markdown_baselines(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
   m << "### Baselines, same throws, same run\n\n"
        "| home | pavise plan [us] median | OMPL RRTConnect first solution [us] median (solved) | with shortcutting [us]"
        " median | OMPL / pavise (medians) | execution [ms] mean: earliest arrival vs first candidate | in time / on cap:"
@@ -432,6 +462,10 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
       << (o.kdl ? f1(s.kdl_us.median, 0) + " (" + pct(s.kdl_solved, s.ik_cands) + ")" : "") << " | "
       << (o.kdl && s.analytic_us.median > 0 ? f1(s.kdl_us.median / s.analytic_us.median, 0) + "x" : "") << " |\n";
   }
+}
+
+// The bars over every table of the run.
+void markdown_bars(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
   const Summary all = summarise(all_records(ev));
   const double ratio = all.plan_us.median > 0 ? all.ompl_first_us.median / all.plan_us.median : 0.0;
   const double gain = all.both_fc_exec_ms.mean > 0 ? 1.0 - all.both_exec_ms.mean / all.both_fc_exec_ms.mean : 0.0;
@@ -457,6 +491,17 @@ std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const Ev
     m << "| 100 % of throws whose landing is covered get a verified plan | " << all.verified << " of " << all.covered
       << " (" << pct(all.verified, all.covered) << ") | " << verdict(all.verified == all.covered) << " |\n";
   }
+}
+
+}  // namespace
+
+std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
+  std::ostringstream m;
+  markdown_table2(ev, o, m);
+  if (o.paper_method) markdown_paper_method(ev, o, m);
+  markdown_paper_reference(m);
+  markdown_baselines(ev, o, m);
+  markdown_bars(ev, o, m);
   return m.str();
 }
 

@@ -17,7 +17,9 @@ pavise_add_test(NAME test_collision SOURCES test_collision.cpp LIBS pavise_host 
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
 pavise_add_test(NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
 
-# ---- tables: the committed regression patch is what the generator makes now (any thread count) -------------------
+# ---- tables: every committed table's inputs hash is what its config gives now (cheap, seconds); the committed
+# regression patches are what the generator makes now, for any thread count (minutes: the full proof)
+pavise_add_test(NAME test_tables_fresh SOURCES test_tables_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
 
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw

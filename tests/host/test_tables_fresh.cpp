@@ -1,0 +1,98 @@
+// Every committed table was made from the inputs now in the repository, proven cheaply: the inputs hash of each
+// host_tools/tables/*.json (table_inputs_hash, the generator's own function: the config, the URDF, the
+// allowed-collision list, the robot parameters and the generator's version) equals the committed table's, both in
+// its banner and, for the tables linked into the library, in Table::inputs_hash. The full regeneration, which also
+// catches a changed generator, is test_table_regen (the regression patches) and the `regen` target (all tables).
+#include <gtest/gtest.h>
+#include <pavise/tables.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "emit_constants.hpp"
+#include "generator.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = PAVISE_SOURCE_DIR;
+
+std::vector<std::string> table_configs() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(kSource + "/host_tools/tables")) {
+    if (e.path().extension() == ".json") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+pavise_host::GeneratorConfig config_of(const std::string& path) {
+  return pavise_host::GeneratorConfig::from_json(nlohmann::json::parse(pavise_host::read_file_text(path)));
+}
+
+// The committed source of a table: gen/ (the shipped tables) or gen/regression/ (the regression patches).
+std::string committed_source(const std::string& name) {
+  for (const char* dir : {"/gen/", "/gen/regression/"}) {
+    const std::string path = kSource + dir + "table_" + name + ".cpp";
+    if (fs::exists(path)) return pavise_host::read_file_text(path);
+  }
+  return "";
+}
+
+// The hash in the banner line "// Inputs hash 0x...ull (...)"; 0 when there is none.
+std::uint64_t banner_hash(const std::string& source) {
+  const std::string tag = "// Inputs hash 0x";
+  const std::size_t at = source.find(tag);
+  if (at == std::string::npos) return 0;
+  unsigned long long h = 0;
+  if (std::sscanf(source.c_str() + at + tag.size(), "%16llx", &h) != 1) return 0;
+  return h;
+}
+
+TEST(TablesFresh, EveryConfigMatchesItsCommittedTable) {
+  const std::vector<std::string> configs = table_configs();
+  ASSERT_GE(configs.size(), 6u);
+  for (const std::string& path : configs) {
+    const pavise_host::GeneratorConfig cfg = config_of(path);
+    const std::uint64_t h = pavise_host::table_inputs_hash(cfg);
+    const std::string source = committed_source(cfg.name);
+    ASSERT_FALSE(source.empty()) << path << ": no committed gen/table_" << cfg.name << ".cpp";
+    EXPECT_EQ(banner_hash(source), h) << "gen/table_" << cfg.name << ".cpp is stale (its inputs changed): run the "
+                                      << "`regen` target";
+    if (const pavise::Table* linked = pavise::find_table(cfg.name.c_str())) {
+      EXPECT_EQ(linked->inputs_hash, h) << "the linked table " << cfg.name << " is stale: run the `regen` target";
+    }
+  }
+}
+
+TEST(TablesFresh, EveryLinkedTableHasAConfig) {
+  std::set<std::string> names;
+  for (const std::string& path : table_configs()) names.insert(config_of(path).name);
+  ASSERT_GT(pavise::table_count(), 0u);
+  for (std::size_t i = 0; i < pavise::table_count(); ++i) {
+    EXPECT_EQ(names.count(pavise::table_at(i)->name), 1u) << pavise::table_at(i)->name << " has no config";
+  }
+}
+
+// The comparison above can fail: any input the hash covers changes it.
+TEST(TablesFresh, TheHashSeesEveryConfigField) {
+  const pavise_host::GeneratorConfig base = config_of(kSource + "/host_tools/tables/home_070.json");
+  const std::uint64_t h = pavise_host::table_inputs_hash(base);
+  pavise_host::GeneratorConfig c = base;
+  c.seed += 1;
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
+  c.r_max += 0.5;
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
+  c.threads += 1;  // not an input: the output is the same for any thread count
+  EXPECT_EQ(pavise_host::table_inputs_hash(c), h);
+  EXPECT_EQ(banner_hash("// Inputs hash 0x00000000000000ffull (FNV-1a 64 ...)\n"), 0xffu);
+}
+
+}  // namespace

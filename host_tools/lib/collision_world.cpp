@@ -309,11 +309,9 @@ bool CollisionWorld::is_segment_valid(const ArmConfig& q0, const ArmConfig& q1) 
   return check_segment(q0, q1, true).valid;
 }
 
-const std::vector<std::string>& CollisionWorld::dropped_geometry() const { return impl_->dropped_geoms; }
 const ArmConfig& CollisionWorld::joint_reach() const { return impl_->reach; }
 const ArmConfig& CollisionWorld::lower_limits() const { return impl_->lo; }
 const ArmConfig& CollisionWorld::upper_limits() const { return impl_->hi; }
-const std::string& CollisionWorld::root_link() const { return impl_->root; }
 std::size_t CollisionWorld::checked_primitive_pairs() const { return impl_->pairs.size(); }
 const AllowedCollisions& CollisionWorld::acm() const { return impl_->acm; }
 const CollisionWorldOptions& CollisionWorld::options() const { return impl_->opt; }
@@ -334,14 +332,6 @@ bool CollisionWorld::link_moves(const std::string& link) const {
   auto it = impl_->link_index.find(link);
   if (it == impl_->link_index.end()) throw std::runtime_error("collision world: unknown link " + link);
   return impl_->links[it->second].body >= 0;
-}
-
-std::vector<std::string> CollisionWorld::collision_links() const {
-  std::vector<std::string> out;
-  for (const auto& l : impl_->links)
-    if (l.has_geometry) out.push_back(l.name);
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 namespace {

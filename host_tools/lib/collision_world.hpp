@@ -151,11 +151,6 @@ class CollisionWorld {
   //! Soft limits of the arm joints (safety controller where present; continuous joints [-pi, pi]) [rad].
   const ArmConfig& lower_limits() const;
   const ArmConfig& upper_limits() const;
-  const std::string& root_link() const;
-  //! Primitives dropped at load because a coaxial cylinder of the same body contains them ("name (inside name)").
-  const std::vector<std::string>& dropped_geometry() const;
-  //! Links that carry collision geometry, sorted.
-  std::vector<std::string> collision_links() const;
   //! True if the link moves with the right arm.
   bool link_moves(const std::string& link) const;
   //! The link pairs checked at run time (a < b), sorted.

@@ -73,7 +73,6 @@ struct CollisionWorld::Impl {
   CollisionWorldOptions opt;
   urdf::ModelInterfaceSharedPtr model;
   std::string urdf_bytes;
-  std::string root;
   std::array<ArmJoint, kArmJoints> arm{};
   ArmConfig lo, hi, reach;
   std::vector<Link> links;
@@ -84,8 +83,7 @@ struct CollisionWorld::Impl {
   AllowedCollisions acm;
   // Candidate geometry pairs (different links, at least one moving, different bodies), sorted by name.
   std::vector<std::pair<int, int>> candidate_pairs;
-  std::vector<std::vector<int>> adjacent_links;  // per link, the adjacent links
-  std::vector<std::string> dropped_geoms;
+  std::vector<std::vector<int>> adjacent_links;                 // per link, the adjacent links
   std::vector<std::pair<std::string, std::string>> link_pairs;  // checked pairs (a < b), sorted
   std::vector<Pair> pairs;                                      // checked geometry pairs, sorted by link pair
   std::array<Iso, kMaxCollisionGeoms> static_tf;

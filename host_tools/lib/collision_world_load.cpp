@@ -112,7 +112,6 @@ double CollisionWorld::Impl::read_model() {
   }
   model = urdf::parseURDF(urdf_bytes);
   if (!model) throw std::runtime_error("collision world: cannot parse URDF " + opt.urdf_path);
-  root = model->getRoot()->name;
   return torso_default;
 }
 
@@ -272,7 +271,6 @@ void CollisionWorld::Impl::simplify_geometry() {
       if (ak.cross(ai).norm() > 1e-12 || (d - d.dot(ak) * ak).norm() > 1e-12) continue;
       if (std::abs(d.dot(ak)) + 0.5 * ci->lz > 0.5 * ck->lz) continue;
       if (ck->radius == ci->radius && ck->lz == ci->lz && k > i) continue;  // identical: keep the first
-      dropped_geoms.push_back(geoms[i].name + " (inside " + geoms[k].name + ")");
       geoms.erase(geoms.begin() + static_cast<std::ptrdiff_t>(i));
       --i;
       break;

@@ -28,10 +28,6 @@ std::uint64_t table_inputs_hash(const GeneratorConfig& c) {
   return fnv1a64(all);
 }
 
-double free_angle_of_index(int index) {
-  return pavise::axis_value(pavise::paper_lattice_spec().axis[pavise::kAxisFree], index);
-}
-
 GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   GeneratorConfig c;
   const std::set<std::string> known = {"name", "home_shield", "metric", "weights", "r_max", "tie_tolerance", "shell",

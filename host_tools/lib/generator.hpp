@@ -104,7 +104,4 @@ std::string emit_report(const GeneratedTable& t, const std::string& config_path)
 //! gen/table_<name>.coverage.svg: the task-space coverage map.
 std::string emit_coverage_svg(const GeneratedTable& t);
 
-//! The free-angle axis value of the paper lattice for an index [rad].
-double free_angle_of_index(int index);
-
 }  // namespace pavise_host

@@ -7,25 +7,17 @@
 //   test_crossarch_digest --dump=S   the same for section S only
 //   test_crossarch_digest --perturb  flips the lowest bit of the first recorded value (the comparison's self-test)
 //
-// Adding a section (later stages: IK, planner ...): write `void section_xxx(Recorder& r)` that feeds seeded inputs
-// through the public API and records every output with r.add(...), guard it with PAVISE_DIGEST_HAS_<STAGE> (defined by
-// tests/crossarch/CMakeLists.txt once the stage's public header and source both exist; add the pair there), and
-// append it to kSections. Record statuses and every double of every result; inputs
+// Adding a section: write `void section_xxx(Recorder& r)` that feeds seeded inputs through the public API and records
+// every output with r.add(...), and append it to kSections. Record statuses and every double of every result; inputs
 // come from Rng only (a fixed generator whose doubles are exact on every platform, unlike <random> distributions).
-#include <pavise/pavise.hpp>
-#if defined(PAVISE_DIGEST_HAS_QUARTIC)
-#include <pavise/quartic.hpp>
-#endif
-#if defined(PAVISE_DIGEST_HAS_LANDING)
-#include <pavise/landing.hpp>
-#endif
-#if defined(PAVISE_DIGEST_HAS_PLANNER)
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/pavise.hpp>
 #include <pavise/planner.hpp>
+#include <pavise/quartic.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/tables.hpp>
-#endif
 
 #include <cmath>
 #include <cstdint>
@@ -136,7 +128,6 @@ void section_status_table(Recorder& r) {
   }
 }
 
-#if defined(PAVISE_DIGEST_HAS_QUARTIC)
 // Polynomials from chosen roots (real, clustered, double, widely spread, complex pairs) with a random scale, plus
 // plain random coefficients; then the cubic and quadratic entry points.
 void record_roots(Recorder& r, const pavise::PolynomialRoots& p) {
@@ -192,9 +183,7 @@ void section_quartic(Recorder& r) {
     record_roots(r, pavise::solve_quadratic(c[0], c[1], c[2]));
   }
 }
-#endif
 
-#if defined(PAVISE_DIGEST_HAS_LANDING)
 void record_landing(Recorder& r, const pavise::LandingPrediction& p) {
   r.add(p.status);
   r.add(p.has_landing);
@@ -238,9 +227,7 @@ void section_landing(Recorder& r) {
     record_landing(r, pavise::predict_landing(s, cap));
   }
 }
-#endif
 
-#if defined(PAVISE_DIGEST_HAS_PLANNER)
 // FK and IK of seeded configurations, then plan_block on seeded throws of the paper's §IV protocol on the default
 // table: status, goal, lattice path and every joint value and time of the plan.
 void section_kinematics(Recorder& r) {
@@ -291,7 +278,6 @@ void section_planner(Recorder& r) {
     r.add(plan.margin);
   }
 }
-#endif
 
 struct Section {
   const char* name;
@@ -299,17 +285,8 @@ struct Section {
 };
 
 constexpr Section kSections[] = {
-    {"status_table", section_status_table},
-#if defined(PAVISE_DIGEST_HAS_QUARTIC)
-    {"quartic", section_quartic},
-#endif
-#if defined(PAVISE_DIGEST_HAS_LANDING)
-    {"landing", section_landing},
-#endif
-#if defined(PAVISE_DIGEST_HAS_PLANNER)
-    {"kinematics", section_kinematics},
-    {"planner", section_planner},
-#endif
+    {"status_table", section_status_table}, {"quartic", section_quartic}, {"landing", section_landing},
+    {"kinematics", section_kinematics},     {"planner", section_planner},
 };
 
 constexpr std::uint64_t kDigestFormat = 1;  // bump when the output format (not the sections) changes
@@ -324,9 +301,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--dump") == 0) dump = true;
     else if (std::strncmp(argv[i], "--dump=", 7) == 0) dump_only = argv[i] + 7;
     else if (std::strcmp(argv[i], "--perturb") == 0) perturb = true;
-    else if (std::strncmp(argv[i], "--", 2) == 0) {
-      // ctest passes the common suite flags (--scale=...); the digest has fixed sizes and ignores them.
-    }
+    // Anything else is ignored: ctest passes the common suite flags (--scale=...), and the digest has fixed sizes.
   }
   const bool check_repeat = !perturb;
   std::printf("pavise crossarch digest format %llu\n", static_cast<unsigned long long>(kDigestFormat));

@@ -7,17 +7,6 @@ add_executable(test_crossarch_digest ${PROJECT_SOURCE_DIR}/tests/test_crossarch_
 target_link_libraries(test_crossarch_digest PRIVATE pavise::runtime)
 pavise_target_warnings(test_crossarch_digest)
 pavise_sanitize(test_crossarch_digest)
-# A stage joins the digest once its public header and its source both exist (PAVISE_DIGEST_HAS_<STAGE>); the
-# src/*.cpp glob (CONFIGURE_DEPENDS) reconfigures when a source appears. Entries: <STAGE>:<header>:<source>.
-foreach(_entry QUARTIC:quartic.hpp:quartic.cpp LANDING:landing.hpp:landing.cpp PLANNER:planner.hpp:plan.cpp)
-  string(REPLACE ":" ";" _parts ${_entry})
-  list(GET _parts 0 _stage)
-  list(GET _parts 1 _header)
-  list(GET _parts 2 _source)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/include/pavise/${_header} AND EXISTS ${PROJECT_SOURCE_DIR}/src/${_source})
-    target_compile_definitions(test_crossarch_digest PRIVATE PAVISE_DIGEST_HAS_${_stage})
-  endif()
-endforeach()
 if(CMAKE_CROSSCOMPILING)
   target_link_options(test_crossarch_digest PRIVATE -static)
 endif()

@@ -7,6 +7,7 @@ pavise_add_test(NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
                 LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} LABELS host)
 target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 pavise_add_test(NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
+pavise_add_test(NAME test_hash SOURCES test_hash.cpp LIBS pavise_host LABELS host)
 
 # ---- CTMP preprocessing core on synthetic worlds (toy oracles; no robot) ----------------------------------------
 pavise_add_test(NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)

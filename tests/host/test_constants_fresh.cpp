@@ -30,12 +30,6 @@ TEST(ConstantsFresh, CompiledConstantsCarryTheInputHashes) {
   EXPECT_EQ(pavise::pr2::kConfigHash, pavise_host::fnv1a64(pavise_host::read_file_text(kConfig)));
 }
 
-TEST(ConstantsFresh, Fnv1aKnownValues) {
-  EXPECT_EQ(pavise_host::fnv1a64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(pavise_host::fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
-  EXPECT_EQ(pavise_host::fnv1a64("foobar"), 0x85944171f73967e8ULL);
-}
-
 // Emits from an edited copy of the URDF/config; expects a refusal mentioning `why`.
 void expect_refused(const std::string& from, const std::string& to, const std::string& why, bool in_config = false) {
   std::string urdf = pavise_host::read_file_text(kUrdf);

@@ -20,7 +20,7 @@ add_subdirectory(robot)
 # The collision world alone (FCL, urdfdom, JSON; no runtime), so that the motion-model emitter below never depends on
 # the header it writes.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(pavise_collision STATIC lib/collision_world.cpp)
+add_library(pavise_collision STATIC lib/collision_world.cpp lib/collision_world_load.cpp)
 target_include_directories(pavise_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_compile_definitions(pavise_collision PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pavise_collision PUBLIC Eigen3::Eigen fcl urdfdom::urdfdom_model PRIVATE nlohmann_json::nlohmann_json)
@@ -46,7 +46,8 @@ add_custom_target(regen_motion_model
 
 # Everything the CLI's subcommands share lives in pavise_host (a static library), so tests can link it too.
 file(GLOB PAVISE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
-list(REMOVE_ITEM PAVISE_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/collision_world.cpp)
+list(REMOVE_ITEM PAVISE_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/collision_world.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/lib/collision_world_load.cpp)
 add_library(pavise_host STATIC ${PAVISE_HOST_SOURCES})
 target_include_directories(pavise_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann_json pavise_collision pavise_emit_motion)

@@ -84,10 +84,15 @@ struct GeneratedTable {
   // report
   nlohmann::json stats;
   std::vector<CoverageCell> coverage;
-  double seconds = 0.0;
+  double seconds = 0.0;  //!< wall time of this run [s]: `pavise generate` prints it, no committed file holds it
   //! A Table view of the vectors above (valid while this object lives), for verification and tests.
   pavise::Table view() const;
 };
+
+//! The table's inputs hash (Table::inputs_hash, the banner of gen/table_<name>.cpp): FNV-1a 64 over the config as
+//! to_json() writes it, the URDF, the allowed-collision list, the robot parameters and the generator's version
+//! string. A committed table whose hash differs from this was made from other inputs (tests/host/test_tables_fresh).
+std::uint64_t table_inputs_hash(const GeneratorConfig& config);
 
 //! Runs the whole generation. Throws std::runtime_error on an impossible configuration or a failed proof.
 GeneratedTable generate_table(const GeneratorConfig& config, bool show_progress);
@@ -98,8 +103,5 @@ std::string emit_table_source(const GeneratedTable& t, const std::string& config
 std::string emit_report(const GeneratedTable& t, const std::string& config_path);
 //! gen/table_<name>.coverage.svg: the task-space coverage map.
 std::string emit_coverage_svg(const GeneratedTable& t);
-
-//! The free-angle axis value of the paper lattice for an index [rad].
-double free_angle_of_index(int index);
 
 }  // namespace pavise_host

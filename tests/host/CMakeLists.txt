@@ -7,6 +7,7 @@ pavise_add_test(HOST NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
                 LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} LABELS host)
 target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 pavise_add_test(HOST NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_hash SOURCES test_hash.cpp LIBS pavise_host LABELS host)
 
 # ---- CTMP preprocessing core on synthetic worlds (toy oracles; no robot) ----------------------------------------
 pavise_add_test(HOST NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)
@@ -21,7 +22,9 @@ pavise_add_test(NAME test_motion_check_fcl SOURCES test_motion_check_fcl.cpp LIB
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
 pavise_add_test(HOST NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
 
-# ---- tables: the committed regression patch is what the generator makes now (any thread count) -------------------
+# ---- tables: every committed table's inputs hash is what its config gives now (cheap, seconds); the committed
+# regression patches are what the generator makes now, for any thread count (minutes: the full proof)
+pavise_add_test(HOST NAME test_tables_fresh SOURCES test_tables_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
 
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
@@ -44,3 +47,10 @@ add_test(NAME cli_simulate_short
          COMMAND pavise simulate --throws 12 --table home_070 --quiet --markdown ${CMAKE_CURRENT_BINARY_DIR}/simulate.md
                  --json ${CMAKE_CURRENT_BINARY_DIR}/simulate.json --plots ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_simulate_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\| home_070 \\(0\\.700\\) \\| [0-9]+ \\|")
+
+# ---- every subcommand fails cleanly: bad arguments, missing inputs, unwritable outputs -> a message and a non-zero
+# exit code, never an abort (cli_errors.cmake lists the cases).
+add_test(NAME cli_errors
+         COMMAND ${CMAKE_COMMAND} -DPAVISE=$<TARGET_FILE:pavise> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.cmake)
+set_tests_properties(cli_errors PROPERTIES LABELS host TIMEOUT 600)

@@ -1,6 +1,7 @@
 // gen/pr2_constants.hpp must be exactly what the emitter gives for the committed URDF and config (the URDF is the
 // single source of truth), and the emitter must refuse models the closed-form IK cannot follow.
 #include "emit_constants.hpp"
+#include "hash.hpp"
 
 #include <pavise/gen/pr2_constants.hpp>
 
@@ -27,12 +28,6 @@ TEST(ConstantsFresh, CompiledConstantsCarryTheInputHashes) {
   // The header this test binary was compiled against belongs to the current inputs.
   EXPECT_EQ(pavise::pr2::kUrdfHash, pavise_host::fnv1a64(pavise_host::read_file_text(kUrdf)));
   EXPECT_EQ(pavise::pr2::kConfigHash, pavise_host::fnv1a64(pavise_host::read_file_text(kConfig)));
-}
-
-TEST(ConstantsFresh, Fnv1aKnownValues) {
-  EXPECT_EQ(pavise_host::fnv1a64(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(pavise_host::fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
-  EXPECT_EQ(pavise_host::fnv1a64("foobar"), 0x85944171f73967e8ULL);
 }
 
 // Emits from an edited copy of the URDF/config; expects a refusal mentioning `why`.

@@ -348,10 +348,10 @@ std::vector<PrimitiveInfo> CollisionWorld::primitives() const {
       p.size = b->side;
     } else if (const auto* c = dynamic_cast<const fcl::Cylinder<double>*>(g.shape.get())) {
       p.shape = PrimitiveShape::kCylinder;
-      p.size = Vec3(c->radius, c->radius, c->lz);
+      p.size = collision_internal::Vec3(c->radius, c->radius, c->lz);
     } else if (const auto* sp = dynamic_cast<const fcl::Sphere<double>*>(g.shape.get())) {
       p.shape = PrimitiveShape::kSphere;
-      p.size = Vec3::Constant(sp->radius);
+      p.size = collision_internal::Vec3::Constant(sp->radius);
     } else {
       throw std::runtime_error("collision world: unexpected shape type for " + g.name);
     }

@@ -17,6 +17,7 @@
 
 #include "collision_world.hpp"
 #include "emit_constants.hpp"
+#include "hash.hpp"
 
 namespace pavise_host {
 namespace {

@@ -5,10 +5,9 @@
 // and, for the time-optimal transition, the exact execution time). Candidates are then taken in ascending duration:
 // retime, check the joint range the transition sweeps, run the motion check along it; the first that passes is the
 // earliest arrival among all candidates that can pass. At most kMaxReplanChecks transitions are checked.
+#include <cmath>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
-
-#include <cmath>
 
 namespace pavise {
 namespace {
@@ -81,8 +80,7 @@ std::size_t timed_candidates(const Planner& planner, const LandingPrediction& la
     c.goal = robot::unwrap_toward(start.position, q);
     c.index = static_cast<std::uint8_t>(k);
     ++work->durations;
-    if (minimum_retime_duration(start.position, start.velocity, c.goal, planner.limits(), &c.duration) !=
-        Status::kOk) {
+    if (minimum_retime_duration(start.position, start.velocity, c.goal, planner.limits(), &c.duration) != Status::kOk) {
       continue;
     }
     cands[n++] = c;
@@ -185,15 +183,15 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
       continue;
     }
     ++r.work.motion_checks;
-    const Status checked = check_motion(sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed,
-                                        options.motion, &r.check);
+    const Status checked =
+        check_motion(sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed, options.motion, &r.check);
     r.work.motion.samples += r.check.work.samples;
     r.work.motion.pair_tests += r.check.work.pair_tests;
     r.work.motion.capsule_tests += r.check.work.capsule_tests;
     r.work.motion.exact_tests += r.check.work.exact_tests;
     r.work.motion.gjk_iterations += r.check.work.gjk_iterations;
-    if (checked != Status::kOk) {
-      ++r.work.collision_rejections;
+    if (checked != Status::kOk) {  // kInCollision, or kBudgetExhausted: never an unchecked motion
+      ++(checked == Status::kBudgetExhausted ? r.work.budget_rejections : r.work.collision_rejections);
       continue;
     }
     double fa = 0.0;

@@ -2,16 +2,16 @@
 // transition starts exactly at the splice state, ends at rest at its goal, sweeps only joint values within the soft
 // limits and passes an independent, finer re-check of the motion; the work per call never exceeds its named bounds;
 // no call touches the heap; bad input gets a status.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <pavise/pavise.hpp>
 #include <pavise/tables.hpp>
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdint>
 
 namespace {
 
@@ -69,6 +69,7 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
   Rng rng{pavise_test::seed() ^ 0x5EB1A4ull};
   const std::size_t n = pavise_test::cases(300);
   std::size_t scenarios = 0, accepted = 0, no_safe = 0;
+  std::uint32_t most_samples = 0, most_checks = 0;
   const pavise::JointVector vmax = f.planner.limits().max_velocity;
   for (std::size_t i = 0; i < n * 20 && scenarios < n; ++i) {
     const pavise::ObjectState first = rng.next_throw();
@@ -98,6 +99,16 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     EXPECT_LE(r.work.motion.samples, pavise::kMaxReplanChecks * pavise::kMaxMotionSamples);
     EXPECT_LE(static_cast<std::uint64_t>(r.work.motion.pair_tests),
               static_cast<std::uint64_t>(r.work.motion.samples) * pavise::kMotionPairs);
+    EXPECT_LE(r.work.motion.capsule_tests, r.work.motion.pair_tests);
+    EXPECT_LE(r.work.motion.exact_tests, r.work.motion.capsule_tests);
+    EXPECT_LE(static_cast<std::uint64_t>(r.work.motion.gjk_iterations),
+              static_cast<std::uint64_t>(r.work.motion.exact_tests) * pavise::kMaxGjkIterations);
+    // Every examined transition is accounted for: refused for its range, by the check, over the check's budget,
+    // or the answer (a retime itself never fails from a valid splice state).
+    EXPECT_EQ(r.work.limit_rejections + r.work.motion_checks, r.work.retimes);
+    EXPECT_EQ(r.work.collision_rejections + r.work.budget_rejections + (r.has_plan ? 1u : 0u), r.work.motion_checks);
+    most_samples = std::max(most_samples, r.work.motion.samples);
+    most_checks = std::max(most_checks, r.work.motion_checks);
     if (st == Status::kNoSafeMotion) {
       ++no_safe;
       EXPECT_FALSE(r.has_plan);
@@ -127,6 +138,11 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
       }
     }
     EXPECT_DOUBLE_EQ(r.execution_time, options.reaction_latency + r.trajectory.duration);
+    // The chosen transition's check stayed within its own worst case (motion_sample_bound for its duration and
+    // speed bound), which is within the check's budget.
+    EXPECT_EQ(r.check.status, Status::kOk);
+    EXPECT_LE(r.check.work.samples, r.check.sample_bound);
+    EXPECT_LE(r.check.sample_bound, pavise::kMaxMotionSamples);
     EXPECT_EQ(r.margin, r.arrival_time - r.execution_time);
     // The goal is a covered state of the table for the new landing.
     std::uint32_t region = 0;
@@ -146,8 +162,72 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     EXPECT_LE(f.again.work.retimes, pavise::kMaxReplanChecks);
   }
   EXPECT_GE(scenarios, n / 2);
-  EXPECT_GT(accepted, scenarios / 2) << "accepted " << accepted << " of " << scenarios << ", no safe motion " << no_safe;
-  std::printf("replan: %zu scenarios, %zu accepted, %zu without a safe motion\n", scenarios, accepted, no_safe);
+  EXPECT_GT(accepted, scenarios / 2) << "accepted " << accepted << " of " << scenarios << ", no safe motion "
+                                     << no_safe;
+  std::printf(
+      "replan: %zu scenarios, %zu accepted, %zu without a safe motion; largest work per call: %u motion "
+      "checks (bound %u), %u samples (bound %u)\n",
+      scenarios, accepted, no_safe, most_checks, pavise::kMaxReplanChecks, most_samples,
+      pavise::kMaxReplanChecks * pavise::kMaxMotionSamples);
+}
+
+// Random arm states (positions anywhere within the soft limits, velocities up to 0.9 of the limits): many start in
+// or rush toward a collision, so the fallback to the next-fastest candidate and kNoSafeMotion are exercised. A start
+// that is itself in collision never gets a motion; an accepted one passes the fine re-check.
+TEST(Replan, RandomArmStatesFallBackOrKeepTheCurrentMotion) {
+  Fixture& f = fixture();
+  ASSERT_EQ(f.planner.setup(pavise::default_table()), Status::kOk);
+  Rng rng{pavise_test::seed() ^ 0xA4B17A7Eull};
+  const std::size_t n = pavise_test::cases(400);
+  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
+  const pavise::JointVector vmax = f.planner.limits().max_velocity;
+  std::size_t tried = 0, accepted = 0, after_refusal = 0, no_safe = 0, colliding_starts = 0;
+  for (std::size_t i = 0; i < n * 20 && tried < n; ++i) {
+    const pavise::ObjectState o = rng.next_throw();
+    pavise::ArmState arm;
+    for (int j = 0; j < pavise::kArmJoints; ++j) {
+      arm.position(j) = rng.u(lo(j), hi(j));
+      arm.velocity(j) = rng.u(-0.9, 0.9) * vmax(j);
+    }
+    Status st;
+    {
+      pavise_test::NoHeapScope no_heap;
+      st = f.planner.replan(o, arm, pavise::ReplanOptions{}, &f.replan);
+    }
+    if (f.replan.work.covered == 0) continue;  // nothing to choose from: not this test's subject
+    ++tried;
+    const pavise::Replan& r = f.replan;
+    EXPECT_LE(r.work.motion_checks, pavise::kMaxReplanChecks);
+    EXPECT_EQ(r.work.limit_rejections + r.work.motion_checks, r.work.retimes);
+    const bool start_collides = pavise::check_configuration(arm.position) != Status::kOk;
+    colliding_starts += start_collides;
+    if (start_collides) {
+      EXPECT_FALSE(r.has_plan) << "a motion from a colliding start";
+    }
+    if (st == Status::kNoSafeMotion) {
+      ++no_safe;
+      EXPECT_FALSE(r.has_plan);
+      // It gave up only after examining every covered candidate or kMaxReplanChecks of them.
+      EXPECT_EQ(r.work.retimes, std::min<std::uint32_t>(r.work.durations, pavise::kMaxReplanChecks));
+      continue;
+    }
+    ASSERT_TRUE(st == Status::kOk || st == Status::kLate) << pavise::status_name(st);
+    ++accepted;
+    after_refusal += r.work.retimes > 1;
+    for (double t = 0.0; t <= r.trajectory.duration; t += 0.001) {
+      pavise::TrajectorySample s;
+      ASSERT_EQ(pavise::sample(r.trajectory, t, &s), Status::kOk);
+      ASSERT_EQ(pavise::check_configuration(s.position), Status::kOk) << "state " << i << " t " << t;
+    }
+  }
+  std::printf(
+      "random arm states: %zu with covered goals, %zu accepted (%zu after a refused candidate), %zu without "
+      "a safe motion, %zu starting in collision\n",
+      tried, accepted, after_refusal, no_safe, colliding_starts);
+  EXPECT_GE(tried, n / 2);
+  EXPECT_GT(after_refusal, 0u);  // the fallback ran
+  EXPECT_GT(no_safe, 0u);        // and so did giving up
+  EXPECT_GT(accepted, 0u);
 }
 
 TEST(Replan, BadInputGetsAStatusAndNoPlan) {

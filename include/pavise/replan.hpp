@@ -11,6 +11,7 @@
 //! kMaxReplanChecks transitions retimed and motion-checked (each <= kMaxMotionSamples samples). Heap-free.
 //! Footprint: Replan ~1.3 KiB.
 
+#include <cstdint>
 #include <pavise/ctmp/lattice.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/motion_check.hpp>
@@ -18,8 +19,6 @@
 #include <pavise/status.hpp>
 #include <pavise/trajectory.hpp>
 #include <pavise/types.hpp>
-
-#include <cstdint>
 
 namespace pavise {
 
@@ -51,26 +50,35 @@ Status sample(const CurrentMotion& motion, double t, TrajectorySample* out) noex
 //! rounding step above max_velocity; a splice within this much is taken at the limit (anything more is refused).
 inline constexpr double kSpliceVelocityRounding = 1.0e-12;
 
+//! Clearance cap of the motion checks of a replan [m] (MotionCheckOptions::clearance_cap). Measured on seeded
+//! mid-motion replans of the default table (docs/planner.md, "Replanning"): 0.1 m takes ~24 samples per transition
+//! against ~32 at the check's default 0.05 m, and any larger cap costs more in exact tests per sample than it saves
+//! in samples. The cap changes the work (and rarely which sample raises a false alarm), never the safety of an accepted
+//! transition.
+inline constexpr double kReplanClearanceCap = 0.1;
+
 //! Options of a replan.
 struct ReplanOptions {
   //! [s] the arm goes on following its current motion for this long before the new one takes over (the time the
   //! controller needs to switch); the splice point is on the current motion. In [0, kMaxReactionLatency].
   double reaction_latency = 0.0;
-  MotionCheckOptions motion{};  //!< of the motion check of each transition
+  MotionCheckOptions motion{kReplanClearanceCap};  //!< of the motion check of each transition
 };
 
 //! Work done by one replan: the quantities its worst case counts (tests assert them, not time).
 struct ReplanWork {
-  std::uint32_t candidates = 0;         //!< goal candidates enumerated (<= kMaxCandidates)
-  std::uint32_t lookups = 0;            //!< table lookups
-  std::uint32_t covered = 0;            //!< candidates the table covers
-  std::uint32_t ik_calls = 0;           //!< goal IK solves
-  std::uint32_t durations = 0;          //!< transition durations computed (minimum_retime_duration)
-  std::uint32_t retimes = 0;            //!< transitions retimed (<= kMaxReplanChecks)
-  std::uint32_t limit_rejections = 0;   //!< transitions that would leave the soft joint limits
-  std::uint32_t motion_checks = 0;      //!< transitions motion-checked (<= kMaxReplanChecks)
-  std::uint32_t collision_rejections = 0;  //!< transitions the motion check refused
-  MotionWork motion{};                  //!< summed over the motion checks
+  std::uint32_t candidates = 0;            //!< goal candidates enumerated (<= kMaxCandidates)
+  std::uint32_t lookups = 0;               //!< table lookups
+  std::uint32_t covered = 0;               //!< candidates the table covers
+  std::uint32_t ik_calls = 0;              //!< goal IK solves
+  std::uint32_t durations = 0;             //!< transition durations computed (minimum_retime_duration)
+  std::uint32_t retimes = 0;               //!< transitions retimed (<= kMaxReplanChecks)
+  std::uint32_t limit_rejections = 0;      //!< transitions that would leave the soft joint limits
+  std::uint32_t motion_checks = 0;         //!< transitions motion-checked (<= kMaxReplanChecks)
+  std::uint32_t collision_rejections = 0;  //!< transitions the motion check found in collision (or may be)
+  //! transitions refused unchecked: their worst-case sample count exceeds kMaxMotionSamples (kBudgetExhausted)
+  std::uint32_t budget_rejections = 0;
+  MotionWork motion{};  //!< summed over the motion checks
 };
 
 //! The answer of a replan. Times are measured from the instant of the object state (the replan's "now").
@@ -79,19 +87,19 @@ struct Replan {
   //! none reachable within the limits and the motion check: keep the current motion); the landing statuses;
   //! kNotCovered; kInvalidInput; kNotReady; kTableCorrupt.
   Status status = Status::kInvalidInput;
-  bool has_plan = false;                 //!< kOk or kLate: `trajectory` is a checked motion from `start`
-  LandingPrediction landing{};           //!< filled when the object state was valid
-  LatticeState goal_state{};             //!< the chosen goal cell
-  Pose goal_pose{};                      //!< its shield pose [m]
+  bool has_plan = false;                          //!< kOk or kLate: `trajectory` is a checked motion from `start`
+  LandingPrediction landing{};                    //!< filled when the object state was valid
+  LatticeState goal_state{};                      //!< the chosen goal cell
+  Pose goal_pose{};                               //!< its shield pose [m]
   JointVector goal_joints = JointVector::Zero();  //!< [rad], unwrapped toward the start
-  std::uint8_t candidate = 0;            //!< index of the chosen candidate in candidate order
-  ArmState start{};                      //!< the arm's state where the transition begins
-  double splice_time = 0.0;              //!< [s] when the transition begins (the reaction latency)
-  RetimedTrajectory trajectory{};        //!< start -> goal at rest; its t = 0 is splice_time
-  double execution_time = 0.0;           //!< [s] splice_time + trajectory.duration: the shield is at the goal then
-  double arrival_time = 0.0;             //!< [s] when the object reaches the surface (landing.time)
-  double margin = 0.0;                   //!< [s] arrival_time - execution_time (negative: late)
-  MotionCheckResult check{};             //!< the motion check of the chosen transition
+  std::uint8_t candidate = 0;                     //!< index of the chosen candidate in candidate order
+  ArmState start{};                               //!< the arm's state where the transition begins
+  double splice_time = 0.0;                       //!< [s] when the transition begins (the reaction latency)
+  RetimedTrajectory trajectory{};                 //!< start -> goal at rest; its t = 0 is splice_time
+  double execution_time = 0.0;  //!< [s] splice_time + trajectory.duration: the shield is at the goal then
+  double arrival_time = 0.0;    //!< [s] when the object reaches the surface (landing.time)
+  double margin = 0.0;          //!< [s] arrival_time - execution_time (negative: late)
+  MotionCheckResult check{};    //!< the motion check of the chosen transition
   ReplanWork work{};
 };
 

@@ -1,11 +1,11 @@
 #include "plan_verify.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <functional>
 #include <pavise/kinematics.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/trajectory.hpp>
-
-#include <cmath>
-#include <cstdio>
 
 #include "throws.hpp"
 
@@ -24,6 +24,78 @@ std::string joint_at_time(const char* what, int joint, double t) {
   return buf;
 }
 
+void fail(VerifyResult& r, bool& flag, const std::string& why) {
+  if (flag && r.failure.empty()) r.failure = why;
+  flag = false;
+}
+
+using Sampler = std::function<pavise::Status(double, pavise::TrajectorySample*)>;
+
+// One piece of a motion, t in [0, duration], sampled at k * step (not accumulated, so the last sample is exactly the
+// duration): FCL, limits, and no joint moving further between two samples than its velocity limit allows. Failures
+// are reported at offset + t. `last` gets the final sample. False if the piece cannot be sampled.
+bool check_piece(const CollisionWorld& world, const Sampler& sample, double duration, double offset,
+                 const VerifyOptions& o, VerifyResult& r, pavise::TrajectorySample* last) {
+  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity(),
+                            amax = pavise::robot::moveit_max_acceleration();
+  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
+  pavise::TrajectorySample prev, cur;
+  const std::size_t steps = static_cast<std::size_t>(std::ceil(duration / o.sample_step));
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = std::fmin(static_cast<double>(k) * o.sample_step, duration);
+    if (sample(t, &cur) != pavise::Status::kOk) {
+      fail(r, r.continuous, at_time("trajectory cannot be sampled", offset + t));
+      return false;
+    }
+    ++r.samples;
+    if (r.collision_free && !world.is_valid(cur.position)) fail(r, r.collision_free, at_time("collision", offset + t));
+    for (int j = 0; j < pavise::kArmJoints; ++j) {
+      const bool pos_ok =
+          pavise::robot::is_continuous(j) || (cur.position(j) >= lo(j) - 1e-9 && cur.position(j) <= hi(j) + 1e-9);
+      const bool vel_ok = std::fabs(cur.velocity(j)) <= vmax(j) * (1 + o.limit_slack);
+      const bool acc_ok = std::fabs(cur.acceleration(j)) <= amax(j) * (1 + o.limit_slack);
+      if (!(pos_ok && vel_ok && acc_ok)) fail(r, r.within_limits, joint_at_time("beyond a limit", j, offset + t));
+      const double dt = k == 0 ? 0.0 : t - std::fmin(static_cast<double>(k - 1) * o.sample_step, duration);
+      if (k > 0 && !(std::fabs(cur.position(j) - prev.position(j)) <= vmax(j) * dt * (1 + o.limit_slack) + 1e-12)) {
+        fail(r, r.continuous, joint_at_time("jumps", j, offset + t));
+      }
+    }
+    prev = cur;
+  }
+  *last = prev;
+  return true;
+}
+
+// The block: the shield in configuration q against the object's parabola. The sign change of the distance to the
+// disc plane within 0.3 s of the predicted landing time, found by bisection.
+void check_block(const pavise::ObjectState& object, const pavise::JointVector& q, double landing_time,
+                 const VerifyOptions& o, VerifyResult& r) {
+  pavise::Pose shield;
+  if (pavise::shield_pose(q, &shield) != pavise::Status::kOk) {
+    if (r.failure.empty()) r.failure = "forward kinematics of the final configuration failed";
+    return;
+  }
+  const pavise::Vec3 n = shield.rotation.col(0);
+  auto side = [&](double t) { return n.dot(object_position(object, t) - shield.position); };
+  double a = std::fmax(0.0, landing_time - 0.3), b = landing_time + 0.3;
+  if (!(side(a) * side(b) < 0.0)) {
+    if (r.failure.empty()) r.failure = "the object does not cross the shield plane within 0.3 s of the landing time";
+    return;
+  }
+  for (int k = 0; k < 200; ++k) {  // 0.6 s / 2^200: far below double resolution; the loop ends by count
+    const double m = 0.5 * (a + b);
+    (side(a) * side(m) <= 0.0 ? b : a) = m;
+  }
+  r.crossing_time = 0.5 * (a + b);
+  r.crossing = (object_position(object, r.crossing_time) - shield.position).norm();
+  r.blocks = r.crossing < o.block_radius;
+  if (!r.blocks && r.failure.empty()) {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "the object passes %.4f m from the shield centre", r.crossing);
+    r.failure = buf;
+  }
+}
+
 }  // namespace
 
 CollisionWorldOptions verification_world_options(const VerifyOptions& o) {
@@ -40,73 +112,60 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
     r.failure = "no trajectory";
     return r;
   }
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity(), amax = pavise::robot::moveit_max_acceleration();
-  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
   r.collision_free = r.within_limits = r.continuous = true;
-  pavise::TrajectorySample prev, cur;
-  if (pavise::sample(tr, 0.0, &prev) != pavise::Status::kOk) {
-    r.failure = "trajectory cannot be sampled at t = 0";
-    r.collision_free = r.within_limits = r.continuous = false;
+  pavise::TrajectorySample last;
+  const Sampler s = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(tr, t, out); };
+  if (!check_piece(world, s, tr.duration, 0.0, o, r, &last)) {
+    r.collision_free = r.within_limits = false;
     return r;
   }
-  // Sample k at t = k * step (not accumulated, so the last sample is exactly the duration).
-  const std::size_t steps = static_cast<std::size_t>(std::ceil(tr.duration / o.sample_step));
-  for (std::size_t k = 0; k <= steps; ++k) {
-    const double t = std::fmin(static_cast<double>(k) * o.sample_step, tr.duration);
-    if (pavise::sample(tr, t, &cur) != pavise::Status::kOk) {
-      r.continuous = false;
-      if (r.failure.empty()) r.failure = at_time("trajectory cannot be sampled", t);
-      break;
-    }
-    ++r.samples;
-    if (r.collision_free && !world.is_valid(cur.position)) {
-      r.collision_free = false;
-      if (r.failure.empty()) r.failure = at_time("collision", t);
-    }
-    for (int j = 0; j < pavise::kArmJoints; ++j) {
-      const bool pos_ok = pavise::robot::is_continuous(j) || (cur.position(j) >= lo(j) - 1e-9 && cur.position(j) <= hi(j) + 1e-9);
-      const bool vel_ok = std::fabs(cur.velocity(j)) <= vmax(j) * (1 + o.limit_slack);
-      const bool acc_ok = std::fabs(cur.acceleration(j)) <= amax(j) * (1 + o.limit_slack);
-      if (!(pos_ok && vel_ok && acc_ok)) {
-        if (r.within_limits && r.failure.empty()) r.failure = joint_at_time("beyond a limit", j, t);
-        r.within_limits = false;
-      }
-      // Continuity: no joint moves further between two samples than its velocity limit allows.
-      const double dt = k == 0 ? 0.0 : t - std::fmin(static_cast<double>(k - 1) * o.sample_step, tr.duration);
-      if (!(std::fabs(cur.position(j) - prev.position(j)) <= vmax(j) * dt * (1 + o.limit_slack) + 1e-12)) {
-        if (r.continuous && r.failure.empty()) r.failure = joint_at_time("jumps", j, t);
-        r.continuous = false;
-      }
-    }
-    prev = cur;
-  }
-  // The block: the shield where the trajectory ends (FK of its last sample) against the object's parabola. Find the
-  // sign change of the distance to the disc plane near the predicted landing time, by bisection.
-  pavise::Pose shield;
-  if (pavise::shield_pose(prev.position, &shield) != pavise::Status::kOk) {
-    if (r.failure.empty()) r.failure = "forward kinematics of the final configuration failed";
+  check_block(object, last.position, plan.landing.time, o, r);
+  r.ok = r.collision_free && r.within_limits && r.continuous && r.blocks;
+  return r;
+}
+
+VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectState& object,
+                           const pavise::CurrentMotion& current, double elapsed, const pavise::Replan& replan,
+                           const VerifyOptions& o) {
+  VerifyResult r;
+  const pavise::RetimedTrajectory& tr = replan.trajectory;
+  if (!replan.has_plan || !tr.valid || !(tr.duration >= 0.0) || !(o.sample_step > 0.0) || !(elapsed >= 0.0) ||
+      !(replan.splice_time >= 0.0)) {
+    r.failure = "no transition";
     return r;
   }
-  const pavise::Vec3 n = shield.rotation.col(0);
-  auto side = [&](double t) { return n.dot(object_position(object, t) - shield.position); };
-  double a = std::fmax(0.0, plan.landing.time - 0.3), b = plan.landing.time + 0.3;
-  if (!(side(a) * side(b) < 0.0)) {
-    if (r.failure.empty()) r.failure = "the object does not cross the shield plane within 0.3 s of the landing time";
-    r.ok = false;
+  r.collision_free = r.within_limits = r.continuous = true;
+  const double splice = elapsed + replan.splice_time;  // on the current motion's clock
+  // Piece 1: the current motion from its start to the splice.
+  pavise::TrajectorySample before, after, last;
+  const Sampler s1 = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(current, t, out); };
+  if (!check_piece(world, s1, splice, 0.0, o, r, &before)) {
+    r.collision_free = r.within_limits = false;
     return r;
   }
-  for (int k = 0; k < 200; ++k) {  // 0.6 s / 2^200: far below double resolution; the loop ends by count
-    const double m = 0.5 * (a + b);
-    (side(a) * side(m) <= 0.0 ? b : a) = m;
+  // The splice: the transition starts where and as fast as the current motion is there.
+  if (pavise::sample(tr, 0.0, &after) != pavise::Status::kOk) {
+    fail(r, r.continuous, "the transition cannot be sampled at its start");
+    return r;
   }
-  r.crossing_time = 0.5 * (a + b);
-  r.crossing = (object_position(object, r.crossing_time) - shield.position).norm();
-  r.blocks = r.crossing < o.block_radius;
-  if (!r.blocks && r.failure.empty()) {
-    char buf[120];
-    std::snprintf(buf, sizeof buf, "the object passes %.4f m from the shield centre", r.crossing);
-    r.failure = buf;
+  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  for (int j = 0; j < pavise::kArmJoints; ++j) {
+    const double dq = std::fabs(after.position(j) - before.position(j));
+    const double dv = std::fabs(after.velocity(j) - before.velocity(j));
+    r.splice_position_jump = std::fmax(r.splice_position_jump, dq);
+    r.splice_velocity_jump = std::fmax(r.splice_velocity_jump, dv);
+    if (!(dq <= o.splice_position_tolerance))
+      fail(r, r.continuous, joint_at_time("position jumps at the splice", j, splice));
+    if (!(dv <= o.limit_slack * vmax(j)))
+      fail(r, r.continuous, joint_at_time("velocity jumps at the splice", j, splice));
   }
+  // Piece 2: the transition, to its goal at rest.
+  const Sampler s2 = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(tr, t, out); };
+  if (!check_piece(world, s2, tr.duration, splice, o, r, &last)) {
+    r.collision_free = r.within_limits = false;
+    return r;
+  }
+  check_block(object, last.position, replan.landing.time, o, r);
   r.ok = r.collision_free && r.within_limits && r.continuous && r.blocks;
   return r;
 }

@@ -1,11 +1,12 @@
 #pragma once
 // Independent verification of a plan (issue 6), not by the planner's own checks: the timed trajectory sampled
 // densely is checked with FCL on the real geometry plus a small margin, against the joint position, velocity and
-// acceleration limits and for continuity, and the object's parabola must cross the final shield disc. Host only.
+// acceleration limits and for continuity, and the object's parabola must cross the final shield disc. The same for a
+// spliced motion (a replan): the current motion up to the splice, then the replan's transition, with position and
+// velocity continuous at the splice, and the disc across the new object estimate's path. Host only.
+#include <cstddef>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
-
-#include <cstddef>
 #include <string>
 
 #include "collision_world.hpp"
@@ -20,6 +21,9 @@ struct VerifyOptions {
   double padding = -0.0075;
   //! Relative slack on the velocity and acceleration limits (rounding only).
   double limit_slack = 1e-9;
+  //! Splice continuity: the transition starts within this of the current motion's position [rad] (rounding only)
+  //! and within limit_slack * max_velocity of its velocity.
+  double splice_position_tolerance = 1e-12;
   //! The object must cross the disc plane within this distance of the shield centre [m] (the disc radius).
   double block_radius = pavise::robot::kShieldRadius;
 };
@@ -28,10 +32,12 @@ struct VerifyOptions {
 struct VerifyResult {
   bool ok = false;
   bool collision_free = false, within_limits = false, continuous = false, blocks = false;
-  std::size_t samples = 0;      //!< trajectory samples checked with FCL
-  double crossing = 0.0;        //!< distance from the shield centre where the object crosses the disc plane [m]
-  double crossing_time = 0.0;   //!< [s]
-  std::string failure;          //!< the first failed check, readable ("" when ok)
+  std::size_t samples = 0;  //!< trajectory samples checked with FCL
+  //! Spliced motions: the largest |jump| of a joint's position [rad] and velocity [rad/s] at the splice.
+  double splice_position_jump = 0.0, splice_velocity_jump = 0.0;
+  double crossing = 0.0;       //!< distance from the shield centre where the object crosses the disc plane [m]
+  double crossing_time = 0.0;  //!< [s]
+  std::string failure;         //!< the first failed check, readable ("" when ok)
 };
 
 //! The FCL world the verification uses (built once; constructing it parses the URDF).
@@ -40,5 +46,14 @@ CollisionWorldOptions verification_world_options(const VerifyOptions& o = {});
 //! Verifies one plan for the object state it was made for. A plan without a trajectory fails with a reason.
 VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState& object, const pavise::Plan& plan,
                          const VerifyOptions& o = {});
+
+//! Verifies a spliced motion: the arm follows `current` from its start until `elapsed` + replan.splice_time (the
+//! splice), then replan.trajectory. `object` is the estimate the replan was made for, at `elapsed` on the current
+//! motion's clock (the replan's "now"). Every check of verify_plan over both pieces (FCL every sample_step, limits,
+//! no jumps inside a piece), position and velocity continuity at the splice, and the disc of the transition's final
+//! configuration across the path of `object`. A replan without a plan fails with a reason.
+VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectState& object,
+                           const pavise::CurrentMotion& current, double elapsed, const pavise::Replan& replan,
+                           const VerifyOptions& o = {});
 
 }  // namespace pavise_host

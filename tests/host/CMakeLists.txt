@@ -40,3 +40,12 @@ add_test(NAME cli_simulate_short
          COMMAND pavise simulate --throws 12 --table home_070 --quiet --markdown ${CMAKE_CURRENT_BINARY_DIR}/simulate.md
                  --json ${CMAKE_CURRENT_BINARY_DIR}/simulate.json --plots ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_simulate_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\| home_070 \\(0\\.700\\) \\| [0-9]+ \\|")
+
+# ---- independent verification of replans: spliced motions (current plan to the splice, then the transition) --------
+pavise_add_test(HOST NAME test_replan_verification SOURCES test_replan_verification.cpp LIBS pavise_host LABELS host)
+
+# ---- `pavise plan` / `pavise replan` JSON (samples every 10 ms), checked by a script without the library ----------
+add_test(NAME cli_replan
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_replan_cli.py --pavise $<TARGET_FILE:pavise>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/cli_replan)
+set_tests_properties(cli_replan PROPERTIES LABELS host)

@@ -31,3 +31,5 @@ pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws=
 # Retiming from a moving state: per-call p50/p99/max pass + Google Benchmarks (bar: <= 2 us per 7-joint retime).
 pavise_add_benchmark(NAME bench_retiming SOURCES bench_retiming.cpp
                      SMOKE_ARGS --states=64 --rounds=1 --benchmark_min_time=0.001)
+# Planner::replan latency p50/p99/max over seeded mid-motion scenarios, with outcomes and the largest counted work.
+pavise_add_benchmark(NAME bench_replan SOURCES bench_replan.cpp SMOKE_ARGS --scenarios=200)

@@ -30,6 +30,11 @@
 #include <pavise/retiming.hpp>
 #include <pavise/robot.hpp>
 #endif
+#if defined(PAVISE_DIGEST_HAS_REPLAN)
+#include <pavise/planner.hpp>
+#include <pavise/replan.hpp>
+#include <pavise/tables.hpp>
+#endif
 
 #include <cmath>
 #include <cstdint>
@@ -74,8 +79,9 @@ class Recorder {
       v ^= 1u;
       *perturb_ = false;
     }
-    if (dump_) std::printf("  %s #%llu %c %016llx\n", section_, static_cast<unsigned long long>(count_), tag,
-                           static_cast<unsigned long long>(v));
+    if (dump_)
+      std::printf("  %s #%llu %c %016llx\n", section_, static_cast<unsigned long long>(count_), tag,
+                  static_cast<unsigned long long>(v));
     for (int i = 0; i < 8; ++i) mix(static_cast<std::uint8_t>(v >> (8 * i)));
     ++count_;
   }
@@ -158,8 +164,8 @@ void section_quartic(Recorder& r) {
     const int kind = static_cast<int>(rng.next() % 5);
     double z[4];
     for (double& v : z) v = rng.uniform(-10.0, 10.0);
-    if (kind == 1) z[1] = z[0] * (1.0 + 1e-9 * rng.unit());                      // cluster
-    if (kind == 2) z[1] = z[0];                                                  // double root
+    if (kind == 1) z[1] = z[0] * (1.0 + 1e-9 * rng.unit());  // cluster
+    if (kind == 2) z[1] = z[0];                              // double root
     if (kind == 3) {
       for (int k = 0; k < 4; ++k) z[k] *= static_cast<double>(1ull << (12 * k));  // spread over ~11 decades
     }
@@ -168,8 +174,8 @@ void section_quartic(Recorder& r) {
     if (kind == 4 || (i % 7) == 0) {
       // Complex pair (re +- i im) times two real roots.
       const double re = z[0], im = std::abs(z[1]) + 0.25;
-      const double q0 = re * re + im * im, q1 = -2.0 * re;     // t^2 + q1 t + q0
-      const double s1 = -(z[2] + z[3]), s0 = z[2] * z[3];      // t^2 + s1 t + s0
+      const double q0 = re * re + im * im, q1 = -2.0 * re;  // t^2 + q1 t + q0
+      const double s1 = -(z[2] + z[3]), s0 = z[2] * z[3];   // t^2 + s1 t + s0
       a4 = 1.0;
       a3 = q1 + s1;
       a2 = q0 + q1 * s1 + s0;
@@ -359,6 +365,90 @@ void section_retiming(Recorder& r) {
 }
 #endif
 
+#if defined(PAVISE_DIGEST_HAS_REPLAN)
+// Replans from seeded mid-motion states on the default table: a §IV throw and its plan, a splice during its motion
+// after a reaction latency, and a second estimate (the object on its parabola then, its velocity perturbed by up
+// to 0.3 m/s per axis); then a replan of that replan 20 ms later. Status, choice, splice state, every phase of the
+// transition, times, the motion check's result and the counted work (the sample times follow the clearances, so
+// the counts expose any difference in the check's arithmetic).
+void record_replan(Recorder& r, const pavise::Replan& p) {
+  r.add(p.status);
+  r.add(p.has_plan);
+  r.add(p.landing.time);
+  r.add(p.landing.point);
+  r.add(static_cast<std::int64_t>(p.work.candidates));
+  r.add(static_cast<std::int64_t>(p.work.covered));
+  r.add(static_cast<std::int64_t>(p.work.retimes));
+  r.add(static_cast<std::int64_t>(p.work.limit_rejections));
+  r.add(static_cast<std::int64_t>(p.work.motion_checks));
+  r.add(static_cast<std::int64_t>(p.work.collision_rejections));
+  r.add(static_cast<std::int64_t>(p.work.budget_rejections));
+  r.add(static_cast<std::int64_t>(p.work.motion.samples));
+  r.add(static_cast<std::int64_t>(p.work.motion.capsule_tests));
+  r.add(static_cast<std::int64_t>(p.work.motion.exact_tests));
+  r.add(static_cast<std::int64_t>(p.work.motion.gjk_iterations));
+  if (!p.has_plan) return;
+  r.add(static_cast<std::int64_t>(p.goal_state.key()));
+  r.add(static_cast<std::int64_t>(p.candidate));
+  for (int j = 0; j < pavise::kArmJoints; ++j) {
+    r.add(p.start.position(j));
+    r.add(p.start.velocity(j));
+    r.add(p.goal_joints(j));
+    for (const pavise::RetimePhase& ph : p.trajectory.phases[static_cast<std::size_t>(j)]) {
+      r.add(ph.begin);
+      r.add(ph.position);
+      r.add(ph.velocity);
+      r.add(ph.acceleration);
+    }
+  }
+  r.add(p.trajectory.duration);
+  r.add(p.execution_time);
+  r.add(p.margin);
+  r.add(p.check.min_clearance);
+  r.add(p.check.speed_bound);
+  r.add(static_cast<std::int64_t>(p.check.sample_bound));
+}
+
+void section_replan(Recorder& r) {
+  Rng rng(0x5245504C414E2121ull);
+  static pavise::Planner planner;
+  static pavise::Plan plan;
+  static pavise::Replan replan, again;
+  r.add(planner.setup(pavise::default_table()));
+  for (int i = 0; i < 300; ++i) {
+    const double az = rng.uniform(-0.4, 0.0), speed = rng.uniform(3.0, 8.0), h = rng.uniform(0.4, 1.6);
+    const double pitch = rng.uniform(-50.0, 50.0) * 3.14159265358979323846 / 180.0;
+    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+    const double rho = -b + std::sqrt(b * b - c), T = (8.0 - rho) / speed, g = pavise::kGravity;
+    const double vz0 = speed * std::tan(pitch) + g * T;
+    pavise::ObjectState first;
+    first.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+    first.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+    const double fraction = rng.uniform(0.0, 1.0), latency = rng.uniform(0.0, 0.05);
+    const pavise::Vec3 dv = rng.box(pavise::Vec3(-0.3, -0.3, -0.3), pavise::Vec3(0.3, 0.3, 0.3));
+    r.add(planner.plan(first, &plan));
+    if (!plan.has_plan) continue;
+    const double elapsed = fraction * plan.execution_time;
+    pavise::ObjectState second;
+    second.position = first.position + first.velocity * elapsed + pavise::Vec3(0.0, 0.0, -0.5 * g * elapsed * elapsed);
+    second.velocity = first.velocity + pavise::Vec3(0.0, 0.0, -g * elapsed) + dv;
+    pavise::ReplanOptions options;
+    options.reaction_latency = latency;
+    r.add(planner.replan(second, pavise::CurrentMotion{&plan.trajectory, nullptr}, elapsed, options, &replan));
+    record_replan(r, replan);
+    if (!replan.has_plan || latency > 0.02) continue;
+    pavise::ObjectState later;
+    later.position = second.position + second.velocity * 0.02 + pavise::Vec3(0.0, 0.0, -0.5 * g * 0.02 * 0.02);
+    later.velocity = second.velocity + pavise::Vec3(0.0, 0.0, -g * 0.02);
+    r.add(planner.replan(later, pavise::CurrentMotion{nullptr, &replan.trajectory}, 0.02 - latency,
+                         pavise::ReplanOptions{}, &again));
+    record_replan(r, again);
+  }
+}
+#endif
+
 struct Section {
   const char* name;
   void (*run)(Recorder&);
@@ -379,6 +469,9 @@ constexpr Section kSections[] = {
 #if defined(PAVISE_DIGEST_HAS_RETIMING)
     {"retiming", section_retiming},
 #endif
+#if defined(PAVISE_DIGEST_HAS_REPLAN)
+    {"replan", section_replan},
+#endif
 };
 
 constexpr std::uint64_t kDigestFormat = 1;  // bump when the output format (not the sections) changes
@@ -390,9 +483,12 @@ int main(int argc, char** argv) {
   const char* dump_only = nullptr;  // --dump=<section>: dump that section only
   bool perturb = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--dump") == 0) dump = true;
-    else if (std::strncmp(argv[i], "--dump=", 7) == 0) dump_only = argv[i] + 7;
-    else if (std::strcmp(argv[i], "--perturb") == 0) perturb = true;
+    if (std::strcmp(argv[i], "--dump") == 0)
+      dump = true;
+    else if (std::strncmp(argv[i], "--dump=", 7) == 0)
+      dump_only = argv[i] + 7;
+    else if (std::strcmp(argv[i], "--perturb") == 0)
+      perturb = true;
     else if (std::strncmp(argv[i], "--", 2) == 0) {
       // ctest passes the common suite flags (--scale=...); the digest has fixed sizes and ignores them.
     }

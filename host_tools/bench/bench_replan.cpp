@@ -3,8 +3,9 @@
 // transition) over seeded mid-motion scenarios (host_tools/lib/replan_scenarios.hpp: a §IV throw and its plan, a
 // splice during its motion, a second estimate landing up to 0.3 m away), with the outcomes and the largest counted
 // work per call next to its bound.
-// Usage: bench_replan [--scenarios=N] [--seed=S] [--table=NAME] [--rounds=R] (R passes over the scenarios, for
-// profiling; the figures are over every call)
+// Usage: bench_replan [--scenarios=N] [--seed=S] [--table=NAME] [--rounds=R] [--cap=METRES]
+// (R passes over the scenarios, for profiling: the figures are over every call; --cap overrides the replan's
+// clearance cap, for comparisons)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string table_name;
   std::size_t rounds = 1;
-  double cap = pavise::MotionCheckOptions{}.clearance_cap;
+  double cap = pavise::ReplanOptions{}.motion.clearance_cap;  // --cap=X overrides kReplanClearanceCap
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--scenarios=", 12) == 0)
       n = std::strtoull(argv[i] + 12, nullptr, 10);
@@ -64,7 +65,8 @@ int main(int argc, char** argv) {
     else if (std::strncmp(argv[i], "--cap=", 6) == 0)
       cap = std::strtod(argv[i] + 6, nullptr);
     else {
-      std::fprintf(stderr, "usage: bench_replan [--scenarios=N] [--seed=S] [--table=NAME] [--rounds=R]\n");
+      std::fprintf(stderr,
+                   "usage: bench_replan [--scenarios=N] [--seed=S] [--table=NAME] [--rounds=R] [--cap=METRES]\n");
       return 2;
     }
   }

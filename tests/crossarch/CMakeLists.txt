@@ -10,7 +10,7 @@ pavise_sanitize(test_crossarch_digest)
 # A stage joins the digest once its public header and its source both exist (PAVISE_DIGEST_HAS_<STAGE>); the
 # src/*.cpp glob (CONFIGURE_DEPENDS) reconfigures when a source appears. Entries: <STAGE>:<header>:<source>.
 foreach(_entry QUARTIC:quartic.hpp:quartic.cpp LANDING:landing.hpp:landing.cpp PLANNER:planner.hpp:plan.cpp
-               RETIMING:retiming.hpp:retiming.cpp)
+               RETIMING:retiming.hpp:retiming.cpp REPLAN:replan.hpp:replan.cpp)
   string(REPLACE ":" ";" _parts ${_entry})
   list(GET _parts 0 _stage)
   list(GET _parts 1 _header)

@@ -16,6 +16,7 @@
 #include <pavise/status.hpp>
 #include <pavise/tables.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "replan_scenarios.hpp"
@@ -37,6 +38,13 @@ Stats summarise(std::vector<double> v) {
   for (double x : v) sum += x;
   s.mean = sum / static_cast<double>(v.size());
   return s;
+}
+
+pavise::Status transition_positions(const void* context, double t, pavise::JointVector* q) noexcept {
+  pavise::TrajectorySample s;
+  const pavise::Status st = pavise::sample(*static_cast<const pavise::RetimedTrajectory*>(context), t, &s);
+  *q = s.position;
+  return st;
 }
 
 struct Scenario {
@@ -105,7 +113,7 @@ int main(int argc, char** argv) {
                    scenarios[i].options, &r);
   }
 
-  std::vector<double> all, accepted_us;
+  std::vector<double> all, accepted_us, check_us, per_sample_us;
   all.reserve(n * rounds);
   std::map<std::string, std::size_t> outcomes;
   pavise::ReplanWork most;  // the largest value of each counter over all calls
@@ -114,7 +122,15 @@ int main(int argc, char** argv) {
   std::size_t by_checks[pavise::kMaxReplanChecks + 1] = {};
   double worst_us = 0.0;
   std::size_t worst_index = 0;
+  // Linux throttles real-time tasks to 95 % of each second by default (sched_rt_runtime_us): under chrt -f a run
+  // longer than that would see 50 ms pauses inside timed calls. Pausing 60 ms after every 0.4 s of work avoids it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));  // after making the scenarios and the warm-up
+  auto busy_since = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < n * rounds; ++k) {
+    if (std::chrono::steady_clock::now() - busy_since > std::chrono::milliseconds(400)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(60));
+      busy_since = std::chrono::steady_clock::now();
+    }
     const std::size_t i = k % n;
     const Scenario& s = scenarios[i];
     const pavise::CurrentMotion motion{&current[i], nullptr};
@@ -123,7 +139,17 @@ int main(int argc, char** argv) {
     const auto t1 = std::chrono::steady_clock::now();
     const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     all.push_back(us);
-    if (r.has_plan) accepted_us.push_back(us);
+    if (r.has_plan) {
+      accepted_us.push_back(us);
+      // The chosen transition's motion check again, alone (untimed by the figures above): its share of the call.
+      pavise::MotionCheckResult check;
+      const auto c0 = std::chrono::steady_clock::now();
+      pavise::check_motion(&transition_positions, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed,
+                           s.options.motion, &check);
+      const double cus = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
+      check_us.push_back(cus);
+      per_sample_us.push_back(cus / check.work.samples);
+    }
     if (us > worst_us) {
       worst_us = us;
       worst_index = i;
@@ -162,6 +188,9 @@ int main(int argc, char** argv) {
   std::printf("\n%-34s %10s %10s %10s %10s\n", "replan latency [us]", "p50", "p99", "max", "mean");
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "all calls", a.p50, a.p99, a.max, a.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "calls with a replan", b.p50, b.p99, b.max, b.mean);
+  const Stats c = summarise(check_us), d = summarise(per_sample_us);
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "  its chosen transition's check", c.p50, c.p99, c.max, c.mean);
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "  that check per sample", d.p50, d.p99, d.max, d.mean);
   std::printf("slowest call: scenario %zu\n", worst_index);
   const double calls = static_cast<double>(all.size());
   std::printf("mean work per call: motion checks %.2f, samples %.1f, capsule tests %.1f, exact tests %.1f\n",

@@ -5,6 +5,8 @@
 // and, for the time-optimal transition, the exact execution time). Candidates are then taken in ascending duration:
 // retime, check the joint range the transition sweeps, run the motion check along it; the first that passes is the
 // earliest arrival among all candidates that can pass. At most kMaxReplanChecks transitions are checked.
+// Only (duration, index) is kept per candidate: an examined one's goal IK is solved again (<= kMaxReplanChecks
+// more IK calls, deterministic, so the same joints), which keeps ~3 KiB of goal joints off the stack.
 #include <cmath>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
@@ -13,10 +15,8 @@ namespace pavise {
 namespace {
 
 struct Candidate {
-  LatticeState state{};
-  JointVector goal = JointVector::Zero();  // [rad] unwrapped toward the splice position
-  double duration = 0.0;                   // [s] time-optimal transition
-  std::uint8_t index = 0;                  // position in candidate order
+  double duration = 0.0;   // [s] time-optimal transition
+  std::uint8_t index = 0;  // position in candidate order (into the candidate states)
 };
 
 void reset(Replan& r) noexcept {
@@ -59,11 +59,20 @@ Status transition_positions(const void* context, double t, JointVector* q) noexc
   return st;
 }
 
-// Stage 1: covered candidates with their goal IK and transition durations, in candidate order.
+// The goal joints of a candidate state, unwrapped toward the splice position (the one IK rule of the tables).
+Status goal_joints(const Table& table, const LatticeState& state, const JointVector& from, JointVector* goal,
+                   ReplanWork* work) noexcept {
+  JointVector q;
+  ++work->ik_calls;
+  const Status st = state_joints(table.spec, state, &q);  // kOk for every covered state of a valid table
+  if (st == Status::kOk) *goal = robot::unwrap_toward(from, q);
+  return st;
+}
+
+// Stage 1: the candidate states, and for the covered ones their transition durations, in candidate order.
 std::size_t timed_candidates(const Planner& planner, const LandingPrediction& landing, const ArmState& start,
-                             Candidate* cands, ReplanWork* work) noexcept {
+                             LatticeState* states, Candidate* cands, ReplanWork* work) noexcept {
   const Table& table = *planner.table();
-  LatticeState states[kMaxCandidates];
   const std::size_t n_states = planner.goal_candidates(landing, states, kMaxCandidates);
   work->candidates = static_cast<std::uint32_t>(n_states);
   std::size_t n = 0;
@@ -72,15 +81,12 @@ std::size_t timed_candidates(const Planner& planner, const LandingPrediction& la
     std::uint32_t region = 0;
     if (table_lookup(table, states[k], &region) != Status::kOk) continue;
     ++work->covered;
-    JointVector q;
-    ++work->ik_calls;
-    if (state_joints(table.spec, states[k], &q) != Status::kOk) continue;  // not for a valid table
+    JointVector goal;
+    if (goal_joints(table, states[k], start.position, &goal, work) != Status::kOk) continue;
     Candidate c;
-    c.state = states[k];
-    c.goal = robot::unwrap_toward(start.position, q);
     c.index = static_cast<std::uint8_t>(k);
     ++work->durations;
-    if (minimum_retime_duration(start.position, start.velocity, c.goal, planner.limits(), &c.duration) != Status::kOk) {
+    if (minimum_retime_duration(start.position, start.velocity, goal, planner.limits(), &c.duration) != Status::kOk) {
       continue;
     }
     cands[n++] = c;
@@ -168,16 +174,20 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   r.start = start;
   r.splice_time = latency;
 
+  LatticeState states[kMaxCandidates];
   Candidate cands[kMaxCandidates];
-  const std::size_t n = timed_candidates(*this, r.landing, start, cands, &r.work);
+  const std::size_t n = timed_candidates(*this, r.landing, start, states, cands, &r.work);
   if (r.work.covered == 0) return r.status = Status::kNotCovered;
   order_by_duration(cands, n);
 
   const MotionSampler sampler = &transition_positions;
   for (std::size_t k = 0; k < n && r.work.retimes < kMaxReplanChecks; ++k) {  // bounded: kMaxReplanChecks
     const Candidate& c = cands[k];
+    const LatticeState& state = states[c.index];
+    JointVector goal;
+    if (goal_joints(*table_, state, start.position, &goal, &r.work) != Status::kOk) continue;  // never: solved above
     ++r.work.retimes;
-    if (retime(start.position, start.velocity, c.goal, limits_, &r.trajectory) != Status::kOk) continue;
+    if (retime(start.position, start.velocity, goal, limits_, &r.trajectory) != Status::kOk) continue;
     if (!sweeps_within_limits(r.trajectory)) {
       ++r.work.limit_rejections;
       continue;
@@ -195,9 +205,9 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
       continue;
     }
     double fa = 0.0;
-    state_to_pose(table_->spec, c.state, &r.goal_pose, &fa);
-    r.goal_state = c.state;
-    r.goal_joints = c.goal;
+    state_to_pose(table_->spec, state, &r.goal_pose, &fa);
+    r.goal_state = state;
+    r.goal_joints = goal;
     r.candidate = c.index;
     r.has_plan = true;
     r.execution_time = latency + r.trajectory.duration;

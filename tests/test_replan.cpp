@@ -92,7 +92,8 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     // Work bounds, whatever the outcome.
     EXPECT_LE(r.work.candidates, pavise::kMaxCandidates);
     EXPECT_LE(r.work.lookups, pavise::kMaxCandidates);
-    EXPECT_LE(r.work.ik_calls, pavise::kMaxCandidates);
+    EXPECT_LE(r.work.ik_calls, pavise::kMaxCandidates + pavise::kMaxReplanChecks);
+    EXPECT_EQ(r.work.ik_calls, r.work.covered + r.work.retimes);  // each examined goal's IK solved once more
     EXPECT_LE(r.work.durations, pavise::kMaxCandidates);
     EXPECT_LE(r.work.retimes, pavise::kMaxReplanChecks);
     EXPECT_LE(r.work.motion_checks, pavise::kMaxReplanChecks);

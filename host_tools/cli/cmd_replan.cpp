@@ -55,7 +55,7 @@ int run_replan(const ReplanCliOptions& o) {
   std::istream& in = o.input == "-" ? std::cin : file;
   pavise::ReplanOptions options;
   options.reaction_latency = o.latency;
-  static pavise::Replan replan;  // ~1.3 KiB: not on the stack of a CLI loop
+  static pavise::Replan replan;  // 1.5 KiB: not on the stack of a CLI loop
   std::string line;
   std::size_t lineno = 0;
   while (std::getline(in, line)) {

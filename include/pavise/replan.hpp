@@ -8,8 +8,9 @@
 //! so (kNoSafeMotion) and the caller keeps its current motion: replan never returns an unchecked motion.
 //!
 //! Work per call: <= kMaxCandidates lookups, goal IK calls and transition durations, then at most
-//! kMaxReplanChecks transitions retimed and motion-checked (each <= kMaxMotionSamples samples). Heap-free.
-//! Footprint: Replan ~1.3 KiB.
+//! kMaxReplanChecks transitions retimed and motion-checked (each <= kMaxMotionSamples samples; each examined goal's
+//! IK is solved once more: <= kMaxCandidates + kMaxReplanChecks IK calls in all). Heap-free.
+//! Footprint: Replan 1.5 KiB; Planner::replan ~2.9 KiB of stack (x86-64), plus the motion check's own.
 
 #include <cstdint>
 #include <pavise/ctmp/lattice.hpp>
@@ -70,7 +71,7 @@ struct ReplanWork {
   std::uint32_t candidates = 0;            //!< goal candidates enumerated (<= kMaxCandidates)
   std::uint32_t lookups = 0;               //!< table lookups
   std::uint32_t covered = 0;               //!< candidates the table covers
-  std::uint32_t ik_calls = 0;              //!< goal IK solves
+  std::uint32_t ik_calls = 0;              //!< goal IK solves (<= kMaxCandidates + kMaxReplanChecks)
   std::uint32_t durations = 0;             //!< transition durations computed (minimum_retime_duration)
   std::uint32_t retimes = 0;               //!< transitions retimed (<= kMaxReplanChecks)
   std::uint32_t limit_rejections = 0;      //!< transitions that would leave the soft joint limits

@@ -80,7 +80,9 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     pavise::ReplanOptions options;
     options.reaction_latency = rng.u(0.0, 0.05);
     pavise::ObjectState second = advance(first, elapsed);
-    second.velocity += pavise::Vec3(rng.u(-0.3, 0.3), rng.u(-0.3, 0.3), rng.u(-0.3, 0.3));
+    // Drawn one by one: the evaluation order of a call's arguments differs between compilers and targets.
+    const double dvx = rng.u(-0.3, 0.3), dvy = rng.u(-0.3, 0.3), dvz = rng.u(-0.3, 0.3);
+    second.velocity += pavise::Vec3(dvx, dvy, dvz);
     const pavise::CurrentMotion current{&f.plan.trajectory, nullptr};
     Status st;
     {

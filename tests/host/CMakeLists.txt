@@ -54,3 +54,12 @@ add_test(NAME cli_errors
          COMMAND ${CMAKE_COMMAND} -DPAVISE=$<TARGET_FILE:pavise> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.cmake)
 set_tests_properties(cli_errors PROPERTIES LABELS host TIMEOUT 600)
+
+# ---- independent verification of replans: spliced motions (current plan to the splice, then the transition) --------
+pavise_add_test(HOST NAME test_replan_verification SOURCES test_replan_verification.cpp LIBS pavise_host LABELS host)
+
+# ---- `pavise plan` / `pavise replan` JSON (samples every 10 ms), checked by a script without the library ----------
+add_test(NAME cli_replan
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_replan_cli.py --pavise $<TARGET_FILE:pavise>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/cli_replan)
+set_tests_properties(cli_replan PROPERTIES LABELS host)

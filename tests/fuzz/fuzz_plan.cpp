@@ -1,46 +1,91 @@
-// Arbitrary bytes -> object states -> predict_landing and plan_block on the default table. Any crash, sanitizer
-// report, NaN in a result, or a plan that breaks its own invariants stops the fuzzer.
+// plan_block on every committed table with decoded throws (fuzz_input.hpp) and any options. Stops the fuzzer on a
+// crash, a sanitizer report, or a plan that breaks the contract of planner.hpp: the status agrees with the landing
+// prediction, a plan starts at the table's home and ends at a goal whose forward kinematics is the goal pose in
+// the landing cell, its times are finite and consistent, the work stays within the table's proven bound, and a
+// validated table never reports budget_exhausted or capacity_exceeded.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/tables.hpp>
 
-#include <cmath>
-#include <cstddef>
-#include <cstdint>
-#include <cstring>
+#include "fuzz_input.hpp"
 
 namespace {
 
-void require(bool ok) {
-  if (!ok) __builtin_trap();
-}
+using pavise::Status;
+using pavise_fuzz::require;
 
 pavise::Plan g_plan;
+
+bool valid_input(const pavise::ObjectState& s) {
+  return s.position.allFinite() && s.velocity.allFinite() && s.position.norm() <= pavise::kMaxPositionNorm &&
+         s.velocity.norm() <= pavise::kMaxSpeed;
+}
+
+// The worst case of one call (tests/test_planner.cpp, docs/planner.md).
+void require_within_bound(const pavise::Table& t, const pavise::PlanWork& w) {
+  const std::uint32_t c = static_cast<std::uint32_t>(pavise::kMaxCandidates), chain = t.max_chain;
+  require(w.candidates <= c && w.lookups <= c && w.timings <= c);
+  require(w.greedy_steps <= c * chain);
+  require(w.ik_calls <= c * (2 + chain));
+  require(w.lattice.heuristic_evals <= c * chain * static_cast<std::uint32_t>(pavise::kNumPrimitives));
+}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // Six doubles from the bytes (zero-padded); a seventh byte, if any, picks the choice rule.
-  double v[6] = {0, 0, 0, 0, 0, 0};
-  std::memcpy(v, data, size < sizeof v ? size : sizeof v);
-  pavise::ObjectState s;
-  s.position = pavise::Vec3(v[0], v[1], v[2]);
-  s.velocity = pavise::Vec3(v[3], v[4], v[5]);
+  pavise_fuzz::Reader in(data, size);
+  const pavise::ObjectState s = pavise_fuzz::read_object(in);
+  const std::uint8_t flags = in.byte();
   pavise::PlanOptions opt;
-  if (size > sizeof v && (data[sizeof v] & 1u) != 0) opt.choice = pavise::Choice::kFirstCandidate;
+  if ((flags & 1u) != 0) opt.choice = pavise::Choice::kFirstCandidate;
+  if ((flags & 2u) != 0) opt.direct_segments = false;
+  // Mostly the default table; every committed table now and then.
+  const std::size_t n_tables = pavise::table_count();
+  const pavise::Table& t =
+      (flags >> 2) % 4u == 0u ? *pavise::table_at((flags >> 4) % n_tables) : pavise::default_table();
 
-  const pavise::LandingPrediction l = pavise::predict_landing(s);
-  if (l.has_landing) require(std::isfinite(l.time) && l.time > 0.0 && l.point.allFinite() && l.velocity.allFinite());
-
-  const pavise::Status st = pavise::plan_block(pavise::default_table(), s, opt, &g_plan);
+  const Status st = pavise::plan_block(t, s, opt, &g_plan);
   require(st == g_plan.status);
-  if (g_plan.has_plan) {
-    require(st == pavise::Status::kOk || st == pavise::Status::kLate);
-    require(std::isfinite(g_plan.execution_time) && std::isfinite(g_plan.margin));
-    require(g_plan.trajectory.waypoints.size() >= 2);
-    for (const pavise::JointVector& q : g_plan.trajectory.waypoints) require(q.allFinite());
-  } else {
-    require(st != pavise::Status::kOk && st != pavise::Status::kLate);
+  require(g_plan.has_plan == (st == Status::kOk || st == Status::kLate));
+  require(st != Status::kBudgetExhausted && st != Status::kCapacityExceeded && st != Status::kTableMismatch);
+  if (!valid_input(s)) {
+    require(st == Status::kInvalidInput);
+    return 0;
   }
+  require(st != Status::kInvalidInput);
+  require_within_bound(t, g_plan.work);
+
+  // The plan's landing is predict_landing's, bit for bit.
+  const pavise::LandingPrediction l = pavise::predict_landing(s);
+  require(g_plan.landing.status == l.status && g_plan.landing.time == l.time && g_plan.landing.point == l.point);
+  if (l.status != Status::kOk) {
+    require(st == l.status);  // nothing to block: misses_sphere, outside_cap, starts_inside
+    return 0;
+  }
+  if (!g_plan.has_plan) {
+    require(st == Status::kNotCovered);
+    return 0;
+  }
+  const pavise::Trajectory& tr = g_plan.trajectory;
+  require(tr.waypoints.size() >= 2);
+  for (const pavise::JointVector& q : tr.waypoints) require(q.allFinite());
+  const pavise::JointVector home = pavise::table_home(t);
+  require(tr.waypoints[0] == home);
+  require(tr.waypoints[tr.waypoints.size() - 1] == g_plan.goal_joints);
+  require(std::isfinite(g_plan.execution_time) && g_plan.execution_time > 0.0);
+  require(tr.duration == g_plan.execution_time);
+  require(g_plan.arrival_time == l.time);
+  require(std::fabs(g_plan.margin - (g_plan.arrival_time - g_plan.execution_time)) <= 1e-12);
+  require((st == Status::kLate) == (g_plan.margin < 0.0));
+  // Independent check of the goal: its forward kinematics is the goal pose, which lies in the landing's cell.
+  pavise::Pose fk;
+  require(pavise::shield_pose(g_plan.goal_joints, fk) == Status::kOk);
+  require((fk.position - g_plan.goal_pose.position).norm() < 1e-9);
+  require((fk.rotation - g_plan.goal_pose.rotation).cwiseAbs().maxCoeff() < 1e-9);
+  require((g_plan.goal_pose.position - l.point).norm() < 0.0174);  // half a cell diagonal (docs/tables.md)
   return 0;
 }

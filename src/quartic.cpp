@@ -1,6 +1,7 @@
 // Robust real-root solver for degree <= 4. Stages (docs/landing.md explains the why of each):
 //   1. validate, drop zero leading coefficients, deflate exact zero roots;
-//   2. scale the variable and the coefficients by powers of two (exact) so that the largest root is O(1) and the
+//   2. split the polynomial where its roots' magnitudes jump by 2^64 or more (Newton polygon, decouple), then scale
+//      each part's variable and coefficients by powers of two (exact) so that its largest root is O(1) and the
 //      leading coefficient lies in [1, 2);
 //   3. quartic, fast path (quartic_fast, the common case): the largest root of Ferrari's resolvent cubic -> one
 //      factorisation into two real quadratics, checked by its residual; the real roots of both factors sorted by a
@@ -800,6 +801,90 @@ void sort_ascending(FixedVector<double, kMaxPolynomialDegree>& v) noexcept {
   }
 }
 
+// ---- roots of very different magnitude --------------------------------------------------------------------------
+// The magnitudes of the roots follow from the coefficients' exponents (Newton polygon): the upper convex hull of the
+// points (k, log2|c_k|) has one edge per group of roots of about equal magnitude, |x| ~ 2^-slope, as many roots as
+// the edge is long. Where two adjacent edges' slopes differ by kDecoupleBits or more, the polynomial factors into the
+// part before the vertex (the small roots) and the part after it (the large ones) to far below rounding: at a small
+// root every term beyond the vertex is smaller than the vertex term by at least 2^-kDecoupleBits, and likewise for the
+// large roots. Each part is then solved on its own scale. Solving them together would scale the whole polynomial to
+// its largest root, where the coefficients of the small ones underflow, or their products do inside the resolvent
+// (found by fuzzing: roots 1e81 apart gave a spurious root and lost a real one).
+
+//! Slope difference [bits] at a Newton-polygon vertex above which the two sides are solved separately: the terms
+//! dropped are then below 2^-64 of the kept ones, 4096 times below the rounding of the coefficients themselves.
+constexpr int kDecoupleBits = 64;
+
+// Splits the coefficient range [0, n] (c[0] != 0, c[n] != 0) at the Newton-polygon vertices where the root
+// magnitudes jump by kDecoupleBits or more. Writes the split indices 0 = cut[0] < ... < cut[m] = n; returns m.
+int decouple(const Coeffs& c, int n, std::array<int, kMaxPolynomialDegree + 1>& cut) noexcept {
+  // Upper hull of the points (k, e_k), k with c_k != 0 (monotone chain; at most 5 points).
+  std::array<int, kMaxPolynomialDegree + 1> hull{};
+  std::array<int, kMaxPolynomialDegree + 1> e{};
+  int h = 0;
+  for (int k = 0; k <= n; ++k) {  // bounded: n <= kMaxPolynomialDegree
+    if (c[k] == 0.0) continue;
+    e[k] = binary_exponent(c[k]);
+    // Pop the last vertex while it lies on or below the segment from its predecessor to k (cross product >= 0).
+    while (h >= 2) {  // bounded: h <= kMaxPolynomialDegree + 1, one pop per pass
+      const int i = hull[h - 2], j = hull[h - 1];
+      const std::int64_t cross =
+          static_cast<std::int64_t>(j - i) * (e[k] - e[i]) - static_cast<std::int64_t>(k - i) * (e[j] - e[i]);
+      if (cross < 0) break;
+      --h;
+    }
+    hull[h++] = k;
+  }
+  int m = 0;
+  cut[0] = 0;
+  for (int v = 1; v + 1 < h; ++v) {  // bounded: h <= kMaxPolynomialDegree + 1
+    const int i = hull[v - 1], j = hull[v], k = hull[v + 1];
+    // Slopes of the two edges at vertex j, in bits per degree: (e_j - e_i) / (j - i) and (e_k - e_j) / (k - j).
+    // The roots' log2 magnitudes are their negatives; the exponents are floor(log2), within one bit.
+    const double left = static_cast<double>(e[j] - e[i]) / (j - i);
+    const double right = static_cast<double>(e[k] - e[j]) / (k - j);
+    if (left - right >= kDecoupleBits) cut[++m] = j;
+  }
+  cut[++m] = n;
+  return m;
+}
+
+// Real roots of sum_{k = lo..hi} c_k x^(k - lo) (c[lo] != 0, c[hi] != 0, hi > lo), appended to result.
+void solve_scaled(const Coeffs& c, int lo, int hi, PolynomialRoots& result) noexcept {
+  const int n = hi - lo;
+  // x = 2^K y with 2^K about the largest root (|c_k / c_n|^(1/(n-k)) bound); then divide by 2^(e_n + nK) so the
+  // leading coefficient lies in [1, 2) and every |s_k| < 16. All of it exact (powers of two).
+  const int en = binary_exponent(c[hi]);
+  int K = std::numeric_limits<int>::min();
+  for (int k = 0; k < n; ++k) {  // bounded: n <= kMaxPolynomialDegree
+    if (c[lo + k] != 0.0) {
+      const int kk = floor_div(binary_exponent(c[lo + k]) - en, n - k);
+      if (kk > K) K = kk;
+    }
+  }
+  Coeffs s{};
+  for (int k = 0; k <= n; ++k) s[k] = times_pow2(c[lo + k], K * (k - n) - en);  // bounded: n <= kMaxPolynomialDegree
+  Candidates cand;
+  if (n == 1) {
+    cand.add(-s[0] / s[1], false);
+  } else if (n == 2) {
+    add_quadratic_roots(s[1] / s[2], s[0] / s[2], s, 2, cand);
+  } else if (n == 3) {
+    cubic_roots(s, cand);
+  } else {
+    quartic_roots(s, cand);
+  }
+  separate_close_roots(s, n, cand);
+  for (int i = 0; i < cand.n; ++i) {  // bounded: cand.n <= kMaxPolynomialDegree
+    const double root = times_pow2(cand.x[i], K);
+    if (std::isfinite(root)) {
+      result.roots.push_back(root);
+    } else {
+      ++result.unrepresentable;
+    }
+  }
+}
+
 PolynomialRoots solve(Coeffs c, int n) noexcept {
   PolynomialRoots result;
   for (int k = 0; k <= n; ++k) {  // bounded: n <= kMaxPolynomialDegree
@@ -819,37 +904,9 @@ PolynomialRoots solve(Coeffs c, int n) noexcept {
     --n;
   }
   if (n >= 1) {
-    // x = 2^K y with 2^K about the largest root (|c_k / c_n|^(1/(n-k)) bound); then divide by 2^(e_n + nK) so the
-    // leading coefficient lies in [1, 2) and every |s_k| < 16. All of it exact (powers of two).
-    const int en = binary_exponent(c[n]);
-    int K = std::numeric_limits<int>::min();
-    for (int k = 0; k < n; ++k) {  // bounded: n <= kMaxPolynomialDegree
-      if (c[k] != 0.0) {
-        const int kk = floor_div(binary_exponent(c[k]) - en, n - k);
-        if (kk > K) K = kk;
-      }
-    }
-    Coeffs s{};
-    for (int k = 0; k <= n; ++k) s[k] = times_pow2(c[k], K * (k - n) - en);  // bounded: n <= kMaxPolynomialDegree
-    Candidates cand;
-    if (n == 1) {
-      cand.add(-s[0] / s[1], false);
-    } else if (n == 2) {
-      add_quadratic_roots(s[1] / s[2], s[0] / s[2], s, 2, cand);
-    } else if (n == 3) {
-      cubic_roots(s, cand);
-    } else {
-      quartic_roots(s, cand);
-    }
-    separate_close_roots(s, n, cand);
-    for (int i = 0; i < cand.n; ++i) {  // bounded: cand.n <= kMaxPolynomialDegree
-      const double root = times_pow2(cand.x[i], K);
-      if (std::isfinite(root)) {
-        result.roots.push_back(root);
-      } else {
-        ++result.unrepresentable;
-      }
-    }
+    std::array<int, kMaxPolynomialDegree + 1> cut{};
+    const int parts = decouple(c, n, cut);
+    for (int i = 0; i < parts; ++i) solve_scaled(c, cut[i], cut[i + 1], result);  // bounded: parts <= n
   }
   sort_ascending(result.roots);
   return result;
@@ -866,6 +923,14 @@ bool solve_quartic_fast(const Coeffs& c, PolynomialRoots& result) noexcept {
   const int k1 = c[1] != 0.0 ? floor_div(binary_exponent(c[1]) - e4, 3) : kNone;
   const int k0 = floor_div(binary_exponent(c[0]) - e4, 4);
   const int K = std::max(std::max(k3, k2), std::max(k1, k0));
+  // Smallest root magnitude from the other end (the same bound on the reversed polynomial): roots spanning
+  // kDecoupleBits or more may need decouple(), which solve() applies.
+  const int e0 = binary_exponent(c[0]);
+  const int m1 = c[1] != 0.0 ? e0 - binary_exponent(c[1]) : std::numeric_limits<int>::max();
+  const int m2 = c[2] != 0.0 ? floor_div(e0 - binary_exponent(c[2]), 2) : std::numeric_limits<int>::max();
+  const int m3 = c[3] != 0.0 ? floor_div(e0 - binary_exponent(c[3]), 3) : std::numeric_limits<int>::max();
+  const int m4 = floor_div(e0 - e4, 4);
+  if (K - std::min(std::min(m1, m2), std::min(m3, m4)) >= kDecoupleBits - 2) return false;
   Coeffs s{};
   for (int k = 0; k <= 4; ++k) s[k] = times_pow2(c[k], K * (k - 4) - e4);  // bounded: degree 4
   std::array<double, kMaxPolynomialDegree> x{};

@@ -387,6 +387,45 @@ TEST(Quartic, RootsOverSixteenOrdersOfMagnitude) {
   st.print("1e-8..1e8");
 }
 
+// Roots over 140 orders of magnitude: groups far apart are solved on their own scales (quartic.cpp, decouple).
+// Scaling the whole polynomial to its largest root used to underflow the small roots' coefficients or their
+// products in the resolvent: the fuzzer found a spurious root and a lost one at a spread of 1e81.
+TEST(Quartic, RootsOverAHundredAndFortyOrdersOfMagnitude) {
+  Rng rng(11);
+  Stats st;
+  for (std::size_t i = 0; i < pavise_test::cases(kCiCases / 4); ++i) {
+    Chosen ch;
+    const int kind = rng.integer(0, 2);
+    const int nreal = kind == 0 ? 4 : (kind == 1 ? 2 : 0);
+    while (static_cast<int>(ch.real.size()) < nreal) {
+      const double x = rng.sign() * rng.log_uniform(-70, 70);
+      bool ok = true;
+      for (double y : ch.real) ok = ok && std::fabs(x - y) >= 1e-2 * std::max(std::fabs(x), std::fabs(y));
+      if (ok) ch.real.push_back(x);
+    }
+    for (int k = nreal; k < 4; k += 2) {
+      const double mod = rng.log_uniform(-70, 70);
+      const double ang = rng.uniform(0.01, 3.13);
+      ch.pairs.push_back({mod * std::cos(ang), mod * std::sin(ang)});
+    }
+    ch.lead = rng.sign() * rng.log_uniform(-3, 3);
+    check(ch, st);
+    if (pavise_quartic_test_stop()) return;
+  }
+  st.print("1e-70..1e70");
+  // The fuzzer's case: a root at -1.69e61 and one at -1.64e-20 (a complex pair of modulus ~1.6e-20 beside it).
+  const double a4 = 2.0001835846924223, a3 = 3.3728885605452226e+61, a2 = -1.712561014573923e-23;
+  const double a1 = -2028.0929256649035, a0 = 148.34387569965986;
+  pavise::PolynomialRoots r;
+  {
+    pavise_test::NoHeapScope no_heap;
+    r = pavise::solve_quartic(a4, a3, a2, a1, a0);
+  }
+  ASSERT_EQ(r.roots.size(), 2u);
+  EXPECT_NEAR(r.roots[0] / (-a3 / a4), 1.0, 1e-15);
+  EXPECT_NEAR(r.roots[1] / -std::cbrt(a0 / a3), 1.0, 1e-15);  // a3 x^3 + a0 dominate there (others < 1e-18)
+}
+
 TEST(Quartic, ClusteredRoots) {
   Rng rng(5);
   Stats st;

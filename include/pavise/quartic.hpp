@@ -12,8 +12,8 @@
 //! - zero leading coefficients lower the degree; the zero polynomial and non-zero constants have no roots;
 //! - NaN or Inf coefficients give Status::kInvalidInput and no roots;
 //! - roots whose magnitude exceeds the double range cannot be represented: they are counted in `unrepresentable`,
-//!   not reported. Roots more than ~1e100 smaller than the largest root lose accuracy (their scaled coefficients
-//!   underflow);
+//!   not reported. Groups of roots whose magnitudes differ by 2^64 or more are solved apart, each on its own scale,
+//!   so widely spread roots keep their relative accuracy;
 //! - only +, -, *, / and sqrt are used (no libm transcendentals): the same bits on x86-64 and aarch64.
 
 #include <pavise/fixed_vector.hpp>

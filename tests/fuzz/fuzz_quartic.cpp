@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <pavise/quartic.hpp>
 
 #include "fuzz_input.hpp"
@@ -16,50 +15,38 @@ namespace {
 using pavise::Status;
 using pavise_fuzz::require;
 
-//! Backward error bound: |p(x)| <= kBackward * eps * sum |a_k| |x|^k for every reported root. The solver's
-//! measured backward error is <= 2.03 eps (docs/results.md); the margin covers near-double roots.
-constexpr double kBackward = 64.0;
+//! Backward error bound: |p(x)| <= kBackward * eps * sum |a_k| |x|^k for every reported root, the solver's
+//! documented bound next to ill-conditioned clusters (docs/landing.md; 64 eps elsewhere).
+constexpr double kBackward = 4096.0;
 constexpr double kEps = 2.220446049250313e-16;
 
-// p(x) by Horner, and sum |a_k| |x|^k (the scale of its rounding error); a[k] multiplies x^k, k < n.
-void evaluate(const double* a, int n, double x, double* value, double* scale) {
-  double v = 0.0, m = 0.0;
+// p(x) by Horner, and sum |a_k| |x|^k (the scale of its rounding error), in long double: x86-64's 80-bit format
+// (the fuzzers are host-only) has the exponent range for subnormal coefficients and huge roots, where double
+// arithmetic would underflow or overflow. a[k] multiplies x^k, k < n.
+void evaluate(const double* a, int n, long double x, long double* value, long double* scale) {
+  long double v = 0.0L, m = 0.0L;
   for (int k = n - 1; k >= 0; --k) {  // bounded: n <= 5
     v = v * x + a[k];
-    m = m * std::fabs(x) + std::fabs(a[k]);
+    m = m * std::fabs(x) + std::fabs(static_cast<long double>(a[k]));
   }
   *value = v;
   *scale = m;
 }
 
-// A reported root is right if its backward error is small, or if p changes sign within a relative 1e-9 of it
-// (a root that is correctly rounded but whose neighbourhood p cannot resolve, e.g. one that underflows to 0), or
-// if it falls under the documented limit below.
-bool root_ok(const pavise::PolynomialRoots& r, const double* a, int n, double x) {
-  double v, m;
+// A reported root is right if its backward error is small, or if p changes sign within a relative 1e-9 of it on
+// one side (a root that is correctly rounded but whose neighbourhood p cannot resolve, e.g. a subnormal root or one
+// that underflows to 0; one side, because a neighbouring root may lie in the other half).
+bool root_ok(const double* a, int n, double x) {
+  long double v, m;
   evaluate(a, n, x, &v, &m);
-  if (!std::isfinite(v) || !std::isfinite(m)) return true;  // p overflows here: nothing to compare
   if (std::fabs(v) <= kBackward * kEps * m) return true;
-  const double d = 1e-9 * std::fabs(x) + 1e-300;
-  double vl, vh, ml, mh;
+  // At least one unit of the smallest subnormal: a subnormal root has that absolute precision only.
+  const long double d = std::fmax(1e-9L * std::fabs(static_cast<long double>(x)), 4.9406564584124654e-324L);
+  long double vl, vh, ml, mh;
   evaluate(a, n, x - d, &vl, &ml);
   evaluate(a, n, x + d, &vh, &mh);
-  if ((vl <= 0.0 && vh >= 0.0) || (vl >= 0.0 && vh <= 0.0)) return true;
-  // Root moduli, complex roots included, within a factor 2 (Fujiwara's bounds): the largest is at most
-  // max_k (|a_k / a_d|)^(1/(d-k)), the smallest at least half of min_k (|a_0 / a_k|)^(1/k).
-  const int deg = r.degree;
-  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < deg; ++k) {  // bounded: deg <= 4
-    largest = std::fmax(largest, std::pow(std::fabs(a[k] / a[deg]), 1.0 / (deg - k)));
-  }
-  for (int k = 1; k <= deg && a[0] != 0.0; ++k) {  // bounded: deg <= 4
-    if (a[k] != 0.0) smallest = std::fmin(smallest, std::pow(std::fabs(a[0] / a[k]), 1.0 / k));
-  }
-  // The documented limit (docs/landing.md, "Known limits"): when the roots span more than ~1e100, the small ones
-  // are lost or located only to an absolute error far below the largest root (their scaled coefficients
-  // underflow); an unrepresentable root is the same case.
-  const bool spans = r.unrepresentable > 0 || !(largest <= 1e90 * smallest);
-  return spans && !(std::fabs(x) > 1e-12 * largest);
+  const auto change = [](long double p, long double q) { return (p <= 0.0L && q >= 0.0L) || (p >= 0.0L && q <= 0.0L); };
+  return change(vl, v) || change(v, vh);
 }
 
 void check(const pavise::PolynomialRoots& r, const double* a, int n) {  // a[k] multiplies x^k, k < n
@@ -74,7 +61,7 @@ void check(const pavise::PolynomialRoots& r, const double* a, int n) {  // a[k] 
   for (std::size_t i = 0; i < r.roots.size(); ++i) {
     require(std::isfinite(r.roots[i]));
     if (i > 0) require(r.roots[i - 1] <= r.roots[i]);
-    require(root_ok(r, a, n, r.roots[i]));
+    require(root_ok(a, n, r.roots[i]));
   }
 }
 

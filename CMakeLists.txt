@@ -31,6 +31,8 @@ endif()
 
 if(PAVISE_BUILD_FIRMWARE)
   add_subdirectory(host_tools/firmware)  # its image checks run under ctest even without PAVISE_BUILD_TESTS
+elseif(PAVISE_BUILD_FIRMWARE_REFERENCE)
+  add_subdirectory(host_tools/firmware/reference)  # the host program the firmware's emulated run compares with
 endif()
 
 if(PAVISE_BUILD_TESTS)

@@ -10,17 +10,22 @@ target_compile_options(pavise_runtime PRIVATE -fstack-usage)
 
 set(PAVISE_FIRMWARE_LD ${CMAKE_CURRENT_SOURCE_DIR}/cortex_m7.ld)
 
-# pavise_firmware_image(<name> SOURCES ... [DEFINES ...] [LINK_OPTIONS ...])
+# pavise_firmware_image(<name> SOURCES ... [LINKER_SCRIPT <ld>] [DEFINES ...] [LINK_OPTIONS ...])
 function(pavise_firmware_image name)
-  cmake_parse_arguments(F "" "" "SOURCES;DEFINES;LINK_OPTIONS" ${ARGN})
+  cmake_parse_arguments(F "" "LINKER_SCRIPT" "SOURCES;DEFINES;LINK_OPTIONS" ${ARGN})
+  if(NOT F_LINKER_SCRIPT)
+    set(F_LINKER_SCRIPT ${PAVISE_FIRMWARE_LD})
+  endif()
   add_executable(${name} ${F_SOURCES})
-  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${PAVISE_FIRMWARE_LD})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf"
+                        LINK_DEPENDS "${F_LINKER_SCRIPT};${CMAKE_CURRENT_SOURCE_DIR}/pavise_sections.ld")
   target_link_libraries(${name} PRIVATE pavise::runtime)
   target_compile_definitions(${name} PRIVATE ${F_DEFINES})
   target_compile_options(${name} PRIVATE -fstack-usage)
   pavise_target_warnings(${name})
   # Own start-up code (startup.cpp) instead of newlib's crt0; no nosys stubs, so a stray syscall fails to link.
-  target_link_options(${name} PRIVATE -nostartfiles -T${PAVISE_FIRMWARE_LD}
+  # -L: the scripts INCLUDE pavise_sections.ld from this directory.
+  target_link_options(${name} PRIVATE -nostartfiles -L${CMAKE_CURRENT_SOURCE_DIR} -T${F_LINKER_SCRIPT}
                       -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map -Wl,--print-memory-usage ${F_LINK_OPTIONS})
 endfunction()
 
@@ -48,3 +53,65 @@ add_test(NAME firmware_image_check_catches_planted_heap
 # Passes only if the check names the planted operator new: a crash or a missing image cannot pass it by accident.
 set_tests_properties(firmware_image_check_catches_planted_heap PROPERTIES PASS_REGULAR_EXPRESSION "FORBIDDEN: _Znwj")
 set_tests_properties(firmware_image_check firmware_image_check_catches_planted_heap PROPERTIES LABELS "firmware")
+
+# ---- the emulated test image: QEMU mps2-an500 (Cortex-M7) -----------------------------------------------------
+# The same runtime library, linked for the board QEMU models (qemu_an500.ld), runs a batch of §IV throws and stress
+# states and prints, over semihosting, instruction counts (SysTick under -icount), the stack high-water mark of the
+# whole call chain and a digest of every output bit. run_qemu_batch.py compares the digest with the x86-64 one
+# computed in the same test by pavise_fw_reference, built here from this source tree with the host compiler.
+include(ExternalProject)
+set(_ref_dir ${CMAKE_BINARY_DIR}/host-reference)
+set(_ref_exe ${_ref_dir}/host_tools/firmware/reference/pavise_fw_reference)
+# The batch, generated on the host and compiled into both the reference program and the image as exact hexfloat
+# literals, so both plan the same inputs bit for bit (generating it on the target would put newlib's sin/cos into
+# the inputs, and even the host's Eigen build mode into them).
+set(_batch ${_ref_dir}/host_tools/firmware/reference/batch_data.cpp)
+ExternalProject_Add(pavise_fw_host_reference
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
+  BINARY_DIR ${_ref_dir}
+  # Same sources and build type, host compiler (no toolchain file is passed on), only what the reference needs.
+  CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
+             -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_BUILD_FIRMWARE=OFF -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
+             -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=OFF -DPython3_EXECUTABLE=${Python3_EXECUTABLE}
+  BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target pavise_fw_reference
+  BUILD_ALWAYS TRUE
+  INSTALL_COMMAND ""
+  BUILD_BYPRODUCTS ${_ref_exe} ${_batch})
+pavise_firmware_image(pavise_firmware_qemu SOURCES qemu_main.cpp startup.cpp batch_run.cpp ${_batch}
+                      LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/qemu_an500.ld)
+target_include_directories(pavise_firmware_qemu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(pavise_firmware_qemu pavise_fw_host_reference)
+
+find_program(PAVISE_QEMU_SYSTEM_ARM NAMES qemu-system-arm)
+if(NOT PAVISE_QEMU_SYSTEM_ARM)
+  set(PAVISE_QEMU_SYSTEM_ARM qemu-system-arm)  # the tests then fail, saying so (Debian package qemu-system-arm)
+endif()
+set(_script ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_batch.py)
+set(_image_args --qemu ${PAVISE_QEMU_SYSTEM_ARM} --image $<TARGET_FILE:pavise_firmware_qemu> --reference ${_ref_exe})
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/qemu_batch)
+# One emulated run of the whole batch (and the x86-64 reference), saved; the checks below read it.
+add_test(NAME firmware_qemu_run COMMAND ${_script} --out ${_out} --run ${_image_args})
+set_tests_properties(firmware_qemu_run PROPERTIES FIXTURES_SETUP qemu_batch TIMEOUT 1200)
+# The digest of every output bit equals x86-64's (on a mismatch: which values differ, by how many ulps).
+add_test(NAME firmware_qemu_digest_matches_host COMMAND ${_script} --out ${_out} --check digest ${_image_args})
+# Instruction counts per call (the report: p50, max, counted worst case, 480 MHz) and the bar on plan_block.
+add_test(NAME firmware_qemu_instructions_within_bar
+         COMMAND ${_script} --out ${_out} --check instructions --max-plan-instructions 500000
+                 --report ${_out}/instructions.md)
+# The whole call chain's stack high-water mark within the reserve.
+add_test(NAME firmware_qemu_stack_within_reserve COMMAND ${_script} --out ${_out} --check stack)
+set_tests_properties(firmware_qemu_digest_matches_host firmware_qemu_instructions_within_bar
+                     firmware_qemu_stack_within_reserve PROPERTIES FIXTURES_REQUIRED qemu_batch)
+# Self-tests, each on one short section: a flipped bit must be reported, and so must a stack deeper than the reserve.
+add_test(NAME firmware_qemu_catches_difference
+         COMMAND ${_script} --out ${_out}_perturbed --run ${_image_args} --perturb --only validate --check digest)
+set_tests_properties(firmware_qemu_catches_difference PROPERTIES PASS_REGULAR_EXPRESSION "DIGEST MISMATCH")
+add_test(NAME firmware_qemu_catches_deep_stack
+         COMMAND ${_script} --out ${_out}_deep --run ${_image_args} --stack-self-test --only validate --check stack)
+set_tests_properties(firmware_qemu_catches_deep_stack PROPERTIES
+                     PASS_REGULAR_EXPRESSION "STACK OVER RESERVE: self_test")
+# The test image is as heap- and exception-free as the product.
+add_test(NAME firmware_qemu_image_check COMMAND ${_check} --image $<TARGET_FILE:pavise_firmware_qemu> --quiet)
+set_tests_properties(firmware_qemu_run firmware_qemu_digest_matches_host firmware_qemu_instructions_within_bar
+                     firmware_qemu_stack_within_reserve firmware_qemu_catches_difference
+                     firmware_qemu_catches_deep_stack firmware_qemu_image_check PROPERTIES LABELS "firmware;qemu")

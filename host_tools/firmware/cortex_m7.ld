@@ -10,70 +10,10 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 512K
 }
 
-/* The main stack grows down from the top of RAM. The reservation below makes the link fail if .data + .bss leave
- * less than this; check_image.py compares it with the largest -fstack-usage frame. */
+/* The main stack grows down from the top of RAM. The reservation (_stack_reserve, pavise_sections.ld) makes the
+ * link fail if .data + .bss leave less than that; check_image.py compares it with the largest -fstack-usage frame,
+ * and the emulated test image (qemu_an500.ld) measures the whole call chain against it. */
 _estack = ORIGIN(RAM) + LENGTH(RAM);
-_stack_reserve = 24K;  /* plan_block's frame is ~11.5 KiB, its callees < 2 KiB: 24 KiB + ~6.4 KiB of
-                           static RAM (the Plan) keeps stack + static within the 32 KiB budget */
+_stack_guard = 0;  /* no painted guard band below the reserve on the product */
 
-SECTIONS
-{
-  .isr_vector : ALIGN(4)
-  {
-    KEEP(*(.isr_vector))
-  } > FLASH
-
-  .text : ALIGN(4)
-  {
-    *(.text .text.*)
-    *(.rodata .rodata.*)
-    KEEP(*(.init))
-    KEEP(*(.fini))
-  } > FLASH
-
-  /* Unwind tables: with -fno-exceptions they only carry "cannot unwind" markers. */
-  .ARM.extab : { *(.ARM.extab* .gnu.linkonce.armextab.*) } > FLASH
-  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
-
-  .preinit_array : ALIGN(4)
-  {
-    __preinit_array_start = .;
-    KEEP(*(.preinit_array*))
-    __preinit_array_end = .;
-  } > FLASH
-  .init_array : ALIGN(4)
-  {
-    __init_array_start = .;
-    KEEP(*(SORT(.init_array.*)))
-    KEEP(*(.init_array*))
-    __init_array_end = .;
-  } > FLASH
-
-  _sidata = LOADADDR(.data);
-  .data : ALIGN(4)
-  {
-    _sdata = .;
-    *(.data .data.*)
-    . = ALIGN(4);
-    _edata = .;
-  } > RAM AT > FLASH
-
-  .bss (NOLOAD) : ALIGN(4)
-  {
-    _sbss = .;
-    *(.bss .bss.*)
-    *(COMMON)
-    . = ALIGN(4);
-    _ebss = .;
-  } > RAM
-
-  .stack_reserve (NOLOAD) : ALIGN(8)
-  {
-    . = . + _stack_reserve;
-  } > RAM
-
-  /* Destructors of static objects never run on a device that never exits. */
-  /DISCARD/ : { *(.fini_array*) }
-
-  .ARM.attributes 0 : { *(.ARM.attributes) }
-}
+INCLUDE pavise_sections.ld

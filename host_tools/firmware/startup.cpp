@@ -60,8 +60,9 @@ extern "C" [[noreturn]] void Reset_Handler() {
   for (;;) __asm volatile("wfi");
 }
 
-// Every fault and unexpected interrupt parks the core where a debugger can see it.
-extern "C" void Default_Handler() {
+// Every fault and unexpected interrupt parks the core where a debugger can see it. Weak: an image may report
+// faults its own way (the emulated test image prints them over semihosting and stops the emulator).
+extern "C" __attribute__((weak)) void Default_Handler() {
   for (;;) __asm volatile("bkpt #0");
 }
 

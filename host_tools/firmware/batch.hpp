@@ -1,0 +1,145 @@
+#pragma once
+//! @file batch.hpp
+//! The batch the Cortex-M7 test image runs under QEMU and the x86-64 reference program runs natively: the same
+//! inputs (generated once on the host, compiled into the image as exact hexfloat literals), the same calls into the
+//! runtime, and a digest of every output bit, so the two digests must be equal bit for bit. Shared by
+//! batch_run.cpp (both builds), reference/reference.cpp (host: generates the batch, prints the reference digest)
+//! and qemu_main.cpp (target: counts instructions and measures the stack around each call).
+//!
+//! Only the runtime and this header: no heap, no exceptions, no libm beyond what the runtime itself calls.
+
+#include <cstddef>
+#include <cstdint>
+#include <pavise/lattice.hpp>
+#include <pavise/status.hpp>
+#include <pavise/types.hpp>
+
+namespace pavise_fw {
+
+//! Where a throw of the batch comes from.
+enum class ThrowKind : std::uint8_t {
+  kProtocol = 0,     //!< the paper's §IV protocol (the law of tests/test_planner.cpp), seeded
+  kExtraGoal = 1,    //!< aimed at an extra goal state of the default table (the most candidates per landing)
+  kLongestChain = 2  //!< aimed at a state whose subregion has the table's longest greedy chain
+};
+
+//! PlanOptions of a throw, as bits.
+inline constexpr std::uint8_t kOptFirstCandidate = 1u;  //!< Choice::kFirstCandidate (the paper's rule)
+inline constexpr std::uint8_t kOptPaperPath = 2u;       //!< direct_segments = false (greedy walk + stored path)
+
+struct BatchThrow {
+  double position[3];  //!< [m]
+  double velocity[3];  //!< [m/s]
+  std::uint8_t options;
+  ThrowKind kind;
+};
+
+//! An IK query: a shield pose and the free angle.
+struct BatchPose {
+  double position[3];  //!< [m]
+  double rotation[9];  //!< column-major
+  double free_angle;   //!< [rad]
+};
+
+//! The generated data (batch_data.cpp, written by `pavise_fw_reference --emit-batch`).
+struct Batch {
+  const BatchThrow* throws;
+  std::size_t throw_count;
+  const BatchPose* poses;
+  std::size_t pose_count;
+  const std::uint64_t* states;  //!< LatticeState keys of the default table: lookups, and greedy walks if covered
+  std::size_t state_count;
+};
+
+//! The compiled-in batch (defined in the generated batch_data.cpp).
+extern const Batch kBatch;
+
+// ---- digest ----------------------------------------------------------------------------------------------------
+
+//! FNV-1a 64 over the little-endian bytes of every recorded value, per section. Optionally prints each value
+//! (--dump), and can flip the lowest bit of the first value (--perturb: the comparison's self-test).
+class Recorder {
+ public:
+  using Print = void (*)(const char* line);
+  Recorder(const char* section, Print dump, bool* perturb) : section_(section), dump_(dump), perturb_(perturb) {}
+
+  void add_u64(std::uint64_t v, char tag);
+  void add(double v);
+  void add(bool v) { add_u64(v ? 1u : 0u, 'b'); }
+  void add(std::uint32_t v) { add_u64(v, 'u'); }
+  void add(std::uint64_t v) { add_u64(v, 'k'); }
+  void add(std::int64_t v) { add_u64(static_cast<std::uint64_t>(v), 'i'); }
+  void add(pavise::Status s) { add_u64(static_cast<std::uint8_t>(s), 's'); }
+  void add(const pavise::Vec3& v);
+  void add(const pavise::Mat3& m);
+  void add(const pavise::JointVector& q);
+  //! The batch item the next values belong to (recorded too, so that a dump locates every difference).
+  void item(std::size_t i) { add_u64(i, 'n'); }
+
+  const char* section() const { return section_; }
+  std::uint64_t hash() const { return hash_; }
+  std::uint64_t count() const { return count_; }
+  std::uint64_t nans() const { return nans_; }
+
+ private:
+  const char* section_;
+  Print dump_;
+  bool* perturb_;
+  std::uint64_t hash_ = 0xCBF29CE484222325ull;
+  std::uint64_t count_ = 0;
+  std::uint64_t nans_ = 0;
+};
+
+// ---- running -----------------------------------------------------------------------------------------------------
+
+//! What is measured per call on the target (the host passes no clock).
+enum class Op : std::uint8_t {
+  kEmpty = 0,      //!< nothing between the two clock reads: the measurement's own cost, subtracted from the rest
+  kValidateTable,  //!< validate_table(default_table()): the start-up check
+  kLanding,        //!< predict_landing
+  kIk,             //!< ik_selected
+  kLookup,         //!< table_lookup
+  kWalk,           //!< greedy_walk to the subregion's attractor
+  kTiming,         //!< time_path of a plan's waypoints
+  kPlan,           //!< plan_block
+  kCount
+};
+const char* op_name(Op op);
+
+//! Hooks of the target image: a clock read around every measured call, and the start/end of each section (where
+//! the image repaints and measures the stack). All optional.
+struct Meter {
+  std::uint64_t (*now)() = nullptr;  //!< monotonic clock [ticks]
+  void (*sample)(Op op, std::uint32_t index, std::uint64_t ticks, std::uint32_t work) = nullptr;  //!< one call
+  void (*section_begin)(const char* name) = nullptr;
+  void (*section_end)(const char* name) = nullptr;
+};
+
+//! Output of one section: name, values, NaNs, hash.
+struct SectionDigest {
+  const char* name;
+  std::uint64_t values;
+  std::uint64_t nans;
+  std::uint64_t hash;
+};
+
+//! Number of digest sections run_batch produces.
+inline constexpr std::size_t kSections = 8;
+
+//! What run_batch does besides running: print every value of the section named dump (nullptr: none), run only the
+//! section named only (nullptr: all), flip the first recorded bit (perturb: the comparison's self-test).
+struct RunOptions {
+  const char* dump = nullptr;
+  const char* only = nullptr;
+  bool perturb = false;
+};
+
+//! Runs the batch through the runtime, recording every output. Returns the number of sections written to out.
+std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print print, const RunOptions& options,
+                      SectionDigest (&out)[kSections]);
+
+//! "pavise firmware batch digest format N" header, one "section ..." line per section and the "total ..." line,
+//! through print (the host and the image print exactly the same text).
+void print_digest(const SectionDigest* d, std::size_t n, Recorder::Print print);
+
+}  // namespace pavise_fw

@@ -1,0 +1,402 @@
+// The batch through the runtime, every output recorded (see batch.hpp). Compiled for the Cortex-M7 image and for
+// the x86-64 reference program; the same calls in the same order on both.
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <pavise/greedy_search.hpp>
+#include <pavise/ik.hpp>
+#include <pavise/landing.hpp>
+#include <pavise/planner.hpp>
+#include <pavise/quartic.hpp>
+#include <pavise/robot.hpp>
+#include <pavise/table.hpp>
+#include <pavise/tables.hpp>
+#include <pavise/trajectory.hpp>
+
+#include "batch.hpp"
+
+namespace pavise_fw {
+
+namespace {
+
+constexpr std::uint64_t kDigestFormat = 1;  // bump when the recorded fields or their order change
+
+//! Longest formatted line (dump lines, digest lines).
+constexpr std::size_t kLineLength = 96;
+
+// Minimal formatting without the C library's printf (which would bring stdio and its buffers into the image).
+class Line {
+ public:
+  Line& text(const char* s) {
+    for (std::size_t i = 0; s[i] != '\0' && n_ + 1 < kLineLength; ++i) buf_[n_++] = s[i];  // bounded: kLineLength
+    buf_[n_] = '\0';
+    return *this;
+  }
+  Line& dec(std::uint64_t v) {
+    char d[21];
+    int k = 0;
+    do {  // bounded: 20 digits
+      d[k++] = static_cast<char>('0' + v % 10u);
+      v /= 10u;
+    } while (v != 0u && k < 20);
+    while (k > 0 && n_ + 1 < kLineLength) buf_[n_++] = d[--k];  // bounded: k <= 20
+    buf_[n_] = '\0';
+    return *this;
+  }
+  Line& hex(std::uint64_t v) {
+    for (int i = 15; i >= 0 && n_ + 1 < kLineLength; --i) buf_[n_++] = "0123456789abcdef"[(v >> (4 * i)) & 0xFu];
+    buf_[n_] = '\0';
+    return *this;
+  }
+  Line& pad(std::size_t column) {
+    while (n_ < column && n_ + 1 < kLineLength) buf_[n_++] = ' ';  // bounded: kLineLength
+    buf_[n_] = '\0';
+    return *this;
+  }
+  const char* c_str() const { return buf_; }
+
+ private:
+  char buf_[kLineLength] = {};
+  std::size_t n_ = 0;
+};
+
+std::uint64_t measure_start(const Meter& m) { return m.now != nullptr ? m.now() : 0u; }
+void measure_end(const Meter& m, Op op, std::uint32_t index, std::uint64_t start, std::uint32_t work) {
+  if (m.now == nullptr || m.sample == nullptr) return;
+  const std::uint64_t end = m.now();
+  m.sample(op, index, end - start, work);
+}
+
+pavise::ObjectState object_of(const BatchThrow& t) {
+  pavise::ObjectState s;
+  for (int i = 0; i < 3; ++i) {
+    s.position[i] = t.position[i];
+    s.velocity[i] = t.velocity[i];
+  }
+  return s;
+}
+
+pavise::Pose pose_of(const BatchPose& p) {
+  pavise::Pose pose;
+  for (int i = 0; i < 3; ++i) pose.position[i] = p.position[i];
+  for (int k = 0; k < 9; ++k) pose.rotation(k % 3, k / 3) = p.rotation[k];
+  return pose;
+}
+
+void record_landing(Recorder& r, const pavise::LandingPrediction& l) {
+  r.add(l.status);
+  r.add(l.has_landing);
+  r.add(l.time);
+  r.add(l.point);
+  r.add(l.velocity);
+  r.add(l.on_cap);
+  r.add(l.angle);
+}
+
+void record_trajectory(Recorder& r, const pavise::Trajectory& t) {
+  r.add(static_cast<std::uint32_t>(t.waypoints.size()));
+  for (const pavise::JointVector& q : t.waypoints) r.add(q);
+  r.add(static_cast<std::uint32_t>(t.velocity.size()));
+  for (const pavise::JointVector& v : t.velocity) r.add(v);
+  const pavise::FixedVector<double, pavise::kMaxTrajectoryWaypoints>* lists[] = {
+      &t.segment_time, &t.blend_in, &t.blend_out, &t.arrival, &t.departure};
+  for (const auto* list : lists) {
+    r.add(static_cast<std::uint32_t>(list->size()));
+    for (double v : *list) r.add(v);
+  }
+  r.add(static_cast<std::uint32_t>(t.corner.size()));
+  for (pavise::Corner c : t.corner) r.add(static_cast<std::uint32_t>(c));
+  r.add(t.duration);
+}
+
+void record_plan(Recorder& r, const pavise::Plan& p) {
+  r.add(p.status);
+  r.add(p.has_plan);
+  record_landing(r, p.landing);
+  r.add(p.goal_state.key());
+  r.add(p.goal_pose.position);
+  r.add(p.goal_pose.rotation);
+  r.add(p.goal_joints);
+  r.add(p.region);
+  r.add(static_cast<std::uint32_t>(p.candidate));
+  r.add(p.direct);
+  r.add(static_cast<std::uint32_t>(p.chain.size()));
+  for (const pavise::LatticeState& s : p.chain) r.add(s.key());
+  record_trajectory(r, p.trajectory);
+  r.add(p.execution_time);
+  r.add(p.arrival_time);
+  r.add(p.margin);
+  const pavise::PlanWork& w = p.work;
+  const std::uint32_t counters[] = {w.candidates,
+                                    w.lookups,
+                                    w.covered,
+                                    w.greedy_steps,
+                                    w.ik_calls,
+                                    w.timings,
+                                    w.lattice.heuristic_evals,
+                                    w.lattice.joint_calls,
+                                    w.lattice.goal_tests};
+  for (std::uint32_t c : counters) r.add(c);
+}
+
+// Kept out of the stack (Plan ~6.3 KiB, Trajectory ~4.9 KiB): the image's RAM budget is the product's.
+pavise::Plan g_plan;
+pavise::Trajectory g_trajectory;
+pavise::GreedyChain g_chain;
+
+}  // namespace
+
+const char* op_name(Op op) {
+  switch (op) {
+    case Op::kEmpty:
+      return "empty";
+    case Op::kValidateTable:
+      return "validate_table";
+    case Op::kLanding:
+      return "predict_landing";
+    case Op::kIk:
+      return "ik_selected";
+    case Op::kLookup:
+      return "table_lookup";
+    case Op::kWalk:
+      return "greedy_walk";
+    case Op::kTiming:
+      return "time_path";
+    case Op::kPlan:
+      return "plan_block";
+    case Op::kCount:
+      break;
+  }
+  return "unknown";
+}
+
+void Recorder::add_u64(std::uint64_t v, char tag) {
+  if (*perturb_) {
+    v ^= 1u;
+    *perturb_ = false;
+  }
+  if (dump_ != nullptr) {
+    const char t[2] = {tag, '\0'};
+    Line line;
+    line.text("  ").text(section_).text(" #").dec(count_).text(" ").text(t).text(" ").hex(v);
+    dump_(line.c_str());
+  }
+  for (int i = 0; i < 8; ++i) {
+    hash_ ^= static_cast<std::uint8_t>(v >> (8 * i));
+    hash_ *= 0x100000001B3ull;
+  }
+  ++count_;
+}
+
+void Recorder::add(double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  // NaN payloads differ by ISA; the runtime must never return NaN anyway: count them, hash one canonical pattern.
+  if (v != v) {
+    bits = 0x7FF8000000000000ull;
+    ++nans_;
+  }
+  add_u64(bits, 'd');
+}
+
+void Recorder::add(const pavise::Vec3& v) {
+  for (int i = 0; i < 3; ++i) add(v[i]);
+}
+
+void Recorder::add(const pavise::Mat3& m) {
+  for (int k = 0; k < 9; ++k) add(m(k % 3, k / 3));
+}
+
+void Recorder::add(const pavise::JointVector& q) {
+  for (int j = 0; j < pavise::kArmJoints; ++j) add(q(j));
+}
+
+std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print print, const RunOptions& options,
+                      SectionDigest (&out)[kSections]) {
+  const pavise::Table& table = pavise::default_table();
+  bool flip = options.perturb;
+  std::size_t n_out = 0;
+  auto dump_of = [&](const char* name) -> Recorder::Print {
+    return options.dump != nullptr && std::strcmp(options.dump, name) == 0 ? print : nullptr;
+  };
+  auto wanted = [&](const char* name) { return options.only == nullptr || std::strcmp(options.only, name) == 0; };
+  auto begin = [&](const char* name) {
+    if (meter.section_begin != nullptr) meter.section_begin(name);
+  };
+  auto finish = [&](const Recorder& r) {
+    if (meter.section_end != nullptr) meter.section_end(r.section());
+    if (n_out < kSections) out[n_out++] = SectionDigest{r.section(), r.count(), r.nans(), r.hash()};
+  };
+
+  for (std::uint32_t i = 0; i < 4; ++i) {  // the measurement's own cost, through the same code path
+    const std::uint64_t t0 = measure_start(meter);
+    measure_end(meter, Op::kEmpty, i, t0, 0);
+  }
+  if (wanted("validate")) {  // The start-up check (its place in the image: qemu_main.cpp, before anything plans).
+    begin("validate");
+    Recorder r("validate", dump_of("validate"), &flip);
+    const std::uint64_t t0 = measure_start(meter);
+    const pavise::Status st = pavise::validate_table(table);
+    measure_end(meter, Op::kValidateTable, 0, t0, 0);
+    r.add(st);
+    finish(r);
+  }
+  if (wanted("quartic")) {
+    // The landing quartic and its roots (the solver uses only + - * / and sqrt), then the critical points.
+    begin("quartic");
+    Recorder r("quartic", dump_of("quartic"), &flip);
+    const pavise::SphericalCap cap = pavise::default_surface();
+    for (std::size_t i = 0; i < batch.throw_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const std::array<double, 5> q = pavise::landing_quartic(object_of(batch.throws[i]), cap);
+      for (double c : q) r.add(c);
+      const pavise::PolynomialRoots roots = pavise::solve_quartic(q[4], q[3], q[2], q[1], q[0]);
+      const pavise::PolynomialRoots crit = pavise::solve_cubic(4.0 * q[4], 3.0 * q[3], 2.0 * q[2], q[1]);
+      for (const pavise::PolynomialRoots* p : {&roots, &crit}) {
+        r.add(p->status);
+        r.add(static_cast<std::uint32_t>(p->roots.size()));
+        for (double x : p->roots) r.add(x);
+      }
+    }
+    finish(r);
+  }
+  if (wanted("landing")) {
+    begin("landing");
+    Recorder r("landing", dump_of("landing"), &flip);
+    for (std::size_t i = 0; i < batch.throw_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const pavise::ObjectState s = object_of(batch.throws[i]);
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::LandingPrediction l = pavise::predict_landing(s);
+      measure_end(meter, Op::kLanding, static_cast<std::uint32_t>(i), t0, 0);
+      record_landing(r, l);
+    }
+    finish(r);
+  }
+  if (wanted("ik")) {
+    begin("ik");
+    Recorder r("ik", dump_of("ik"), &flip);
+    pavise::IkSolutions sol;
+    for (std::size_t i = 0; i < batch.pose_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const pavise::Pose pose = pose_of(batch.poses[i]);
+      const double fa = batch.poses[i].free_angle;
+      pavise::JointVector q = pavise::JointVector::Zero();
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::Status st = pavise::ik_selected(pose, fa, q);
+      measure_end(meter, Op::kIk, static_cast<std::uint32_t>(i), t0, 0);
+      r.add(st);
+      r.add(q);
+      // Every branch the solver keeps, not only the selected one.
+      r.add(pavise::solve_ik(pose, fa, sol));
+      r.add(static_cast<std::uint32_t>(sol.solutions.size()));
+      for (std::size_t k = 0; k < sol.solutions.size(); ++k) {
+        r.add(sol.solutions[k]);
+        r.add(static_cast<std::uint32_t>(sol.branch[k]));
+      }
+      r.add(static_cast<std::uint32_t>(sol.selected));
+    }
+    finish(r);
+  }
+  if (wanted("lookup")) {
+    begin("lookup");
+    Recorder r("lookup", dump_of("lookup"), &flip);
+    for (std::size_t i = 0; i < batch.state_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const pavise::LatticeState s = pavise::LatticeState::from_key(batch.states[i]);
+      std::uint32_t region = 0;
+      bool direct = false;
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::Status st = pavise::table_lookup(table, s, &region, &direct);
+      measure_end(meter, Op::kLookup, static_cast<std::uint32_t>(i), t0, 0);
+      r.add(st);
+      r.add(region);
+      r.add(direct);
+    }
+    finish(r);
+  }
+  if (wanted("walk")) {
+    begin("walk");
+    Recorder r("walk", dump_of("walk"), &flip);
+    pavise::TableGoal goal;
+    r.add(pavise::table_goal(table, &goal));
+    const pavise::Heuristic h = pavise::table_heuristic(table);
+    for (std::size_t i = 0; i < batch.state_count; ++i) {  // bounded: batch size
+      const pavise::LatticeState s = pavise::LatticeState::from_key(batch.states[i]);
+      std::uint32_t region = 0;
+      if (pavise::table_lookup(table, s, &region) != pavise::Status::kOk) continue;
+      r.item(i);
+      const pavise::TableRegion& reg = table.regions[region];
+      pavise::LatticeWork work;
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::Status st =
+          pavise::greedy_walk(table.spec, h, goal.predicate(), s, pavise::LatticeState::from_key(reg.attractor),
+                              reg.chain_bound, &g_chain, &work);
+      const std::uint32_t steps = g_chain.empty() ? 0u : static_cast<std::uint32_t>(g_chain.size() - 1);
+      measure_end(meter, Op::kWalk, static_cast<std::uint32_t>(i), t0, steps);
+      r.add(st);
+      r.add(static_cast<std::uint32_t>(g_chain.size()));
+      for (const pavise::LatticeState& c : g_chain) r.add(c.key());
+      r.add(work.heuristic_evals);
+      r.add(work.joint_calls);
+      r.add(work.goal_tests);
+    }
+    finish(r);
+  }
+  if (wanted("plan")) {
+    // plan_block on every throw with its options, then time_path of each plan's waypoints on its own (the timing
+    // stage alone, for the per-operation counts). One stack section for both.
+    begin("plan");
+    Recorder r("plan", dump_of("plan"), &flip);
+    Recorder rt("timing", dump_of("timing"), &flip);
+    pavise::JointLimits limits;
+    limits.max_velocity = pavise::robot::moveit_max_velocity();
+    limits.max_acceleration = pavise::robot::moveit_max_acceleration();
+    for (std::size_t i = 0; i < batch.throw_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const BatchThrow& t = batch.throws[i];
+      pavise::PlanOptions opt;
+      if ((t.options & kOptFirstCandidate) != 0) opt.choice = pavise::Choice::kFirstCandidate;
+      if ((t.options & kOptPaperPath) != 0) opt.direct_segments = false;
+      const pavise::ObjectState s = object_of(t);
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::Status st = pavise::plan_block(table, s, opt, &g_plan);
+      measure_end(meter, Op::kPlan, static_cast<std::uint32_t>(i), t0, g_plan.work.ik_calls);
+      r.add(st);
+      record_plan(r, g_plan);
+      if (!g_plan.has_plan) continue;
+      rt.item(i);
+      const pavise::Trajectory& path = g_plan.trajectory;
+      const std::uint64_t t1 = measure_start(meter);
+      const pavise::Status ts = pavise::time_path(path.waypoints.data(), path.waypoints.size(), limits,
+                                                  pavise::TimingOptions{}, g_trajectory);
+      measure_end(meter, Op::kTiming, static_cast<std::uint32_t>(i), t1,
+                  static_cast<std::uint32_t>(path.waypoints.size()));
+      rt.add(ts);
+      record_trajectory(rt, g_trajectory);
+    }
+    finish(r);
+    if (n_out < kSections) out[n_out++] = SectionDigest{rt.section(), rt.count(), rt.nans(), rt.hash()};
+  }
+  return n_out;
+}
+
+void print_digest(const SectionDigest* d, std::size_t n, Recorder::Print print) {
+  Line head;
+  head.text("pavise firmware batch digest format ").dec(kDigestFormat);
+  print(head.c_str());
+  std::uint64_t total = 0xCBF29CE484222325ull;
+  for (std::size_t i = 0; i < n; ++i) {  // bounded: kSections
+    const SectionDigest& s = d[i];
+    Line line;
+    line.text("section ").text(s.name).pad(24).text(" values=").dec(s.values).pad(48).text(" nan=").dec(s.nans);
+    line.text(" fnv1a64=").hex(s.hash);
+    print(line.c_str());
+    total = (total ^ s.hash) * 0x100000001B3ull;
+  }
+  Line last;
+  last.text("total fnv1a64=").hex(total);
+  print(last.c_str());
+}
+
+}  // namespace pavise_fw

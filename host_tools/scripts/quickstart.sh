@@ -5,8 +5,9 @@
 #   bash host_tools/scripts/quickstart.sh demo   build the pavise CLI (native preset) and run a short `pavise simulate`:
 #                                                 50 throws of the paper's protocol on the default table, verified,
 #                                                 with the baselines (arguments, if any, replace the defaults)
-#   bash host_tools/scripts/quickstart.sh test   build and ctest the native, aarch64 (qemu) and cortex-m7 presets,
-#                                                 then print one line "N passed, N failed" over all three runs;
+#   bash host_tools/scripts/quickstart.sh test   build and ctest the native, aarch64 (qemu-user), cortex-m7 (image
+#                                                 checks, and the image run under qemu-system-arm) and asan presets,
+#                                                 then print one line "N passed, N failed" over all four runs;
 #                                                 the exit status is non-zero if anything failed
 #
 # Environment: PAVISE_BUILD_ROOT (default <repo>/build) holds the build trees <root>/<preset>;
@@ -14,15 +15,16 @@
 set -uo pipefail
 
 # Everything the project needs from Debian, in one place (host build, tests, benchmarks, host tools, both cross
-# toolchains, the emulator, the Python used by the source checks and kdl_parser's CMake package, clang with its
-# sanitizer and libFuzzer runtimes for the asan stage).
+# toolchains, the emulators (qemu-user runs the aarch64 tests, qemu-system-arm the Cortex-M7 image on its mps2-an500
+# machine), the Python used by the source checks and kdl_parser's CMake package, clang with its sanitizer and
+# libFuzzer runtimes for the asan stage).
 PAVISE_DEBIAN_PACKAGES=(
   cmake ninja-build g++ python3
   libeigen3-dev
   libgtest-dev googletest libbenchmark-dev
   libfcl-dev liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libompl-dev
   nlohmann-json3-dev libcli11-dev
-  g++-aarch64-linux-gnu qemu-user
+  g++-aarch64-linux-gnu qemu-user qemu-system-arm
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   clang libclang-rt-14-dev
   chromium

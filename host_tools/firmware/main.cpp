@@ -18,6 +18,7 @@ struct Mailbox {
   std::uint8_t landing_status;      //!< pavise::Status of the last predict_landing
   double landing_time;              //!< [s]
   double landing_point[3];          //!< [m], base_footprint
+  std::uint8_t startup_status;      //!< pavise::Status of the start-up checks (kOk, or why nothing plans)
   std::uint8_t plan_status;         //!< pavise::Status of the last plan_block on the default table
   std::uint32_t plan_waypoints;     //!< waypoints of that plan
   double plan_execution_time;       //!< [s]
@@ -101,8 +102,17 @@ extern "C" [[noreturn]] void pavise_assert_failed(const char* expr, const char* 
   for (;;) __asm volatile("bkpt #1");
 }
 
+// Start-up checks, before anything plans: the default table must belong to this build (schema, robot model,
+// array sizes and bounds: validate_table). The table-integrity check (a CRC-32 of the table's constant data,
+// computed by the generator, checked over the data in flash with a bounded loop) belongs here too. A failed check
+// leaves the status in the mailbox and the planner unused.
+pavise::Status startup_checks() { return pavise::validate_table(pavise::default_table()); }
+
 int main() {
+  const pavise::Status startup = startup_checks();
+  g_mailbox.startup_status = static_cast<std::uint8_t>(startup);
   exercise_status_table();
+  if (startup != pavise::Status::kOk) return 1;
   exercise_landing();
   exercise_planning();
 #if defined(PAVISE_FIRMWARE_PLANTED_HEAP)

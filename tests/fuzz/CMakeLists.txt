@@ -80,9 +80,9 @@ if(PAVISE_FUZZ_COVERAGE)
   add_custom_target(fuzz_coverage_report
     COMMAND ${CMAKE_COMMAND} -DBIN=${CMAKE_CURRENT_BINARY_DIR} -DSEEDS=${PAVISE_FUZZ_SEEDS}
             -DCORPUS_ROOT=${PAVISE_FUZZ_CORPUS_ROOT} -DPROFDATA=${PAVISE_LLVM_PROFDATA} -DCOV=${PAVISE_LLVM_COV}
-            -DSRC=${PROJECT_SOURCE_DIR}/src "-DFUZZERS=plan;landing;quartic;ik"
+            -DSRC=${PROJECT_SOURCE_DIR}/src -DFUZZERS=plan,landing,quartic,ik
             -P ${CMAKE_CURRENT_SOURCE_DIR}/coverage_report.cmake
     DEPENDS fuzz_plan_cov fuzz_landing_cov fuzz_quartic_cov fuzz_ik_cov fuzz_seeds
-    USES_TERMINAL
+    USES_TERMINAL VERBATIM
     COMMENT "Replaying the corpora through the llvm-cov copies of the fuzzers")
 endif()

@@ -1,8 +1,9 @@
 # Line coverage of the runtime (src/*.cpp) reached by the fuzzers' corpora: replays every corpus input once through
 # the llvm-cov copies of the fuzz targets, merges the profiles and prints llvm-cov's per-file report and total.
 #   cmake -DBIN=<fuzz build dir> -DSEEDS=<seed root> [-DCORPUS_ROOT=<dir with one corpus per target>]
-#         -DPROFDATA=llvm-profdata -DCOV=llvm-cov -DSRC=<repo>/src "-DFUZZERS=plan;landing;..." -P coverage_report.cmake
+#         -DPROFDATA=llvm-profdata -DCOV=llvm-cov -DSRC=<repo>/src -DFUZZERS=plan,landing,... -P coverage_report.cmake
 cmake_minimum_required(VERSION 3.20)
+string(REPLACE "," ";" FUZZERS "${FUZZERS}")
 set(_out ${BIN}/coverage)
 file(REMOVE_RECURSE ${_out})
 file(MAKE_DIRECTORY ${_out})

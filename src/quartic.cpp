@@ -815,6 +815,22 @@ void sort_ascending(FixedVector<double, kMaxPolynomialDegree>& v) noexcept {
 //! dropped are then below 2^-64 of the kept ones, 4096 times below the rounding of the coefficients themselves.
 constexpr int kDecoupleBits = 64;
 
+// Span of the root magnitudes of a scaled quartic s (s[0] != 0 before scaling) in bits, from the coefficients'
+// exponents: the largest root's bound max_k (e_k - e_4) / (4 - k) minus the smallest's, min_k (e_0 - e_k) / k (the
+// same bound on the reversed polynomial). An underflowed constant term means a span beyond the double range.
+int root_span_bits(const Coeffs& s) noexcept {
+  if (s[0] == 0.0) return std::numeric_limits<int>::max();
+  const int e0 = binary_exponent(s[0]), e4 = binary_exponent(s[4]);
+  int largest = floor_div(e0 - e4, 4), smallest = largest;
+  for (int k = 1; k < 4; ++k) {  // bounded: degree 4
+    if (s[k] == 0.0) continue;
+    const int ek = binary_exponent(s[k]);
+    largest = std::max(largest, floor_div(ek - e4, 4 - k));
+    smallest = std::min(smallest, floor_div(e0 - ek, k));
+  }
+  return largest - smallest;
+}
+
 // Splits the coefficient range [0, n] (c[0] != 0, c[n] != 0) at the Newton-polygon vertices where the root
 // magnitudes jump by kDecoupleBits or more. Writes the split indices 0 = cut[0] < ... < cut[m] = n; returns m.
 int decouple(const Coeffs& c, int n, std::array<int, kMaxPolynomialDegree + 1>& cut) noexcept {
@@ -923,16 +939,12 @@ bool solve_quartic_fast(const Coeffs& c, PolynomialRoots& result) noexcept {
   const int k1 = c[1] != 0.0 ? floor_div(binary_exponent(c[1]) - e4, 3) : kNone;
   const int k0 = floor_div(binary_exponent(c[0]) - e4, 4);
   const int K = std::max(std::max(k3, k2), std::max(k1, k0));
-  // Smallest root magnitude from the other end (the same bound on the reversed polynomial): roots spanning
-  // kDecoupleBits or more may need decouple(), which solve() applies.
-  const int e0 = binary_exponent(c[0]);
-  const int m1 = c[1] != 0.0 ? e0 - binary_exponent(c[1]) : std::numeric_limits<int>::max();
-  const int m2 = c[2] != 0.0 ? floor_div(e0 - binary_exponent(c[2]), 2) : std::numeric_limits<int>::max();
-  const int m3 = c[3] != 0.0 ? floor_div(e0 - binary_exponent(c[3]), 3) : std::numeric_limits<int>::max();
-  const int m4 = floor_div(e0 - e4, 4);
-  if (K - std::min(std::min(m1, m2), std::min(m3, m4)) >= kDecoupleBits - 2) return false;
   Coeffs s{};
   for (int k = 0; k <= 4; ++k) s[k] = times_pow2(c[k], K * (k - 4) - e4);  // bounded: degree 4
+  // Roots spanning kDecoupleBits or more need decouple(), which solve() applies. Scaled to the largest root, such a
+  // polynomial has |s0| < 2^-59 (from the exponents: some k has e0 - e_k < -61 k while e_k <= 3 - k), so the
+  // common case pays one comparison and only those few polynomials the span's estimate.
+  if (std::fabs(s[0]) < 0x1p-56 && root_span_bits(s) >= kDecoupleBits - 2) return false;
   std::array<double, kMaxPolynomialDegree> x{};
   const int n = quartic_fast(s, x);
   if (n < 0) return false;

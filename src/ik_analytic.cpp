@@ -21,9 +21,9 @@ namespace {
 constexpr double kA1 = pr2::kShoulderOffset;
 constexpr double kD3 = pr2::kUpperArmLength;
 constexpr double kD5 = pr2::kForearmLength;
-constexpr int kElbowRoots = 2;   // quadratic in cos(q4)
-constexpr int kElbowSigns = 2;   // q4 = -acos, +acos
-constexpr int kWristSigns = 2;   // sin(q6) < 0, > 0
+constexpr int kElbowRoots = 2;  // quadratic in cos(q4)
+constexpr int kElbowSigns = 2;  // q4 = -acos, +acos
+constexpr int kWristSigns = 2;  // sin(q6) < 0, > 0
 static_assert(kElbowRoots * kElbowSigns * kWristSigns == static_cast<int>(kMaxIkSolutions), "branch count");
 //! A discriminant above -this * (b^2 + |4ac|) counts as a double root (rounding at the workspace boundary) [-].
 constexpr double kDiscriminantTolerance = 1e-12;
@@ -56,9 +56,9 @@ void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
   const Vec3 f = wrist_centre(a, c3, s3);
   const Vec3 lift_axis(-a.s1, a.c1, 0.0);
   const Vec3 lift_point(kA1 * a.c1, kA1 * a.s1, 0.0);
-  const Vec3 upper_dir(a.c1 * a.c2, a.s1 * a.c2, -a.s2);       // Rz(q1) Ry(q2) ex
-  const Vec3 col2(a.c1 * a.s2, a.s1 * a.s2, a.c2);             // Rz(q1) Ry(q2) ez
-  const Vec3 elbow_axis = c3 * lift_axis + s3 * col2;          // Rz(q1) Ry(q2) Rx(q3) ey
+  const Vec3 upper_dir(a.c1 * a.c2, a.s1 * a.c2, -a.s2);  // Rz(q1) Ry(q2) ex
+  const Vec3 col2(a.c1 * a.s2, a.s1 * a.s2, a.c2);        // Rz(q1) Ry(q2) ez
+  const Vec3 elbow_axis = c3 * lift_axis + s3 * col2;     // Rz(q1) Ry(q2) Rx(q3) ey
   const Vec3 elbow_point = lift_point + kD3 * upper_dir;
   Mat3 j;
   j.col(0) = Vec3(-f.y(), f.x(), 0.0);  // ez x f
@@ -108,7 +108,8 @@ std::size_t select_ik_solution(const FixedVector<JointVector, kMaxIkSolutions>& 
     double d = 0.0;
     for (int i = 0; i < kArmJoints; ++i) {
       if (i == 2) continue;  // the free angle: identical in every solution
-      const double e = robot::joint_difference(i, solutions[n](i), pr2::kIkSelectionReference[static_cast<std::size_t>(i)]);
+      const double e =
+          robot::joint_difference(i, solutions[n](i), pr2::kIkSelectionReference[static_cast<std::size_t>(i)]);
       d += e * e;
     }
     if (n == 0 || d < best_d - kIkSelectionTieTolerance) {

@@ -213,9 +213,9 @@ Mat3 rotation_zyx(double roll, double pitch, double yaw) noexcept {
 Status state_to_pose(const LatticeSpec& spec, const LatticeState& s, Pose* shield, double* free_angle) noexcept {
   if (shield == nullptr || free_angle == nullptr || !state_in_spec(spec, s)) return Status::kInvalidInput;
   shield->position = cell_position(spec, s);
-  shield->rotation = rotation_zyx(axis_value(spec.axis[kAxisRoll], s.i[kAxisRoll]),
-                                  axis_value(spec.axis[kAxisPitch], s.i[kAxisPitch]),
-                                  axis_value(spec.axis[kAxisYaw], s.i[kAxisYaw]));
+  shield->rotation =
+      rotation_zyx(axis_value(spec.axis[kAxisRoll], s.i[kAxisRoll]), axis_value(spec.axis[kAxisPitch], s.i[kAxisPitch]),
+                   axis_value(spec.axis[kAxisYaw], s.i[kAxisYaw]));
   *free_angle = axis_value(spec.axis[kAxisFree], s.i[kAxisFree]);
   return Status::kOk;
 }
@@ -341,8 +341,7 @@ bool h_less(const Heuristic& h, const HValue& a, const HValue& b) noexcept {
 }
 
 Status greedy_next(const LatticeSpec& spec, const Heuristic& h, const GoalPredicate& goal,
-                   const HeuristicTarget& target, const LatticeState& s, GreedyStep* out,
-                   LatticeWork* work) noexcept {
+                   const HeuristicTarget& target, const LatticeState& s, GreedyStep* out, LatticeWork* work) noexcept {
   if (out == nullptr || goal.contains == nullptr || !state_in_spec(spec, s)) return Status::kInvalidInput;
   std::array<HValue, kNumPrimitives> hv{};
   GreedyStep step;
@@ -387,8 +386,7 @@ Status make_cap_goal_region(const LatticeSpec& spec, const CapGoalParams& params
     return Status::kInvalidInput;
   }
   const LatticeAxis& yaw = spec.axis[kAxisYaw];
-  if (params.yaw_first < 0 || params.yaw_first >= yaw.count || params.yaw_length < 1 ||
-      params.yaw_length > yaw.count) {
+  if (params.yaw_first < 0 || params.yaw_first >= yaw.count || params.yaw_length < 1 || params.yaw_length > yaw.count) {
     return Status::kInvalidInput;
   }
   const LatticeAxis& pitch = spec.axis[kAxisPitch];

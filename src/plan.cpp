@@ -188,8 +188,8 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, JointVect
   const TableRegion& r = table.regions[c.region];
   const GoalPredicate goal = planner.goal().predicate();
   LatticeWork lw{};
-  const Status walked =
-      greedy_walk(table.spec, planner.heuristic(), goal, c.state, LatticeState::from_key(r.attractor), r.chain_bound, chain, &lw);
+  const Status walked = greedy_walk(table.spec, planner.heuristic(), goal, c.state, LatticeState::from_key(r.attractor),
+                                    r.chain_bound, chain, &lw);
   work->lattice.heuristic_evals += lw.heuristic_evals;
   work->lattice.goal_tests += lw.goal_tests;
   work->lattice.joint_calls += lw.joint_calls;

@@ -248,10 +248,10 @@ double cube_root(double v) noexcept {
   const double a = std::fabs(v);
   const int e = binary_exponent(a);
   const int q = floor_div(e, 3);
-  const int r = e - 3 * q;                 // 0, 1, 2
-  const double m = times_pow2(a, -e);      // [1, 2), exact
-  const double mm = times_pow2(m, r);      // m 2^r in [1, 8), exact; cbrt(a) = cbrt(mm) 2^q
-  const double t = 2.0 * m - 3.0;          // [-1, 1)
+  const int r = e - 3 * q;             // 0, 1, 2
+  const double m = times_pow2(a, -e);  // [1, 2), exact
+  const double mm = times_pow2(m, r);  // m 2^r in [1, 8), exact; cbrt(a) = cbrt(mm) 2^q
+  const double t = 2.0 * m - 3.0;      // [-1, 1)
   // Chebyshev fit of cbrt on [1, 2) (relative error 1.0e-4), times cbrt(2)^r.
   double y = ((0.0027685874010301426 * t - 0.01474832840402207) * t + 0.1271713653170891) * t + 1.1447918716844299;
   y *= r == 0 ? 1.0 : (r == 1 ? 1.2599210498948732 : 1.5874010519681994);
@@ -268,9 +268,14 @@ double cube_root(double v) noexcept {
 double viete_largest(double rho) noexcept {
   const double w = std::sqrt(rho < 1.0 ? 1.0 - rho : 0.0);
   const double t = 1.4142135623730951 * w - 1.0;
-  double u = (((((-6.57340940727177e-05 * t + 0.0002619550352902828) * t - 0.001004182081111717) * t +
-                0.0049177302777804344) * t - 0.031018890364933497) * t + 0.49482002244599815) * t +
-             1.5320888862379562;
+  double u =
+      (((((-6.57340940727177e-05 * t + 0.0002619550352902828) * t - 0.001004182081111717) * t + 0.0049177302777804344) *
+            t -
+        0.031018890364933497) *
+           t +
+       0.49482002244599815) *
+          t +
+      1.5320888862379562;
   for (int it = 0; it < kVieteNewtonSteps; ++it) {
     const double d = 3.0 * (u * u - 1.0);
     if (!(d > 0.0)) break;
@@ -311,7 +316,7 @@ double polish_cubic_root(double p, double q, double r, double x) noexcept {
 class Resolvent {
  public:
   Resolvent(double p, double q, double r) noexcept : p_(p), q_(q), r_(r), p3_(p / 3.0) {
-    const double Q = p3_ * p3_ - q / 3.0;                       // (p^2 - 3q) / 9
+    const double Q = p3_ * p3_ - q / 3.0;                        // (p^2 - 3q) / 9
     const double R = p3_ * p3_ * p3_ - 0.5 * p3_ * q + 0.5 * r;  // (2p^3 - 9pq + 27r) / 54
     const double Q3 = Q * Q * Q;
     const double R2 = R * R;
@@ -399,8 +404,8 @@ struct Factorisation {  // (x^2 + a1 x + b1)(x^2 + a2 x + b2)
 double factor_error(const Factorisation& f, double a, double b, double c, double d) noexcept {
   auto rel = [](double e, double scale) noexcept { return scale > 0.0 ? std::fabs(e) / scale : std::fabs(e); };
   const double e1 = rel(f.a1 + f.a2 - a, std::fabs(a) + std::fabs(f.a1) + std::fabs(f.a2));
-  const double e2 = rel(f.b1 + f.b2 + f.a1 * f.a2 - b,
-                        std::fabs(b) + std::fabs(f.b1) + std::fabs(f.b2) + std::fabs(f.a1 * f.a2));
+  const double e2 =
+      rel(f.b1 + f.b2 + f.a1 * f.a2 - b, std::fabs(b) + std::fabs(f.b1) + std::fabs(f.b2) + std::fabs(f.a1 * f.a2));
   const double e3 = rel(f.a1 * f.b2 + f.a2 * f.b1 - c, std::fabs(c) + std::fabs(f.a1 * f.b2) + std::fabs(f.a2 * f.b1));
   const double e4 = rel(f.b1 * f.b2 - d, std::fabs(d) + std::fabs(f.b1 * f.b2));
   const double err = e1 + e2 + e3 + e4;
@@ -687,7 +692,7 @@ int quartic_fast(const Coeffs& s, std::array<double, kMaxPolynomialDegree>& x) n
     const double disc = hh * hh - betas[k];
     const double w = std::sqrt(std::fabs(disc));
     near_double = near_double || !(w > kNearRealRatio * std::fabs(hh));  // (or NaN): decided on p
-    const double q = -(hh + std::copysign(w, hh));  // w > 0 unless near_double, so q != 0
+    const double q = -(hh + std::copysign(w, hh));                       // w > 0 unless near_double, so q != 0
     const bool real = disc >= 0.0;
     x[2 * k] = real ? q : kInf;
     x[2 * k + 1] = real ? betas[k] / q : kInf;

@@ -84,13 +84,15 @@ bool roll_mask_has(std::uint64_t mask, std::int32_t roll) noexcept {
 std::int32_t roll_mask_rank(std::uint64_t mask, std::int32_t roll) noexcept {
   if (!roll_mask_has(mask, roll)) return -1;
   std::int32_t rank = 0;
-  for (std::int32_t k = 0; k < roll; ++k) rank += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
+  for (std::int32_t k = 0; k < roll; ++k)
+    rank += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
   return rank;
 }
 
 std::int32_t roll_mask_count(std::uint64_t mask) noexcept {
   std::int32_t n = 0;
-  for (std::int32_t k = 0; k < kRollMaskBits; ++k) n += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
+  for (std::int32_t k = 0; k < kRollMaskBits; ++k)
+    n += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
   return n;
 }
 

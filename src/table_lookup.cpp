@@ -15,8 +15,10 @@ std::uint32_t lower_bound_key(const std::uint64_t* keys, std::uint32_t n, std::u
   std::uint32_t lo = 0, hi = n;
   for (int step = 0; step < kTableMaxSearchSteps + 1 && lo < hi; ++step) {
     const std::uint32_t mid = lo + (hi - lo) / 2;
-    if (keys[mid] < k) lo = mid + 1;
-    else hi = mid;
+    if (keys[mid] < k)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return lo;
 }
@@ -176,8 +178,10 @@ Status table_lookup(const Table& t, const LatticeState& s, std::uint32_t* region
       if (direct != nullptr) *direct = direct_of_word(v);
       return Status::kOk;
     }
-    if (c < code) lo = mid + 1;
-    else hi = mid;
+    if (c < code)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return Status::kNotCovered;
 }

@@ -96,7 +96,7 @@ void schedule(Trajectory& t) noexcept {
   const std::size_t n = t.waypoints.size();
   t.arrival.clear();
   t.departure.clear();
-  double clock = 0.0;  // the arrival line time of the current waypoint
+  double clock = 0.0;                    // the arrival line time of the current waypoint
   for (std::size_t k = 0; k < n; ++k) {  // bounded: n
     if (t.corner[k] == Corner::kBlend) {
       t.arrival.push_back(clock);

@@ -16,12 +16,9 @@
 #include <pavise/pavise.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/quartic.hpp>
-#include <pavise/robot.hpp>
-#include <pavise/tables.hpp>
+#include <pavise/replan.hpp>
 #include <pavise/retiming.hpp>
 #include <pavise/robot.hpp>
-#include <pavise/planner.hpp>
-#include <pavise/replan.hpp>
 #include <pavise/tables.hpp>
 
 #include <cmath>
@@ -433,8 +430,11 @@ struct Section {
 };
 
 constexpr Section kSections[] = {
-    {"status_table", section_status_table}, {"quartic", section_quartic}, {"landing", section_landing},
-    {"kinematics", section_kinematics},     {"planner", section_planner},
+    {"status_table", section_status_table},
+    {"quartic", section_quartic},
+    {"landing", section_landing},
+    {"kinematics", section_kinematics},
+    {"planner", section_planner},
     {"retiming", section_retiming},
     {"replan", section_replan},
 };
@@ -448,9 +448,12 @@ int main(int argc, char** argv) {
   const char* dump_only = nullptr;  // --dump=<section>: dump that section only
   bool perturb = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--dump") == 0) dump = true;
-    else if (std::strncmp(argv[i], "--dump=", 7) == 0) dump_only = argv[i] + 7;
-    else if (std::strcmp(argv[i], "--perturb") == 0) perturb = true;
+    if (std::strcmp(argv[i], "--dump") == 0)
+      dump = true;
+    else if (std::strncmp(argv[i], "--dump=", 7) == 0)
+      dump_only = argv[i] + 7;
+    else if (std::strcmp(argv[i], "--perturb") == 0)
+      perturb = true;
     // Anything else is ignored: ctest passes the common suite flags (--scale=...), and the digest has fixed sizes.
   }
   const bool check_repeat = !perturb;

@@ -3,8 +3,8 @@
 
 #include "alloc_trap.hpp"
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include <cstdlib>
 #include <cstring>
@@ -14,12 +14,24 @@ namespace {
 
 using pavise::Status;
 
-constexpr Status kAllStatuses[] = {
-    Status::kOk,           Status::kInvalidInput,      Status::kInvalidSurface, Status::kTableMismatch,
-    Status::kMissesSphere, Status::kOutsideCap,        Status::kStartsInside,   Status::kUnreachable,
-    Status::kOutsideJointLimits, Status::kDegenerate,  Status::kNotCovered,     Status::kInCollision,
-    Status::kLate,         Status::kBudgetExhausted,   Status::kCapacityExceeded, Status::kNotReady,
-    Status::kTableCorrupt, Status::kNoSafeMotion};
+constexpr Status kAllStatuses[] = {Status::kOk,
+                                   Status::kInvalidInput,
+                                   Status::kInvalidSurface,
+                                   Status::kTableMismatch,
+                                   Status::kMissesSphere,
+                                   Status::kOutsideCap,
+                                   Status::kStartsInside,
+                                   Status::kUnreachable,
+                                   Status::kOutsideJointLimits,
+                                   Status::kDegenerate,
+                                   Status::kNotCovered,
+                                   Status::kInCollision,
+                                   Status::kLate,
+                                   Status::kBudgetExhausted,
+                                   Status::kCapacityExceeded,
+                                   Status::kNotReady,
+                                   Status::kTableCorrupt,
+                                   Status::kNoSafeMotion};
 
 TEST(Status, EveryStatusHasADistinctNameAndMessage) {
   for (Status a : kAllStatuses) {

@@ -8,8 +8,8 @@
 #include "alloc_trap.hpp"
 #include "cases.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
@@ -157,8 +157,9 @@ TEST(AnalyticIk, RoundTripRecoversTheConfiguration) {
   }
   EXPECT_LE(worst_p, kRoundTripTol);
   EXPECT_LE(worst_r, kRoundTripTol);
-  std::printf("round trip over %zu cases: max |q - q*| %.3g rad, max pose error %.3g m / %.3g rad, %zu with >1 solution\n",
-              n, worst_q, worst_p, worst_r, multi);
+  std::printf(
+      "round trip over %zu cases: max |q - q*| %.3g rad, max pose error %.3g m / %.3g rad, %zu with >1 solution\n", n,
+      worst_q, worst_p, worst_r, multi);
 }
 
 TEST(AnalyticIk, ContinuousJointsNearTheWrap) {
@@ -226,7 +227,7 @@ TEST(AnalyticIk, InvalidInputs) {
   Pose nan = good, huge = good, skew = good, mirror = good;
   nan.position.x() = std::numeric_limits<double>::quiet_NaN();
   huge.position.z() = 1e9;
-  skew.rotation(0, 0) *= 1.01;                  // not orthonormal
+  skew.rotation(0, 0) *= 1.01;                       // not orthonormal
   mirror.rotation.col(2) = -mirror.rotation.col(2);  // a reflection
   Status s[8];
   std::size_t n_after_nan = 99;

@@ -178,7 +178,8 @@ TEST(LatticePose, StateToPoseToStateRoundTrip) {
       jp = pose.position + pavise::Vec3(jitter(rng), jitter(rng), jitter(rng)) * 0.02;
       jr = pavise::axis_value(a[pavise::kAxisRoll], s.i[pavise::kAxisRoll]) + jitter(rng) * a[pavise::kAxisRoll].res +
            2 * kPi * static_cast<double>(static_cast<int>(c % 3) - 1);  // angle normalisation
-      jpi = pavise::axis_value(a[pavise::kAxisPitch], s.i[pavise::kAxisPitch]) + jitter(rng) * a[pavise::kAxisPitch].res;
+      jpi =
+          pavise::axis_value(a[pavise::kAxisPitch], s.i[pavise::kAxisPitch]) + jitter(rng) * a[pavise::kAxisPitch].res;
       jy = pavise::axis_value(a[pavise::kAxisYaw], s.i[pavise::kAxisYaw]) + jitter(rng) * a[pavise::kAxisYaw].res;
       jf = fa + jitter(rng) * a[pavise::kAxisFree].res;
       if (s.i[pavise::kAxisFree] == 0) jf = fa + 0.3 * a[pavise::kAxisFree].res;
@@ -463,7 +464,7 @@ TEST(CapGoalRegion, MembershipAndMargins) {
   ASSERT_TRUE(pavise::cap_goal_contains(region, s));
   s.i[pavise::kAxisYaw] = 32;  // -40 deg: first of the window
   EXPECT_TRUE(pavise::cap_goal_contains(region, s));
-  s.i[pavise::kAxisYaw] = 5;   // 50 deg
+  s.i[pavise::kAxisYaw] = 5;  // 50 deg
   EXPECT_FALSE(pavise::cap_goal_contains(region, s));
   s.i[pavise::kAxisYaw] = 0;
   s.i[pavise::kAxisRoll] = 1;

@@ -146,10 +146,12 @@ TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
       pavise::LatticeState s;
       s.i[pavise::kAxisZ] = static_cast<std::int16_t>(az.min_index + code % az.count);
       s.i[pavise::kAxisY] = static_cast<std::int16_t>(ay.min_index + (code / az.count) % ay.count);
-      s.i[pavise::kAxisX] = static_cast<std::int16_t>(t.spec.axis[pavise::kAxisX].min_index + code / az.count / ay.count);
+      s.i[pavise::kAxisX] =
+          static_cast<std::int16_t>(t.spec.axis[pavise::kAxisX].min_index + code / az.count / ay.count);
       s.i[pavise::kAxisRoll] = 0;
       s.i[pavise::kAxisPitch] = static_cast<std::int16_t>(t.goal.pitch_min + pitch_off);
-      s.i[pavise::kAxisYaw] = static_cast<std::int16_t>((t.goal.yaw_first + yaw_off) % t.spec.axis[pavise::kAxisYaw].count);
+      s.i[pavise::kAxisYaw] =
+          static_cast<std::int16_t>((t.goal.yaw_first + yaw_off) % t.spec.axis[pavise::kAxisYaw].count);
       s.i[pavise::kAxisFree] = static_cast<std::int16_t>(t.goal.free_min + free_off);
       std::uint32_t r = 0;
       Status walk;
@@ -157,8 +159,9 @@ TEST(Planner, EveryCoveredStateWalksWithinItsBound) {
         pavise_test::NoHeapScope no_heap;
         ASSERT_EQ(pavise::table_lookup(t, s, &r), Status::kOk);
         ASSERT_EQ(r, static_cast<std::uint32_t>(t.state_region[k] & 0x7FFFu));
-        walk = pavise::greedy_walk(t.spec, h, region.predicate(), s, pavise::LatticeState::from_key(t.regions[r].attractor),
-                                   t.regions[r].chain_bound, &chain);
+        walk = pavise::greedy_walk(t.spec, h, region.predicate(), s,
+                                   pavise::LatticeState::from_key(t.regions[r].attractor), t.regions[r].chain_bound,
+                                   &chain);
       }
       ASSERT_EQ(walk, Status::kOk);
       ASSERT_LE(chain.size() - 1, t.regions[r].chain_bound);
@@ -294,9 +297,10 @@ TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
     }
     if (HasFailure()) return;
   }
-  std::printf("throws %zu: planned %zu (late %zu), not covered %zu, no landing on the cap %zu; worst ik %u, steps %u "
-              "(bounds %u, %u)\n", n, planned, late, not_covered, outside, worst.ik_calls, worst.greedy_steps,
-              b.ik_calls, b.greedy_steps);
+  std::printf(
+      "throws %zu: planned %zu (late %zu), not covered %zu, no landing on the cap %zu; worst ik %u, steps %u "
+      "(bounds %u, %u)\n",
+      n, planned, late, not_covered, outside, worst.ik_calls, worst.greedy_steps, b.ik_calls, b.greedy_steps);
   EXPECT_GT(planned, n / 2);
 }
 

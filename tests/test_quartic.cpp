@@ -50,8 +50,8 @@ bool pavise_quartic_test_stop() {
 }
 
 struct Chosen {
-  std::vector<double> real;                        // real roots with multiplicity
-  std::vector<std::pair<double, double>> pairs;    // complex pairs re +- i im (im > 0)
+  std::vector<double> real;                      // real roots with multiplicity
+  std::vector<std::pair<double, double>> pairs;  // complex pairs re +- i im (im > 0)
   double lead = 1.0;
 };
 
@@ -96,8 +96,8 @@ double forward_tolerance(const Chosen& ch, std::size_t i) {
   const double r = ch.real[i];
   const Poly mod = build(ch, true);
   const double A = static_cast<double>(abs_sum_ld(mod, degree_of(ch), std::fabs(r)));  // A(|r|)
-  double dp = std::fabs(ch.lead);     // |p'(r)| = |lead| prod_{j != i} |r - r_j|
-  double q = std::fabs(ch.lead);      // |q(r)| without the cluster
+  double dp = std::fabs(ch.lead);  // |p'(r)| = |lead| prod_{j != i} |r - r_j|
+  double q = std::fabs(ch.lead);   // |q(r)| without the cluster
   int m = 1;
   double spread = 0.0;  // largest distance from r to another member of its cluster
   for (std::size_t j = 0; j < ch.real.size(); ++j) {
@@ -154,9 +154,10 @@ struct Stats {
   double max_backward = 0.0;       // in units of eps
   std::size_t polys = 0;
   void print(const char* name) const {
-    std::printf("[%s] %zu polynomials: max forward rel. error (kappa<=1e2) %.3g, max error/tolerance %.3g, "
-                "max backward error %.3g eps\n",
-                name, polys, max_forward_well, max_forward_ratio, max_backward);
+    std::printf(
+        "[%s] %zu polynomials: max forward rel. error (kappa<=1e2) %.3g, max error/tolerance %.3g, "
+        "max backward error %.3g eps\n",
+        name, polys, max_forward_well, max_forward_ratio, max_backward);
   }
 };
 
@@ -208,12 +209,21 @@ void check(const Chosen& ch, Stats& st, bool ambiguous_pairs = false) {
     double q = std::fabs(ch.lead);
     for (double r : ch.real) {
       const double dist = std::hypot(re - r, im);
-      if (dist <= D) ++m; else q *= dist;
+      if (dist <= D)
+        ++m;
+      else
+        q *= dist;
     }
     for (const auto& pr : ch.pairs) {
       const double d1 = std::hypot(re - pr.first, im - pr.second), d2 = std::hypot(re - pr.first, im + pr.second);
-      if (d1 <= D) ++m; else q *= d1;
-      if (d2 <= D) ++m; else q *= d2;
+      if (d1 <= D)
+        ++m;
+      else
+        q *= d1;
+      if (d2 <= D)
+        ++m;
+      else
+        q *= d2;
     }
     const double A = static_cast<double>(abs_sum_ld(build(ch, true), n, mod));
     const double rho = 32.0 * std::pow(kEps * A / q, 1.0 / m);
@@ -237,8 +247,8 @@ void check(const Chosen& ch, Stats& st, bool ambiguous_pairs = false) {
     }
     for (auto [re, im] : ch.pairs) q *= (r - re) * (r - re) + im * im;
     if (m < 3) continue;
-    const double rho = 32.0 * std::pow(kEps * static_cast<double>(abs_sum_ld(build(ch, true), n, std::fabs(r))) / q,
-                                       1.0 / m);
+    const double rho =
+        32.0 * std::pow(kEps * static_cast<double>(abs_sum_ld(build(ch, true), n, std::fabs(r))) / q, 1.0 / m);
     if (spread <= rho) regions.push_back({r - 2 * rho, r + 2 * rho});
   }
   for (double z : got) {  // backward error of every reported root
@@ -264,7 +274,8 @@ void check(const Chosen& ch, Stats& st, bool ambiguous_pairs = false) {
     for (double r : want) chosen_in += in_region(r) ? 1 : 0;
     for (const auto& pr : ch.pairs) chosen_in += in_region(pr.first) ? 2 : 0;
     for (double z : got) got_in += in_region(z) ? 1 : 0;
-    EXPECT_EQ(got_in % 2, chosen_in % 2) << "parity of the roots in an ill-conditioned cluster; " << describe(ch, p, got);
+    EXPECT_EQ(got_in % 2, chosen_in % 2) << "parity of the roots in an ill-conditioned cluster; "
+                                         << describe(ch, p, got);
     EXPECT_LE(got_in, chosen_in);
     want.erase(std::remove_if(want.begin(), want.end(), in_region), want.end());
     got.erase(std::remove_if(got.begin(), got.end(), in_region), got.end());
@@ -277,8 +288,8 @@ void check(const Chosen& ch, Stats& st, bool ambiguous_pairs = false) {
   std::sort(sorted.real.begin(), sorted.real.end());
   for (std::size_t k = 0; k < want.size(); ++k) {
     const double r = want[k];
-    const std::size_t i = static_cast<std::size_t>(
-        std::lower_bound(sorted.real.begin(), sorted.real.end(), r) - sorted.real.begin());
+    const std::size_t i =
+        static_cast<std::size_t>(std::lower_bound(sorted.real.begin(), sorted.real.end(), r) - sorted.real.begin());
     const std::size_t gi = k;
     const double err = r != 0 ? std::fabs(got[gi] - r) / std::fabs(r) : std::fabs(got[gi]);
     const double tol = forward_tolerance(sorted, i);
@@ -450,13 +461,25 @@ TEST(Quartic, ExactMultipleRoots) {
     const double r = rng.sign() * rng.log_uniform(-3, 3);
     const double s = rng.sign() * rng.log_uniform(-3, 3);
     switch (rng.integer(0, 4)) {
-      case 0: ch.real = {r, r, s, s * 1.7 + 1.0}; break;        // one double root
-      case 1: ch.real = {r, r, s, s}; break;                      // two double roots
-      case 2: ch.real = {r, r}; ch.pairs.push_back({s, std::fabs(s) * rng.log_uniform(-2, 1)}); break;
-      case 3: ch.real = {r, r, r, s}; break;                      // triple root
-      default: ch.real = {r, r, r, r}; break;                     // quadruple root
+      case 0:
+        ch.real = {r, r, s, s * 1.7 + 1.0};
+        break;  // one double root
+      case 1:
+        ch.real = {r, r, s, s};
+        break;  // two double roots
+      case 2:
+        ch.real = {r, r};
+        ch.pairs.push_back({s, std::fabs(s) * rng.log_uniform(-2, 1)});
+        break;
+      case 3:
+        ch.real = {r, r, r, s};
+        break;  // triple root
+      default:
+        ch.real = {r, r, r, r};
+        break;  // quadruple root
     }
-    if (ch.real.size() == 4 && std::fabs(ch.real[2] - r) < 1e-3 * std::fabs(r)) continue;  // keep multiplicities as drawn
+    if (ch.real.size() == 4 && std::fabs(ch.real[2] - r) < 1e-3 * std::fabs(r))
+      continue;  // keep multiplicities as drawn
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     check(ch, st);
     if (pavise_quartic_test_stop()) return;
@@ -529,8 +552,8 @@ TEST(Quartic, PowerOfTwoScalingIsExact) {
     }
     ch.lead = rng.sign() * rng.log_uniform(-3, 3);
     const Poly p = build(ch);
-    const int k = rng.integer(-660, 660);   // 2^-660 ~ 1e-199, 2^660 ~ 1e199
-    const int m = rng.integer(-60, 60);     // roots times 2^m; coefficient k times 2^(m (4-k))
+    const int k = rng.integer(-660, 660);  // 2^-660 ~ 1e-199, 2^660 ~ 1e199
+    const int m = rng.integer(-60, 60);    // roots times 2^m; coefficient k times 2^(m (4-k))
     Poly pk, pm;
     for (int j = 0; j < 5; ++j) {
       pk[j] = std::ldexp(p[j], k);
@@ -662,8 +685,7 @@ TEST(Quartic, ClusterRegressions) {
   EXPECT_NEAR(z[1], -6.436109, 1e-6);
   // A double root with a complex pair 1.3 % off the real axis next to it (not within its rounding radius, ~2e-4):
   // used to come out as a quadruple root.
-  z = solve(0.26476257896411853, 0.80906959861540906, 0.92716959738899307, 0.47223993880823278,
-            0.090200773074131546);
+  z = solve(0.26476257896411853, 0.80906959861540906, 0.92716959738899307, 0.47223993880823278, 0.090200773074131546);
   ASSERT_EQ(z.size(), 2u);
   EXPECT_NEAR(z[0], -0.763933, 1e-6);
   EXPECT_NEAR(z[1], -0.763933, 1e-6);

@@ -73,7 +73,8 @@ void expect_limits_hold(const pavise::Trajectory& tr, const Path& p, double max_
     for (int i = 0; i < pavise::kArmJoints; ++i) {
       // Mean velocity over a step is bounded by the peak velocity: an independent check of the velocity limit
       // and of continuity (a position jump would show up as a huge mean velocity).
-      EXPECT_LE(std::fabs(fd_velocity(i)), p.limits.max_velocity(i) * (1.0 + 1e-9) + 1e-12) << "joint " << i << " t " << t;
+      EXPECT_LE(std::fabs(fd_velocity(i)), p.limits.max_velocity(i) * (1.0 + 1e-9) + 1e-12)
+          << "joint " << i << " t " << t;
       EXPECT_LE(std::fabs(cur.velocity(i)), p.limits.max_velocity(i) * (1.0 + 1e-9)) << "joint " << i;
       // Mean acceleration over a step, from the reported velocities, bounded by the acceleration limit.
       const double fd_accel = (cur.velocity(i) - prev.velocity(i)) / h;

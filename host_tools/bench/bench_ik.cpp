@@ -9,18 +9,18 @@
 #include <pavise/robot.hpp>
 
 #include <benchmark/benchmark.h>
-#include "bench_args.hpp"
-#include "kdl_ik.hpp"
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
+#include "bench_args.hpp"
+#include "kdl_ik.hpp"
 
-#include <ctime>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -29,12 +29,12 @@ namespace {
 
 // Thread CPU time (pavise_host::thread_cpu_seconds): the machine is shared, and wall time would charge other
 // processes' load to whichever solver happens to run (and make KDL's 5 ms budget hold fewer iterations).
-using pavise_host::thread_cpu_seconds;
 using pavise::JointVector;
 using pavise::Pose;
+using pavise_host::thread_cpu_seconds;
 
-constexpr double kEps = 1e-5;         // full-pose tolerance (KDL twist components) [m], [rad]
-constexpr double kTimeout = 5e-3;     // [s]
+constexpr double kEps = 1e-5;      // full-pose tolerance (KDL twist components) [m], [rad]
+constexpr double kTimeout = 5e-3;  // [s]
 std::size_t g_poses = 10000;
 std::uint64_t g_seed = 20261213;
 
@@ -103,8 +103,7 @@ void trac_ik_style_comparison() {
   constexpr int kPasses = 20;
   const double t0 = thread_cpu_seconds();
   for (int pass = 0; pass < kPasses; ++pass)
-    for (std::size_t i = 0; i < samples.size(); ++i)
-      pavise::solve_ik(samples[i].pose, samples[i].q(2), &results[i]);
+    for (std::size_t i = 0; i < samples.size(); ++i) pavise::solve_ik(samples[i].pose, samples[i].q(2), &results[i]);
   const double analytic_total = thread_cpu_seconds() - t0;
   const double analytic_mean = analytic_total / (kPasses * static_cast<double>(samples.size()));
   std::size_t analytic_ok = 0;
@@ -129,8 +128,10 @@ void trac_ik_style_comparison() {
   }
   const double kdl_mean = kdl_total / static_cast<double>(samples.size());
   const double n = static_cast<double>(samples.size());
-  std::printf("TRAC-IK-style comparison: %zu random reachable poses (seed %llu), full pose at %.0e, timeout %.0f ms (thread CPU time)\n",
-              samples.size(), static_cast<unsigned long long>(g_seed), kEps, kTimeout * 1e3);
+  std::printf(
+      "TRAC-IK-style comparison: %zu random reachable poses (seed %llu), full pose at %.0e, timeout %.0f ms (thread "
+      "CPU time)\n",
+      samples.size(), static_cast<unsigned long long>(g_seed), kEps, kTimeout * 1e3);
   std::printf("  analytic (pavise, free angle = sampled q3): solved %6.2f %%  mean %8.3f us  (%.4f solutions/pose)\n",
               100.0 * static_cast<double>(analytic_ok) / n, analytic_mean * 1e6, static_cast<double>(solutions) / n);
   std::printf("  KDL ChainIkSolverPos_NR_JL (mid-limit seed):  solved %6.2f %%  mean %8.3f us\n",

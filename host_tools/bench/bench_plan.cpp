@@ -76,10 +76,12 @@ int main(int argc, char** argv) {
     volatile std::uint32_t sink = 0;
     for (std::uint32_t k = 0; k < t->state_count; k += 512) sink = sink + t->position_code[k] + t->state_region[k];
     for (std::uint32_t k = 0; k <= t->cell_count; k += 256) sink = sink + t->cell_begin[k];
-    for (std::uint32_t k = 0; k < t->region_count; k += 64) sink = sink + static_cast<std::uint32_t>(t->regions[k].attractor);
+    for (std::uint32_t k = 0; k < t->region_count; k += 64)
+      sink = sink + static_cast<std::uint32_t>(t->regions[k].attractor);
     (void)sink;
   }
-  for (std::size_t i = 0; i < std::min<std::size_t>(n, 500); ++i) pavise::plan_block(*t, throws[i].start, earliest, &plan);
+  for (std::size_t i = 0; i < std::min<std::size_t>(n, 500); ++i)
+    pavise::plan_block(*t, throws[i].start, earliest, &plan);
   for (const pavise_host::Throw& th : throws) {
     auto t0 = std::chrono::steady_clock::now();
     pavise::plan_block(*t, th.start, earliest, &plan);

@@ -1,4 +1,5 @@
-// `pavise derive-acm`: derive the allowed-collision list by sampling and write host_tools/robot/allowed_collisions.json.
+// `pavise derive-acm`: derive the allowed-collision list by sampling and write
+// host_tools/robot/allowed_collisions.json.
 #include <exception>
 #include <fstream>
 #include <iostream>

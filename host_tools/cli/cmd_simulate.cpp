@@ -25,7 +25,7 @@ struct SimulateOptions {
   std::vector<std::string> tables;  //!< names; empty = every committed table
   bool no_baselines = false, no_verify = false, quiet = false;
   std::string markdown_path, json_path, plots_dir;
-  std::string export_path;        //!< replay file (JSON) of the first export_throws planned throws per table
+  std::string export_path;  //!< replay file (JSON) of the first export_throws planned throws per table
   std::size_t export_throws = 3;
 };
 
@@ -72,9 +72,11 @@ int run_simulate(SimulateOptions o) {
   const std::string md = pavise_host::evaluation_markdown(ev, o.eval);
   std::printf("%s\n(%.1f s)\n", md.c_str(), seconds);
   if (!o.markdown_path.empty() && !write_file(o.markdown_path, md)) return 1;
-  if (!o.json_path.empty() && !write_file(o.json_path, pavise_host::evaluation_json(ev, o.eval).dump(1) + "\n")) return 1;
+  if (!o.json_path.empty() && !write_file(o.json_path, pavise_host::evaluation_json(ev, o.eval).dump(1) + "\n"))
+    return 1;
   if (!o.plots_dir.empty()) {
-    for (const std::string& p : pavise_host::write_evaluation_plots(ev, o.plots_dir)) std::printf("plot: %s\n", p.c_str());
+    for (const std::string& p : pavise_host::write_evaluation_plots(ev, o.plots_dir))
+      std::printf("plot: %s\n", p.c_str());
   }
   if (!o.export_path.empty()) {
     // Re-plans the first planned throws of each table (plan_block is deterministic) for the replay page.
@@ -92,7 +94,8 @@ int run_simulate(SimulateOptions o) {
         ++taken;
       }
     }
-    if (!write_file(o.export_path, pavise_host::replay_json(replay, 0.01, &pavise::default_table()).dump() + "\n")) return 1;
+    if (!write_file(o.export_path, pavise_host::replay_json(replay, 0.01, &pavise::default_table()).dump() + "\n"))
+      return 1;
     std::printf("replay file: %s (%zu throws)\n", o.export_path.c_str(), replay.size());
   }
   // A failed verification is a failed run: the report says which throws.
@@ -127,7 +130,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
       ->check(CLI::PositiveNumber);
   c->add_option("--markdown", o->markdown_path, "also write the report tables to this file");
   c->add_option("--json", o->json_path, "write every throw's measurements as JSON");
-  c->add_option("--plots", o->plots_dir, "write the SVG plots (latency, execution; all homes and per table) into this directory");
+  c->add_option("--plots", o->plots_dir,
+                "write the SVG plots (latency, execution; all homes and per table) into this directory");
   c->add_option("--export", o->export_path, "write a replay file (JSON) for the 3D replay page");
   c->add_option("--export-throws", o->export_throws, "planned throws per table in the replay file")
       ->check(CLI::Range(1, 1000));

@@ -4,8 +4,8 @@
 // centre that far ahead of the tool frame along tool x, normal still along tool x), for the parameter study of
 // docs/tables.md: the runtime IK is built for the URDF's mount, so the goal pose is moved back along its normal by
 // the difference (same wrist pose, same configuration) and FCL checks the robot with the disc where that mount puts it.
-#include <pavise/ik.hpp>
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/ik.hpp>
 #include <pavise/robot.hpp>
 
 #include <nlohmann/json.hpp>
@@ -24,8 +24,8 @@
 namespace {
 
 struct SurveyOptions {
-  int stride = 3;        // every stride-th position cell
-  int window = 3;        // free-angle indices per window for the suggestion
+  int stride = 3;  // every stride-th position cell
+  int window = 3;  // free-angle indices per window for the suggestion
   int threads = 2;
   double mount_offset = pavise::pr2::kShieldMountPosition[0];  // [m] disc centre ahead of the tool frame
 };
@@ -89,7 +89,8 @@ int run_survey(const SurveyOptions& o) {
   nlohmann::json rows = nlohmann::json::array();
   int best = 0, best_sum = -1;
   for (int f = 0; f < n_free; ++f) {
-    rows.push_back({{"index", f}, {"free_angle", pavise::axis_value(spec.axis[pavise::kAxisFree], f)},
+    rows.push_back({{"index", f},
+                    {"free_angle", pavise::axis_value(spec.axis[pavise::kAxisFree], f)},
                     {"valid", valid[static_cast<std::size_t>(f)].load()}});
     if (f + o.window <= n_free) {
       int sum = 0;

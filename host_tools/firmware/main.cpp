@@ -30,13 +30,24 @@ struct Mailbox {
 
 volatile Mailbox g_mailbox{};
 
-constexpr pavise::Status kStatuses[] = {
-    pavise::Status::kOk,           pavise::Status::kInvalidInput,       pavise::Status::kInvalidSurface,
-    pavise::Status::kTableMismatch, pavise::Status::kMissesSphere,      pavise::Status::kOutsideCap,
-    pavise::Status::kStartsInside, pavise::Status::kUnreachable,        pavise::Status::kOutsideJointLimits,
-    pavise::Status::kDegenerate,   pavise::Status::kNotCovered,         pavise::Status::kInCollision,
-    pavise::Status::kLate,         pavise::Status::kBudgetExhausted,    pavise::Status::kCapacityExceeded,
-    pavise::Status::kNotReady,     pavise::Status::kTableCorrupt,       pavise::Status::kNoSafeMotion};
+constexpr pavise::Status kStatuses[] = {pavise::Status::kOk,
+                                        pavise::Status::kInvalidInput,
+                                        pavise::Status::kInvalidSurface,
+                                        pavise::Status::kTableMismatch,
+                                        pavise::Status::kMissesSphere,
+                                        pavise::Status::kOutsideCap,
+                                        pavise::Status::kStartsInside,
+                                        pavise::Status::kUnreachable,
+                                        pavise::Status::kOutsideJointLimits,
+                                        pavise::Status::kDegenerate,
+                                        pavise::Status::kNotCovered,
+                                        pavise::Status::kInCollision,
+                                        pavise::Status::kLate,
+                                        pavise::Status::kBudgetExhausted,
+                                        pavise::Status::kCapacityExceeded,
+                                        pavise::Status::kNotReady,
+                                        pavise::Status::kTableCorrupt,
+                                        pavise::Status::kNoSafeMotion};
 
 constexpr std::size_t kMaxNameLength = 64;  // bound on the strlen loop below
 

@@ -30,21 +30,28 @@ namespace pavise_host {
 const std::array<const char*, kArmJoints> kRightArmJointNames = {
     "r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
     "r_forearm_roll_joint", "r_wrist_flex_joint",    "r_wrist_roll_joint"};
-const std::array<double, kArmJoints> kLeftTucked = {0.06024, 1.248526, 1.789070, -1.683386,
+const std::array<double, kArmJoints> kLeftTucked = {0.06024,    1.248526,   1.789070,  -1.683386,
                                                     -1.7343417, -0.0962141, -0.0864407};
 
 std::string default_urdf_path() { return std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/pr2_shield.urdf"; }
 std::string default_acm_path() { return std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/allowed_collisions.json"; }
 
-std::string default_robot_params_path() { return std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/pr2_default.json"; }
+std::string default_robot_params_path() {
+  return std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/pr2_default.json";
+}
 
 const char* to_string(AcmReason r) {
   switch (r) {
-    case AcmReason::kAdjacent: return "adjacent";
-    case AcmReason::kRigid: return "rigid";
-    case AcmReason::kStatic: return "static";
-    case AcmReason::kAlways: return "always";
-    case AcmReason::kNever: return "never";
+    case AcmReason::kAdjacent:
+      return "adjacent";
+    case AcmReason::kRigid:
+      return "rigid";
+    case AcmReason::kStatic:
+      return "static";
+    case AcmReason::kAlways:
+      return "always";
+    case AcmReason::kNever:
+      return "never";
   }
   return "unknown";
 }
@@ -197,8 +204,9 @@ CollisionWorld::CollisionWorld(const CollisionWorldOptions& options) : impl_(std
                 << "); deriving with " << impl_->opt.acm_samples << " samples\n";
   }
   if (!have) {
-    acm = src == AcmSource::kNone ? derive_acm(0, 0, impl_->opt.acm_never_margin)
-                                  : derive_acm(impl_->opt.acm_samples, impl_->opt.acm_seed, impl_->opt.acm_never_margin);
+    acm = src == AcmSource::kNone
+              ? derive_acm(0, 0, impl_->opt.acm_never_margin)
+              : derive_acm(impl_->opt.acm_samples, impl_->opt.acm_seed, impl_->opt.acm_never_margin);
   }
   set_acm(acm);
 }

@@ -27,7 +27,8 @@ namespace pavise_host {
 
 //! Number of right-arm joints the world is parameterised by.
 constexpr int kArmJoints = 7;
-//! A right-arm configuration in URDF order (pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist roll) [rad].
+//! A right-arm configuration in URDF order (pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist roll)
+//! [rad].
 using ArmConfig = Eigen::Matrix<double, kArmJoints, 1>;
 //! Hard cap on primitives in the model (scratch arrays are sized by it).
 constexpr int kMaxCollisionGeoms = 96;
@@ -84,7 +85,8 @@ struct CollisionWorldOptions {
   std::uint64_t acm_seed = 1;
   double acm_never_margin = 0.05;  //!< [m]
   //! Values for movable non-arm joints (torso_lift_joint [m], l_* [rad], head ...). Unlisted ones get: l_* arm
-  //! joints the tucked pose, torso_lift_joint the robot parameters' "torso_lift", others 0 clamped into their limits. Fixed URDF joints are left as written.
+  //! joints the tucked pose, torso_lift_joint the robot parameters' "torso_lift", others 0 clamped into their limits.
+  //! Fixed URDF joints are left as written.
   std::map<std::string, double> joint_positions;
   //! Replacement origins (parent->child transform) for named joints, e.g. the shield mount.
   std::map<std::string, Eigen::Isometry3d> joint_origins;
@@ -127,8 +129,8 @@ struct PrimitiveInfo {
 //! Result of a segment check.
 struct SegmentReport {
   bool valid = true;
-  int steps = 0;             //!< N: states t = i/N, i = 0..N
-  int states_checked = 0;    //!< until the first collision (bisection order)
+  int steps = 0;                  //!< N: states t = i/N, i = 0..N
+  int states_checked = 0;         //!< until the first collision (bisection order)
   double first_invalid_t = -1.0;  //!< parameter of the first colliding state found (in check order), -1 if none
   double motion_bound = 0.0;      //!< sum_j |dq_j| R_j [m]
 };

@@ -51,10 +51,10 @@ struct CollisionWorld::Impl {
     int link = -1;
     int body = -1;
     std::shared_ptr<fcl::CollisionGeometry<double>> shape;
-    Iso offset = Iso::Identity();   // F_body (or world) -> geometry frame
-    Vec3 cap_axis = Vec3::UnitZ();  // bounding capsule axis (geometry frame)
-    double cap_half = 0.0;          // [m]
-    double cap_radius = 0.0;        // [m]
+    Iso offset = Iso::Identity();         // F_body (or world) -> geometry frame
+    Vec3 cap_axis = Vec3::UnitZ();        // bounding capsule axis (geometry frame)
+    double cap_half = 0.0;                // [m]
+    double cap_radius = 0.0;              // [m]
     ArmConfig reach = ArmConfig::Zero();  // this primitive's share of R_j (0 for joints that do not move it)
   };
   struct Capsule {

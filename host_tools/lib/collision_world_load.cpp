@@ -4,8 +4,8 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <nlohmann/json.hpp>
 #include <urdf_parser/urdf_parser.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>

@@ -162,7 +162,8 @@ void Engine::prefetch_level(const OpenSet& open, const HeuristicTarget& target,
   // are already verified. Pure answers into the memo; the sequential pass below decides as if unbatched.
   std::vector<LatticeState> level;
   const double top = open.begin()->first;
-  for (auto it = open.begin(); it != open.end() && it->first == top; ++it) level.push_back(LatticeState::from_key(it->second));
+  for (auto it = open.begin(); it != open.end() && it->first == top; ++it)
+    level.push_back(LatticeState::from_key(it->second));
   prefetch_valid(level);
   std::vector<std::pair<LatticeState, LatticeState>> edges;
   std::vector<std::uint64_t> ids;
@@ -472,8 +473,7 @@ CtmpResult Engine::collect_result() {
   return std::move(result_);
 }
 
-void chain_bound_search(const Heuristic& h, double r2, int axis, double used, std::uint32_t sum,
-                        std::uint32_t* best) {
+void chain_bound_search(const Heuristic& h, double r2, int axis, double used, std::uint32_t sum, std::uint32_t* best) {
   if (axis == pavise::kLatticeDims) {
     *best = std::max(*best, sum);
     return;
@@ -488,8 +488,8 @@ void chain_bound_search(const Heuristic& h, double r2, int axis, double used, st
 
 }  // namespace
 
-CtmpResult ctmp_preprocess(const LatticeSpec& spec, const Heuristic& h, const GoalPredicate& goal,
-                           CtmpOracle& oracle, const CtmpParams& params) {
+CtmpResult ctmp_preprocess(const LatticeSpec& spec, const Heuristic& h, const GoalPredicate& goal, CtmpOracle& oracle,
+                           const CtmpParams& params) {
   Engine engine(spec, h, goal, oracle, params);
   return engine.run();
 }
@@ -501,8 +501,8 @@ std::string serialise(const CtmpResult& result) {
   out += buf;
   for (std::size_t i = 0; i < result.regions.size(); ++i) {
     const CtmpRegion& r = result.regions[i];
-    std::snprintf(buf, sizeof buf, "region %zu attractor %014" PRIx64 " radius %a stop %d verified %u longest %u\n",
-                  i, r.attractor, r.radius, static_cast<int>(r.stop), r.verified, r.longest_chain);
+    std::snprintf(buf, sizeof buf, "region %zu attractor %014" PRIx64 " radius %a stop %d verified %u longest %u\n", i,
+                  r.attractor, r.radius, static_cast<int>(r.stop), r.verified, r.longest_chain);
     out += buf;
     for (std::size_t k = 0; k < r.covered.size(); ++k) {
       std::snprintf(buf, sizeof buf, " %014" PRIx64 ":%u", r.covered[k], static_cast<unsigned>(r.chain[k]));
@@ -571,14 +571,17 @@ std::vector<LatticeState> enumerate_cap_goal_states(const pavise::CapGoalRegion&
   std::int32_t first_roll = 0;
   while (((p.roll_mask >> first_roll) & 1u) == 0) ++first_roll;
   std::vector<LatticeState> out;
-  auto range = [&](int k) { return std::make_pair(spec.axis[k].min_index, spec.axis[k].min_index + spec.axis[k].count); };
+  auto range = [&](int k) {
+    return std::make_pair(spec.axis[k].min_index, spec.axis[k].min_index + spec.axis[k].count);
+  };
   for (std::int32_t x = range(pavise::kAxisX).first; x < range(pavise::kAxisX).second; ++x) {
     for (std::int32_t y = range(pavise::kAxisY).first; y < range(pavise::kAxisY).second; ++y) {
       for (std::int32_t z = range(pavise::kAxisZ).first; z < range(pavise::kAxisZ).second; ++z) {
         LatticeState s;
-        s.i = {static_cast<std::int16_t>(x), static_cast<std::int16_t>(y), static_cast<std::int16_t>(z),
-               static_cast<std::int16_t>(first_roll), static_cast<std::int16_t>(p.pitch_min),
-               static_cast<std::int16_t>(p.yaw_first), static_cast<std::int16_t>(p.free_min)};
+        s.i = {static_cast<std::int16_t>(x),           static_cast<std::int16_t>(y),
+               static_cast<std::int16_t>(z),           static_cast<std::int16_t>(first_roll),
+               static_cast<std::int16_t>(p.pitch_min), static_cast<std::int16_t>(p.yaw_first),
+               static_cast<std::int16_t>(p.free_min)};
         if (!pavise::cap_goal_contains(region, s)) continue;  // position part fails
         for (std::int32_t r = 0; r < spec.axis[pavise::kAxisRoll].count; ++r) {
           if (((p.roll_mask >> r) & 1u) == 0) continue;
@@ -588,7 +591,8 @@ std::vector<LatticeState> enumerate_cap_goal_states(const pavise::CapGoalRegion&
                 LatticeState t = s;
                 t.i[pavise::kAxisRoll] = static_cast<std::int16_t>(r);
                 t.i[pavise::kAxisPitch] = static_cast<std::int16_t>(pi);
-                t.i[pavise::kAxisYaw] = static_cast<std::int16_t>((p.yaw_first + yo) % spec.axis[pavise::kAxisYaw].count);
+                t.i[pavise::kAxisYaw] =
+                    static_cast<std::int16_t>((p.yaw_first + yo) % spec.axis[pavise::kAxisYaw].count);
                 t.i[pavise::kAxisFree] = static_cast<std::int16_t>(f);
                 out.push_back(t);
               }

@@ -73,7 +73,7 @@ struct CtmpRegion {
   std::uint64_t attractor = 0;  //!< key of s_i
   double radius = 0.0;          //!< see SweepStop; informational (coverage is `covered`, not the ball)
   SweepStop stop = SweepStop::kFail;
-  std::uint32_t verified = 0;      //!< size of the greedy set GR of the sweep (includes states of earlier regions)
+  std::uint32_t verified = 0;          //!< size of the greedy set GR of the sweep (includes states of earlier regions)
   std::vector<std::uint64_t> covered;  //!< sorted keys assigned to this region (each key to exactly one region)
   std::vector<std::uint16_t> chain;    //!< parallel to covered: worst-case greedy steps to the attractor
   std::uint32_t longest_chain = 0;     //!< max of chain
@@ -86,16 +86,16 @@ struct CtmpStats {
   std::size_t evaluated_states = 0;  //!< states whose validity was computed
   std::size_t covered_states = 0;
   std::size_t regions = 0;
-  std::size_t bad_attractors = 0;    //!< candidates whose home plan failed
-  std::size_t uncovered_valid = 0;   //!< valid evaluated states not covered
-  std::size_t marginal_ties = 0;     //!< sweep pops whose next() reported ties (kJoint)
-  std::size_t rescue_regions = 0;    //!< regions made by the rescue pass
+  std::size_t bad_attractors = 0;   //!< candidates whose home plan failed
+  std::size_t uncovered_valid = 0;  //!< valid evaluated states not covered
+  std::size_t marginal_ties = 0;    //!< sweep pops whose next() reported ties (kJoint)
+  std::size_t rescue_regions = 0;   //!< regions made by the rescue pass
   std::size_t sweeps = 0, floods = 0;
   std::size_t sweep_pops = 0, flood_pops = 0;
   std::size_t valid_calls = 0, edge_calls = 0, home_calls = 0;
   std::uint32_t longest_chain = 0;
-  std::map<std::uint32_t, std::size_t> chain_histogram;   //!< chain length -> covered states
-  std::map<std::string, std::size_t> radius_histogram;    //!< "%.6g" radius (or "inf") -> regions
+  std::map<std::uint32_t, std::size_t> chain_histogram;  //!< chain length -> covered states
+  std::map<std::string, std::size_t> radius_histogram;   //!< "%.6g" radius (or "inf") -> regions
 };
 
 struct CtmpResult {

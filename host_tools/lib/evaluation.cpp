@@ -1,8 +1,8 @@
 #include "evaluation.hpp"
 
 #include <pavise/ctmp/greedy_search.hpp>
-#include <pavise/ik.hpp>
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/ik.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/trajectory.hpp>
 
@@ -271,8 +271,10 @@ const Measure kArrivalMs{[](R r) { return r.planned; }, [](R r) { return r.arriv
 // Execution times over the throws both choices planned, so the two means compare the same throws.
 const Measure kBothExecMs{[](R r) { return r.planned && r.fc_planned; }, [](R r) { return r.execution_s * 1e3; }};
 const Measure kBothFcExecMs{[](R r) { return r.planned && r.fc_planned; }, [](R r) { return r.fc_execution_s * 1e3; }};
-const Measure kCeilExecMs{[](R r) { return r.ceiling_found && r.fc_planned; }, [](R r) { return r.ceiling_execution_s * 1e3; }};
-const Measure kCeilFcExecMs{[](R r) { return r.ceiling_found && r.fc_planned; }, [](R r) { return r.fc_execution_s * 1e3; }};
+const Measure kCeilExecMs{[](R r) { return r.ceiling_found && r.fc_planned; },
+                          [](R r) { return r.ceiling_execution_s * 1e3; }};
+const Measure kCeilFcExecMs{[](R r) { return r.ceiling_found && r.fc_planned; },
+                            [](R r) { return r.fc_execution_s * 1e3; }};
 const Measure kOmplSetupUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_setup_us; }};
 const Measure kOmplFirstUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_first_us; }};
 const Measure kOmplShortcutUs{[](R r) { return r.ompl_solved; }, [](R r) { return r.ompl_shortcut_us; }};
@@ -408,8 +410,8 @@ void markdown_table2(const std::vector<TableEvaluation>& ev, const EvaluationOpt
     m << "| " << t.table << " (" << f1(t.home_x, 3) << ") | " << t.regions << " | " << mean_max(s.query_us) << " | "
       << mean_max(s.search_us) << " | " << mean_max(s.plan_us) << " | " << mean_max(s.exec_ms, 0) << " | "
       << f1(s.length > 0 ? s.extra / s.length : 0.0, 3) << " | " << pct(s.planned, s.covered) << " | "
-      << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap)
-      << " | " << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
+      << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap) << " | "
+      << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
   }
 }
 
@@ -430,7 +432,8 @@ void markdown_paper_method(const std::vector<TableEvaluation>& ev, const Evaluat
 
 void markdown_paper_reference(std::ostringstream& m) {
   m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there):\n\n"
-       "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success |\n"
+       "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success "
+       "|\n"
        "|---|---|---|---|---|---|---|\n"
        "| 0.40, 0, 0.90 | 6534 | 0.82 (1.34) | 12 (19) | 1500 (1900) | 0.101 | 100 % |\n"
        "| 0.50, 0, 0.90 | 6534 | 0.87 (1.47) | 12 (21) | 1200 (1800) | 0.124 | 100 % |\n"
@@ -441,7 +444,8 @@ void markdown_paper_reference(std::ostringstream& m) {
 void markdown_baselines(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
   m << "### Baselines, same throws, same run\n\n"
        "| home | pavise plan [us] median | OMPL RRTConnect first solution [us] median (solved) | with shortcutting [us]"
-       " median | OMPL / pavise (medians) | execution [ms] mean: earliest arrival vs first candidate | in time / on cap:"
+       " median | OMPL / pavise (medians) | execution [ms] mean: earliest arrival vs first candidate | in time / on "
+       "cap:"
        " earliest vs first | goal IK per throw [us] median: analytic (solved) | KDL NR_JL (solved) | KDL / analytic |\n"
        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TableEvaluation& t : ev) {
@@ -451,8 +455,8 @@ void markdown_baselines(const std::vector<TableEvaluation>& ev, const Evaluation
       << (o.ompl ? f1(s.ompl_first_us.median, 0) + " (" + pct(s.ompl_solved, s.ompl_run) + ")" : "not run") << " | "
       << (o.ompl ? f1(s.ompl_shortcut_us.median, 0) : "") << " | "
       << (o.ompl && s.plan_us.median > 0 ? f1(s.ompl_first_us.median / s.plan_us.median, 0) + "x" : "") << " | "
-      << f1(s.both_exec_ms.mean, 0) << " vs " << f1(s.both_fc_exec_ms.mean, 0) << " (" << f1(100.0 * gain) << " % lower) | "
-      << pct(s.in_time, s.on_cap) << " vs " << pct(s.fc_in_time, s.on_cap) << " | "
+      << f1(s.both_exec_ms.mean, 0) << " vs " << f1(s.both_fc_exec_ms.mean, 0) << " (" << f1(100.0 * gain)
+      << " % lower) | " << pct(s.in_time, s.on_cap) << " vs " << pct(s.fc_in_time, s.on_cap) << " | "
       << (o.kdl ? f1(s.analytic_us.median, 2) + " (" + pct(s.analytic_solved, s.ik_cands) + ")" : "not run") << " | "
       << (o.kdl ? f1(s.kdl_us.median, 0) + " (" + pct(s.kdl_solved, s.ik_cands) + ")" : "") << " | "
       << (o.kdl && s.analytic_us.median > 0 ? f1(s.kdl_us.median / s.analytic_us.median, 0) + "x" : "") << " |\n";
@@ -478,8 +482,9 @@ void markdown_bars(const std::vector<TableEvaluation>& ev, const EvaluationOptio
     if (o.ceiling && all.ceil_fc_exec_ms.mean > 0) {
       const double ceil_gain = 1.0 - all.ceil_exec_ms.mean / all.ceil_fc_exec_ms.mean;
       m << "| (ceiling: the fastest collision-free direct segment over every orientation candidate x 36 rolls x "
-           "102 free angles) | " << f1(all.ceil_exec_ms.mean, 0) << " vs " << f1(all.ceil_fc_exec_ms.mean, 0)
-        << " ms: " << f1(100.0 * ceil_gain) << " % | what any goal choice could give |\n";
+           "102 free angles) | "
+        << f1(all.ceil_exec_ms.mean, 0) << " vs " << f1(all.ceil_fc_exec_ms.mean, 0) << " ms: " << f1(100.0 * ceil_gain)
+        << " % | what any goal choice could give |\n";
     }
   }
   if (o.verify) {
@@ -510,23 +515,46 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
     nlohmann::json jt = {{"table", t.table}, {"home_x", t.home_x}, {"regions", t.regions}};
     jt["throws"] = nlohmann::json::array();
     for (const ThrowRecord& r : t.records) {
-      jt["throws"].push_back({{"index", r.index}, {"status", pavise::status_name(r.status)}, {"on_cap", r.on_cap},
-                              {"covered", r.covered}, {"planned", r.planned}, {"in_time", r.in_time},
-                              {"direct", r.direct}, {"greedy_steps", r.greedy_steps}, {"plan_us", r.plan_us},
-                              {"query_us", r.query_us}, {"search_us", r.search_us}, {"execution_s", r.execution_s},
-                              {"arrival_s", r.arrival_s}, {"path_length", r.path_length},
-                              {"extra_length", r.extra_length}, {"verified", r.verified},
-                              {"verify_failure", r.verify_failure}, {"crossing_m", r.crossing_m},
-                              {"fc_status", pavise::status_name(r.fc_status)}, {"fc_execution_s", r.fc_execution_s},
-                              {"fc_in_time", r.fc_in_time}, {"ompl_solved", r.ompl_solved},
-                              {"ompl_first_us", r.ompl_first_us}, {"ompl_setup_us", r.ompl_setup_us},
-                              {"ceiling_found", r.ceiling_found}, {"pm_planned", r.pm_planned}, {"pm_in_time", r.pm_in_time},
-                              {"pm_verified", r.pm_verified}, {"pm_greedy_steps", r.pm_greedy_steps},
-                              {"pm_plan_us", r.pm_plan_us}, {"pm_search_us", r.pm_search_us},
-                              {"pm_execution_s", r.pm_execution_s}, {"pm_extra_length", r.pm_extra_length},
-                              {"pm_path_length", r.pm_path_length}, {"ceiling_execution_s", r.ceiling_execution_s}, {"ompl_shortcut_us", r.ompl_shortcut_us},
-                              {"ik_candidates", r.ik_candidates}, {"analytic_us", r.analytic_us},
-                              {"analytic_solved", r.analytic_solved}, {"kdl_us", r.kdl_us},
+      jt["throws"].push_back({{"index", r.index},
+                              {"status", pavise::status_name(r.status)},
+                              {"on_cap", r.on_cap},
+                              {"covered", r.covered},
+                              {"planned", r.planned},
+                              {"in_time", r.in_time},
+                              {"direct", r.direct},
+                              {"greedy_steps", r.greedy_steps},
+                              {"plan_us", r.plan_us},
+                              {"query_us", r.query_us},
+                              {"search_us", r.search_us},
+                              {"execution_s", r.execution_s},
+                              {"arrival_s", r.arrival_s},
+                              {"path_length", r.path_length},
+                              {"extra_length", r.extra_length},
+                              {"verified", r.verified},
+                              {"verify_failure", r.verify_failure},
+                              {"crossing_m", r.crossing_m},
+                              {"fc_status", pavise::status_name(r.fc_status)},
+                              {"fc_execution_s", r.fc_execution_s},
+                              {"fc_in_time", r.fc_in_time},
+                              {"ompl_solved", r.ompl_solved},
+                              {"ompl_first_us", r.ompl_first_us},
+                              {"ompl_setup_us", r.ompl_setup_us},
+                              {"ceiling_found", r.ceiling_found},
+                              {"pm_planned", r.pm_planned},
+                              {"pm_in_time", r.pm_in_time},
+                              {"pm_verified", r.pm_verified},
+                              {"pm_greedy_steps", r.pm_greedy_steps},
+                              {"pm_plan_us", r.pm_plan_us},
+                              {"pm_search_us", r.pm_search_us},
+                              {"pm_execution_s", r.pm_execution_s},
+                              {"pm_extra_length", r.pm_extra_length},
+                              {"pm_path_length", r.pm_path_length},
+                              {"ceiling_execution_s", r.ceiling_execution_s},
+                              {"ompl_shortcut_us", r.ompl_shortcut_us},
+                              {"ik_candidates", r.ik_candidates},
+                              {"analytic_us", r.analytic_us},
+                              {"analytic_solved", r.analytic_solved},
+                              {"kdl_us", r.kdl_us},
                               {"kdl_solved", r.kdl_solved}});
     }
     j["tables"].push_back(jt);
@@ -553,12 +581,12 @@ void plot_pair(const std::vector<ThrowRecord>& rs, const std::string& scope, con
     h.log_x = true;
     h.bins = 60;
     h.markers = {{s.plan_us.median, "pavise median " + f1(s.plan_us.median) + " us"}};
-    if (s.ompl_first_us.n > 0) h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 2) + " ms"});
-    write("latency",
-          histogram_svg(h, {{"pavise plan_block", "#1f77b4", values(rs, kPlanUs)},
-                            {"pavise query (landing + lookups)", "#2ca02c", values(rs, kQueryUs)},
-                            {"OMPL RRTConnect, first solution", "#d62728", values(rs, kOmplFirstUs)},
-                            {"OMPL RRTConnect + shortcutting", "#ff7f0e", values(rs, kOmplShortcutUs)}}));
+    if (s.ompl_first_us.n > 0)
+      h.markers.push_back({s.ompl_first_us.median, "OMPL median " + f1(s.ompl_first_us.median / 1e3, 2) + " ms"});
+    write("latency", histogram_svg(h, {{"pavise plan_block", "#1f77b4", values(rs, kPlanUs)},
+                                       {"pavise query (landing + lookups)", "#2ca02c", values(rs, kQueryUs)},
+                                       {"OMPL RRTConnect, first solution", "#d62728", values(rs, kOmplFirstUs)},
+                                       {"OMPL RRTConnect + shortcutting", "#ff7f0e", values(rs, kOmplShortcutUs)}}));
   }
   {
     HistogramSpec h;

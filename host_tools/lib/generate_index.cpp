@@ -58,7 +58,8 @@ void directory(const CtmpResult& result, const DirectSegments& direct, const std
     }
     if (reg > pavise::kMaxTableRegions) throw std::runtime_error("region index overflow");
     per_cell[static_cast<std::size_t>(cell)].emplace_back(
-        static_cast<std::uint16_t>(pavise::position_code(out->spec, s)), pavise::region_word(reg, direct.is_direct.at(key)));
+        static_cast<std::uint16_t>(pavise::position_code(out->spec, s)),
+        pavise::region_word(reg, direct.is_direct.at(key)));
   }
   out->cell_begin.push_back(0);
   for (auto& v : per_cell) {
@@ -87,7 +88,8 @@ void extra_index(const CtmpResult& result, const DirectSegments& direct, const s
       v = pavise::region_word(it->second, direct.is_direct.at(key));
     }
     ex.emplace_back(pavise::extra_order_key(s), v);
-    out->max_extra_per_pose = std::max(out->max_extra_per_pose, ++per_pose[pavise::extra_pose_prefix(pavise::extra_order_key(s))]);
+    out->max_extra_per_pose =
+        std::max(out->max_extra_per_pose, ++per_pose[pavise::extra_pose_prefix(pavise::extra_order_key(s))]);
   }
   std::sort(ex.begin(), ex.end());
   for (const auto& [k, v] : ex) {

@@ -17,7 +17,6 @@ using pavise::Status;
 // Continuous joints take the short way, exactly as the runtime planner unwraps consecutive waypoints.
 using pavise::robot::unwrap_toward;
 
-
 RobotOracle::RobotOracle(const pavise::LatticeSpec& spec, const CollisionWorld& world, const JointVector& home,
                          int threads, const HomePlannerHook& planner)
     : spec_(spec), world_(world), home_(home), threads_(std::max(1, threads)), planner_(planner) {}

@@ -11,8 +11,8 @@
 //   generate_report.cpp         statistics and gen/table_<name>.report.md
 //   generate_emit.cpp           gen/table_<name>.cpp and the coverage SVG
 // generator.cpp holds the configuration, the inputs hash and generate_table() itself.
-#include <pavise/ctmp/table_index.hpp>
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/ctmp/table_index.hpp>
 #include <pavise/table.hpp>
 #include <pavise/types.hpp>
 

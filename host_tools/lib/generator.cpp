@@ -30,10 +30,26 @@ std::uint64_t table_inputs_hash(const GeneratorConfig& c) {
 
 GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   GeneratorConfig c;
-  const std::set<std::string> known = {"name", "home_shield", "metric", "weights", "r_max", "tie_tolerance", "shell",
-                                       "angle_margin", "yaw_deg", "pitch_deg", "roll_indices", "free_angle_indices",
-                                       "patch", "seed", "threads", "planner_seed", "planner_max_iterations",
-                                       "coverage", "extra_goal_states", "comment"};
+  const std::set<std::string> known = {"name",
+                                       "home_shield",
+                                       "metric",
+                                       "weights",
+                                       "r_max",
+                                       "tie_tolerance",
+                                       "shell",
+                                       "angle_margin",
+                                       "yaw_deg",
+                                       "pitch_deg",
+                                       "roll_indices",
+                                       "free_angle_indices",
+                                       "patch",
+                                       "seed",
+                                       "threads",
+                                       "planner_seed",
+                                       "planner_max_iterations",
+                                       "coverage",
+                                       "extra_goal_states",
+                                       "comment"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (known.count(it.key()) == 0) throw std::runtime_error("unknown generator config key: " + it.key());
   }
@@ -99,7 +115,8 @@ pavise::Table GeneratedTable::view() const {
   t.inputs_hash = inputs_hash;
   t.urdf_hash = pavise::pr2::kUrdfHash;
   t.robot_config_hash = pavise::pr2::kConfigHash;
-  for (int k = 0; k < 6; ++k) t.home_shield[k] = config.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
+  for (int k = 0; k < 6; ++k)
+    t.home_shield[k] = config.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
   t.home_shield[0] = home_x;
   for (int k = 0; k < pavise::kArmJoints; ++k) t.home_joints[k] = home_q(k);
   t.spec = spec;

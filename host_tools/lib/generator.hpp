@@ -19,28 +19,28 @@ namespace pavise_host {
 //! Every parameter of one table. `pavise generate --config FILE` reads it from JSON; to_json() writes all of them,
 //! defaults included, so a report names exactly what produced a table.
 struct GeneratorConfig {
-  std::string name = "home_050";                    //!< C++ identifier part and file stem: gen/table_<name>.cpp
+  std::string name = "home_050";  //!< C++ identifier part and file stem: gen/table_<name>.cpp
   std::array<double, 6> home_shield{{0.5, 0.0, 0.9, 0.0, 0.0, 0.0}};  //!< x, y, z [m], roll, pitch, yaw [deg]
   // Heuristic (lattice.hpp). The shipped tables use the weighted lattice metric; "joint" is the paper's.
   std::string metric = "lattice";
   std::array<std::uint32_t, 7> weights{{1, 1, 1, 1, 1, 1, 1}};
-  double r_max = 3.0;                               //!< [h units]
-  double tie_tolerance = 0.0;                       //!< [h units]; "joint" needs > 0 (1e-9)
+  double r_max = 3.0;          //!< [h units]
+  double tie_tolerance = 0.0;  //!< [h units]; "joint" needs > 0 (1e-9)
   // Goal region (lattice.hpp CapGoalParams), angles in degrees on the lattice's 10 deg grid.
-  double shell = 0.02;                              //!< [m]
-  double angle_margin = 0.0125;                     //!< [rad]
-  int yaw_min_deg = -30, yaw_max_deg = 10;          //!< shield yaw window (normal azimuth) [deg]
-  int pitch_min_deg = -60, pitch_max_deg = 60;      //!< shield pitch window [deg]
-  std::vector<int> roll_indices{0};                 //!< allowed roll indices (10 deg each); the disc is symmetric
-  int free_min = 64, free_max = 66;                 //!< free-angle index range of the paper lattice (inclusive)
+  double shell = 0.02;                          //!< [m]
+  double angle_margin = 0.0125;                 //!< [rad]
+  int yaw_min_deg = -30, yaw_max_deg = 10;      //!< shield yaw window (normal azimuth) [deg]
+  int pitch_min_deg = -60, pitch_max_deg = 60;  //!< shield pitch window [deg]
+  std::vector<int> roll_indices{0};             //!< allowed roll indices (10 deg each); the disc is symmetric
+  int free_min = 64, free_max = 66;             //!< free-angle index range of the paper lattice (inclusive)
   //! Optional patch of the surface (cell centres inside [lo, hi] per axis) [m]; empty = the whole region.
-  std::vector<double> patch;                        //!< x0, x1, y0, y1, z0, z1
-  std::uint64_t seed = 1;                           //!< order of the component seeds
-  int threads = 2;                                  //!< validity/edge batches; output is identical for any count
+  std::vector<double> patch;  //!< x0, x1, y0, y1, z0, z1
+  std::uint64_t seed = 1;     //!< order of the component seeds
+  int threads = 2;            //!< validity/edge batches; output is identical for any count
   // Home paths: straight segment, else OMPL RRTConnect (count-bounded, seeded) with shortcutting.
   std::uint64_t planner_seed = 1;
   std::uint32_t planner_max_iterations = 20000;
-  bool coverage = true;                             //!< compute the task-space coverage map for the report
+  bool coverage = true;  //!< compute the task-space coverage map for the report
   //! Add extra goal states (free angles outside the window) for the (surface cell, direction) pairs whose window
   //! states are all invalid (table.hpp, docs/tables.md).
   bool extra_goal_states = true;
@@ -51,18 +51,18 @@ struct GeneratorConfig {
 
 //! Task-space coverage of one (surface cell, incoming direction), measured independently of the search.
 enum class CoverageClass : std::uint8_t {
-  kCovered = 0,          //!< the table covers one of the planner's candidate goal states for it
+  kCovered = 0,  //!< the table covers one of the planner's candidate goal states for it
   //! a collision-free goal state exists (a lattice state: any roll and free angle, the IK rule), none covered
   kReachableOnly = 1,
-  kUnreachable = 2,      //!< no IK solution for any roll and free angle
-  kInCollision = 3,      //!< IK solutions exist, the rule's configuration is in collision for every one
+  kUnreachable = 2,  //!< no IK solution for any roll and free angle
+  kInCollision = 3,  //!< IK solutions exist, the rule's configuration is in collision for every one
 };
 
 struct CoverageCell {
-  int iy = 0, iz = 0, ix = 0;    //!< position indices of the surface cell
+  int iy = 0, iz = 0, ix = 0;  //!< position indices of the surface cell
   int yaw_deg = 0, pitch_deg = 0;
   CoverageClass cls = CoverageClass::kUnreachable;
-  bool other_branch = false;     //!< not reachable by the IK rule, but a non-selected IK branch is collision free
+  bool other_branch = false;  //!< not reachable by the IK rule, but a non-selected IK branch is collision free
 };
 
 //! The table in memory, ready to emit, plus everything the report needs.
@@ -72,13 +72,13 @@ struct GeneratedTable {
   pavise::CapGoalParams goal{};
   std::uint64_t inputs_hash = 0;
   pavise::JointVector home_q = pavise::JointVector::Zero();
-  double home_clearance = 0.0;                       //!< [m]
-  double home_x = 0.0;                               //!< [m] home shield x actually used (see choose_home)
+  double home_clearance = 0.0;  //!< [m]
+  double home_x = 0.0;          //!< [m] home shield x actually used (see choose_home)
   std::vector<std::uint32_t> cell_begin;
   std::vector<std::uint16_t> position_code, state_region;
   std::vector<pavise::TableRegion> regions;
   std::vector<double> waypoints;
-  std::vector<std::uint64_t> extra_key;              //!< extra goal states, ascending extra_order_key
+  std::vector<std::uint64_t> extra_key;  //!< extra goal states, ascending extra_order_key
   std::vector<std::uint16_t> extra_region;
   std::uint32_t max_chain = 0, max_path_count = 0, max_cell_states = 0, max_extra_per_pose = 0;
   // report

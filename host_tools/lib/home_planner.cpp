@@ -44,14 +44,22 @@ namespace pavise_host {
 
 const char* to_string(HomePathStatus s) {
   switch (s) {
-    case HomePathStatus::kOk: return "ok";
-    case HomePathStatus::kInvalidInput: return "invalid_input";
-    case HomePathStatus::kStartInCollision: return "start_in_collision";
-    case HomePathStatus::kGoalInCollision: return "goal_in_collision";
-    case HomePathStatus::kNoPath: return "no_path";
-    case HomePathStatus::kTimeCap: return "time_cap";
-    case HomePathStatus::kVerifyFailed: return "verify_failed";
-    case HomePathStatus::kPlannerError: return "planner_error";
+    case HomePathStatus::kOk:
+      return "ok";
+    case HomePathStatus::kInvalidInput:
+      return "invalid_input";
+    case HomePathStatus::kStartInCollision:
+      return "start_in_collision";
+    case HomePathStatus::kGoalInCollision:
+      return "goal_in_collision";
+    case HomePathStatus::kNoPath:
+      return "no_path";
+    case HomePathStatus::kTimeCap:
+      return "time_cap";
+    case HomePathStatus::kVerifyFailed:
+      return "verify_failed";
+    case HomePathStatus::kPlannerError:
+      return "planner_error";
   }
   return "?";
 }
@@ -70,9 +78,7 @@ constexpr unsigned kMinSimplifySteps = 16;
 //! Hard cap on simplify_rounds, whatever the options say.
 constexpr unsigned kMaxSimplifyRounds = 100;
 
-double elapsed_us(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
+double elapsed_us(Clock::time_point t0) { return std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); }
 
 //! One splitmix64 step from (seed, stream): decorrelated 32-bit seeds per (seed, stream), never 0.
 std::uint32_t derive_seed(std::uint32_t seed, std::uint32_t stream) {
@@ -152,13 +158,15 @@ class WorldMotionValidator : public ob::MotionValidator {
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     const bool ok = counters_.segment_valid(world_, to_config(s1), to_config(s2));
-    if (ok) ++valid_; else ++invalid_;
+    if (ok)
+      ++valid_;
+    else
+      ++invalid_;
     return ok;
   }
 
   //! Sweeps t = i/N in order (RRTConnect does not use this overload; other OMPL code may).
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const ArmConfig a = to_config(s1), b = to_config(s2);
     const int n = world_.segment_steps(a, b);
     const ArmConfig d = b - a;
@@ -222,8 +230,8 @@ bool valid_config(const CollisionWorld& w, const ArmConfig& q) {
 }
 
 bool valid_options(const PlannerOptions& o) {
-  return std::isfinite(o.range) && o.range >= 0.0 && std::isfinite(o.continuous_margin) &&
-         o.continuous_margin >= 0.0 && !std::isnan(o.time_cap);
+  return std::isfinite(o.range) && o.range >= 0.0 && std::isfinite(o.continuous_margin) && o.continuous_margin >= 0.0 &&
+         !std::isnan(o.time_cap);
 }
 
 double path_length(const std::vector<ArmConfig>& p) {
@@ -337,8 +345,8 @@ std::vector<ArmConfig> simplify(const CollisionWorld& w, Counters& counters, con
 }
 
 //! Input checks and goal unwrapping shared by both entry points; returns kOk to go on.
-HomePathStatus prepare(const CollisionWorld& w, const ArmConfig& start, const ArmConfig& goal, const PlannerOptions& opt,
-                       ArmConfig& goal_u, Counters& counters) {
+HomePathStatus prepare(const CollisionWorld& w, const ArmConfig& start, const ArmConfig& goal,
+                       const PlannerOptions& opt, ArmConfig& goal_u, Counters& counters) {
   if (!valid_options(opt) || !valid_config(w, start) || !valid_config(w, goal)) return HomePathStatus::kInvalidInput;
   goal_u = opt.unwrap_continuous ? unwrap_goal(start, goal) : goal;
   counters.checks += 2;

@@ -95,13 +95,19 @@ json throw_json(const ReplayThrow& r, double dt) {
   j["status"] = pavise::status_name(p.status);
   j["message"] = pavise::to_string(p.status);
   j["index"] = th.index;
-  j["throw"] = {{"p0", array_of(th.start.position)}, {"v0", array_of(th.start.velocity)},
-                {"azimuth", rounded(th.azimuth)},    {"speed", rounded(th.speed)},
-                {"height", rounded(th.height)},      {"pitch", rounded(th.pitch)},
-                {"aimed_point", array_of(th.aimed_point)}, {"aimed_time", rounded(th.aimed_time)}};
+  j["throw"] = {{"p0", array_of(th.start.position)},
+                {"v0", array_of(th.start.velocity)},
+                {"azimuth", rounded(th.azimuth)},
+                {"speed", rounded(th.speed)},
+                {"height", rounded(th.height)},
+                {"pitch", rounded(th.pitch)},
+                {"aimed_point", array_of(th.aimed_point)},
+                {"aimed_time", rounded(th.aimed_time)}};
   if (p.landing.has_landing) {
-    j["landing"] = {{"t", rounded(p.landing.time)}, {"p", array_of(p.landing.point)},
-                    {"v", array_of(p.landing.velocity)}, {"on_cap", p.landing.on_cap},
+    j["landing"] = {{"t", rounded(p.landing.time)},
+                    {"p", array_of(p.landing.point)},
+                    {"v", array_of(p.landing.velocity)},
+                    {"on_cap", p.landing.on_cap},
                     {"angle", rounded(p.landing.angle)}};
   } else {
     j["landing"] = nullptr;
@@ -114,7 +120,8 @@ json throw_json(const ReplayThrow& r, double dt) {
   j["plan_us"] = rounded(r.plan_us);
   j["dt"] = dt;
   if (p.has_plan) {
-    j["goal"] = {{"p", array_of(p.goal_pose.position)}, {"normal", array_of(pavise::shield_normal(p.goal_pose))},
+    j["goal"] = {{"p", array_of(p.goal_pose.position)},
+                 {"normal", array_of(pavise::shield_normal(p.goal_pose))},
                  {"joints", array_of(p.goal_joints)}};
   } else {
     j["goal"] = nullptr;

@@ -13,8 +13,8 @@
 //   throws: [{table, status, message, index, throw {p0, v0, azimuth, speed, height, pitch, aimed_point, aimed_time},
 //            landing {t, p, v, on_cap, angle}, arrival_time, execution_time, margin, in_time, plan_us,
 //            goal {p, normal, joints}, dt, object [[x,y,z] at t = k dt, k = 0 .. until max(arrival, execution) + 0.3],
-//            arm [[27 numbers: the 9 frame origins] at t = k dt over [0, execution_time], last sample at execution_time],
-//            shield [[centre x,y,z, normal x,y,z] per arm sample]}]
+//            arm [[27 numbers: the 9 frame origins] at t = k dt over [0, execution_time], last sample at
+//            execution_time], shield [[centre x,y,z, normal x,y,z] per arm sample]}]
 #include <pavise/planner.hpp>
 #include <pavise/table.hpp>
 

@@ -29,10 +29,14 @@ std::string tick_label(double v) {
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -165,9 +169,8 @@ void series_paths(const HistogramSpec& spec, const std::vector<PlotSeries>& seri
       << "\" fill-opacity=\"0.25\" stroke=\"" << series[k].colour << "\" stroke-width=\"" << (spec.cumulative ? 2 : 1.5)
       << "\"/>\n";
     const double ly = 44 + 16.0 * static_cast<double>(k);
-    o << "<rect x=\"" << kLeft << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\""
-      << series[k].colour << "\"/><text x=\"" << kLeft + 18 << "\" y=\"" << ly << "\">" << escape(series[k].name)
-      << "</text>\n";
+    o << "<rect x=\"" << kLeft << "\" y=\"" << ly - 10 << "\" width=\"12\" height=\"12\" fill=\"" << series[k].colour
+      << "\"/><text x=\"" << kLeft + 18 << "\" y=\"" << ly << "\">" << escape(series[k].name) << "</text>\n";
   }
 }
 

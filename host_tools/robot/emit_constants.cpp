@@ -2,9 +2,9 @@
 // so a URDF edit that the closed-form IK cannot follow fails at generation time instead of giving wrong angles.
 #include "emit_constants.hpp"
 
-#include <nlohmann/json.hpp>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
@@ -20,8 +20,8 @@
 namespace pavise_host {
 namespace {
 
-constexpr double kExact = 0.0;        // structural zeros must be exact zeros in the file
-constexpr double kAxisTol = 1e-12;    // cylinder-axis check of the shield visual
+constexpr double kExact = 0.0;      // structural zeros must be exact zeros in the file
+constexpr double kAxisTol = 1e-12;  // cylinder-axis check of the shield visual
 constexpr int kJoints = 7;
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("emit-constants: " + what); }
@@ -46,9 +46,7 @@ std::string num(double v) {
   return s;
 }
 
-std::string arr(const std::array<double, 3>& a) {
-  return "{" + num(a[0]) + ", " + num(a[1]) + ", " + num(a[2]) + "}";
-}
+std::string arr(const std::array<double, 3>& a) { return "{" + num(a[0]) + ", " + num(a[1]) + ", " + num(a[2]) + "}"; }
 
 template <std::size_t N>
 std::string arr(const std::array<double, N>& a) {
@@ -78,9 +76,8 @@ bool rotation_is_identity(const urdf::Rotation& r) {
 std::array<double, 9> matrix_of(const urdf::Rotation& q) {
   const double x = q.x, y = q.y, z = q.z, w = q.w;
   const double x2 = x * x, y2 = y * y, z2 = z * z, w2 = w * w;
-  return {w2 + x2 - y2 - z2, 2 * x * y - 2 * w * z, 2 * x * z + 2 * w * y,
-          2 * w * z + 2 * x * y, w2 - x2 + y2 - z2, 2 * y * z - 2 * w * x,
-          2 * x * z - 2 * w * y, 2 * y * z + 2 * w * x, w2 - x2 - y2 + z2};
+  return {w2 + x2 - y2 - z2,     2 * x * y - 2 * w * z, 2 * x * z + 2 * w * y, 2 * w * z + 2 * x * y, w2 - x2 + y2 - z2,
+          2 * y * z - 2 * w * x, 2 * x * z - 2 * w * y, 2 * y * z + 2 * w * x, w2 - x2 - y2 + z2};
 }
 
 urdf::JointConstSharedPtr joint_named(const urdf::ModelInterface& m, const std::string& name) {
@@ -163,8 +160,8 @@ struct Pr2Model {
 // ---- base and torso ------------------------------------------------------------------------------------------
 void read_base_and_torso(const urdf::ModelInterface& m, const nlohmann::json& cfg, Pr2Model* r) {
   const auto fp = joint_named(m, "base_footprint_joint");
-  if (fp->type != urdf::Joint::FIXED || fp->parent_link_name != "base_footprint" || fp->child_link_name != "base_link" ||
-      !rotation_is_identity(fp->parent_to_joint_origin_transform.rotation))
+  if (fp->type != urdf::Joint::FIXED || fp->parent_link_name != "base_footprint" ||
+      fp->child_link_name != "base_link" || !rotation_is_identity(fp->parent_to_joint_origin_transform.rotation))
     fail("base_footprint_joint must be fixed base_footprint -> base_link with rpy 0");
   r->base_in_fp = xyz(fp->parent_to_joint_origin_transform.position);
 
@@ -173,7 +170,8 @@ void read_base_and_torso(const urdf::ModelInterface& m, const nlohmann::json& cf
       torso->child_link_name != "torso_lift_link" ||
       !rotation_is_identity(torso->parent_to_joint_origin_transform.rotation) || torso->axis.x != kExact ||
       torso->axis.y != kExact || torso->axis.z != 1.0 || !torso->limits || !torso->safety)
-    fail("torso_lift_joint must be prismatic base_link -> torso_lift_link along +z, rpy 0, with limits and soft limits");
+    fail(
+        "torso_lift_joint must be prismatic base_link -> torso_lift_link along +z, rpy 0, with limits and soft limits");
   r->torso_origin = xyz(torso->parent_to_joint_origin_transform.position);
   r->torso_lift = cfg.at("torso_lift").get<double>();
   if (!(r->torso_lift >= torso->safety->soft_lower_limit && r->torso_lift <= torso->safety->soft_upper_limit))
@@ -247,7 +245,8 @@ ArmJoint read_arm_joint(const urdf::Joint& j, int i) {
 void read_arm(const urdf::ModelInterface& m, const std::vector<std::string>& names, std::string link, Pr2Model* r) {
   for (int i = kJoints - 1; i >= 0; --i) {
     const auto j = parent_joint_of(m, link);
-    if (j->name != names[i]) fail("expected joint '" + names[i] + "' above link '" + link + "', found '" + j->name + "'");
+    if (j->name != names[i])
+      fail("expected joint '" + names[i] + "' above link '" + link + "', found '" + j->name + "'");
     r->arm[i] = read_arm_joint(*j, i);
     link = j->parent_link_name;
     // Fixed identity joints between this joint and the next one down (e.g. r_upper_arm_joint) fold into one frame.

@@ -32,11 +32,11 @@ inline constexpr double kIkSelectionTieTolerance = 1e-9;
 
 //! All IK solutions within the soft limits for one (pose, free angle), in branch order, plus the selected one.
 struct IkSolutions {
-  Status status = Status::kUnreachable;                  //!< kOk iff !solutions.empty()
-  FixedVector<JointVector, kMaxIkSolutions> solutions;   //!< [rad], continuous joints in [-pi, pi]
+  Status status = Status::kUnreachable;                 //!< kOk iff !solutions.empty()
+  FixedVector<JointVector, kMaxIkSolutions> solutions;  //!< [rad], continuous joints in [-pi, pi]
   //! Branch of each solution: bit 2 = second (smaller cos) elbow root, bit 1 = elbow flex > 0, bit 0 = wrist flex > 0.
   std::array<std::uint8_t, kMaxIkSolutions> branch{};
-  std::size_t selected = 0;                              //!< Index of the selection rule's pick (valid iff kOk).
+  std::size_t selected = 0;  //!< Index of the selection rule's pick (valid iff kOk).
 };
 
 //! r_wrist_roll_link pose in torso_lift_link for a shield pose in base_footprint (inverse of the fixed mount chain).

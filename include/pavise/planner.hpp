@@ -36,11 +36,11 @@ enum class Choice : std::uint8_t {
 };
 
 struct PlanOptions {
-  TimingOptions timing{};                       //!< blend deviation bound
+  TimingOptions timing{};  //!< blend deviation bound
   Choice choice = Choice::kEarliestArrival;
   //! Velocity and acceleration limits the plan is timed with; default: the PR2 MoveIt limits (pr2.md §5).
   bool use_moveit_limits = true;
-  JointLimits limits{};                         //!< used when use_moveit_limits is false
+  JointLimits limits{};  //!< used when use_moveit_limits is false
   //! Use the verified straight segment home -> goal where the table has one. false: always the paper's path, the
   //! greedy walk to the attractor joined to its stored home path (for comparisons with the paper).
   bool direct_segments = true;
@@ -48,31 +48,31 @@ struct PlanOptions {
 
 //! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time).
 struct PlanWork {
-  std::uint32_t candidates = 0;       //!< goal candidates enumerated
-  std::uint32_t lookups = 0;          //!< table lookups
-  std::uint32_t covered = 0;          //!< candidates whose state the table covers
-  std::uint32_t greedy_steps = 0;     //!< greedy successor steps walked
-  std::uint32_t ik_calls = 0;         //!< analytic IK solves (joint vectors of chain states)
-  std::uint32_t timings = 0;          //!< trajectories timed
-  LatticeWork lattice{};              //!< heuristic evaluations, goal tests
+  std::uint32_t candidates = 0;    //!< goal candidates enumerated
+  std::uint32_t lookups = 0;       //!< table lookups
+  std::uint32_t covered = 0;       //!< candidates whose state the table covers
+  std::uint32_t greedy_steps = 0;  //!< greedy successor steps walked
+  std::uint32_t ik_calls = 0;      //!< analytic IK solves (joint vectors of chain states)
+  std::uint32_t timings = 0;       //!< trajectories timed
+  LatticeWork lattice{};           //!< heuristic evaluations, goal tests
 };
 
 //! The answer of plan_block.
 struct Plan {
-  Status status = Status::kInvalidInput;  //!< kOk, kLate (plan present but late), or why there is none
-  bool has_plan = false;                  //!< kOk or kLate
-  LandingPrediction landing{};            //!< always filled when the input was valid
-  LatticeState goal_state{};              //!< the chosen goal cell (lattice state)
-  Pose goal_pose{};                       //!< its shield pose (cell centre) [m]
+  Status status = Status::kInvalidInput;          //!< kOk, kLate (plan present but late), or why there is none
+  bool has_plan = false;                          //!< kOk or kLate
+  LandingPrediction landing{};                    //!< always filled when the input was valid
+  LatticeState goal_state{};                      //!< the chosen goal cell (lattice state)
+  Pose goal_pose{};                               //!< its shield pose (cell centre) [m]
   JointVector goal_joints = JointVector::Zero();  //!< [rad], as executed (continuous joints unwrapped)
-  std::uint32_t region = 0;               //!< subregion of the table used
-  std::uint8_t candidate = 0;             //!< index of the chosen candidate in candidate order
-  bool direct = false;                    //!< the plan is the verified straight segment home -> goal
-  GreedyChain chain;                      //!< goal ... attractor (just the goal when direct)
-  Trajectory trajectory;                  //!< home ... goal, timed; its waypoints are the plan's waypoints
-  double execution_time = 0.0;            //!< [s] trajectory duration: the shield is at the goal then
-  double arrival_time = 0.0;              //!< [s] when the object reaches the surface (landing.time)
-  double margin = 0.0;                    //!< [s] arrival_time - execution_time (negative: late)
+  std::uint32_t region = 0;                       //!< subregion of the table used
+  std::uint8_t candidate = 0;                     //!< index of the chosen candidate in candidate order
+  bool direct = false;                            //!< the plan is the verified straight segment home -> goal
+  GreedyChain chain;                              //!< goal ... attractor (just the goal when direct)
+  Trajectory trajectory;                          //!< home ... goal, timed; its waypoints are the plan's waypoints
+  double execution_time = 0.0;                    //!< [s] trajectory duration: the shield is at the goal then
+  double arrival_time = 0.0;                      //!< [s] when the object reaches the surface (landing.time)
+  double margin = 0.0;                            //!< [s] arrival_time - execution_time (negative: late)
   PlanWork work{};
 };
 
@@ -111,11 +111,11 @@ class Planner {
   //! to out[0 .. capacity) (<= kMaxCandidates; 0 when not ready). Exposed for tests and coverage measurements.
   std::size_t goal_candidates(const LandingPrediction& landing, LatticeState* out, std::size_t capacity) const noexcept;
 
-  const Table* table() const noexcept { return table_; }             //!< nullptr when not ready
+  const Table* table() const noexcept { return table_; }  //!< nullptr when not ready
   const PlanOptions& options() const noexcept { return options_; }
-  const JointLimits& limits() const noexcept { return limits_; }     //!< the limits plans are timed with
-  const JointVector& home() const noexcept { return home_; }         //!< [rad] where every plan starts
-  const TableGoal& goal() const noexcept { return goal_; }           //!< the table's G_S
+  const JointLimits& limits() const noexcept { return limits_; }      //!< the limits plans are timed with
+  const JointVector& home() const noexcept { return home_; }          //!< [rad] where every plan starts
+  const TableGoal& goal() const noexcept { return goal_; }            //!< the table's G_S
   const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
 
  private:

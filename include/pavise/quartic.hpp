@@ -29,10 +29,10 @@ inline constexpr double kDoubleRootBackwardTolerance = 16.0 * 2.220446049250313e
 
 //! The real roots of a polynomial. Footprint: 4 doubles + 3 words.
 struct PolynomialRoots {
-  Status status = Status::kOk;                        //!< kOk, or kInvalidInput for NaN/Inf coefficients
-  int degree = -1;                                    //!< degree after dropping zero leading coefficients (-1: zero polynomial)
-  int unrepresentable = 0;                            //!< real roots beyond +-DBL_MAX, not reported
-  FixedVector<double, kMaxPolynomialDegree> roots;    //!< real roots, ascending, with multiplicity
+  Status status = Status::kOk;  //!< kOk, or kInvalidInput for NaN/Inf coefficients
+  int degree = -1;              //!< degree after dropping zero leading coefficients (-1: zero polynomial)
+  int unrepresentable = 0;      //!< real roots beyond +-DBL_MAX, not reported
+  FixedVector<double, kMaxPolynomialDegree> roots;  //!< real roots, ascending, with multiplicity
 };
 
 //! Real roots of a4 t^4 + a3 t^3 + a2 t^2 + a1 t + a0.

@@ -15,8 +15,8 @@ namespace robot {
 
 static_assert(pr2::kJoints == kArmJoints, "the generated model must have 7 arm joints");
 
-inline constexpr double kPi = 3.14159265358979323846;      //!< [rad]
-inline constexpr double kTwoPi = 6.28318530717958647692;   //!< [rad]
+inline constexpr double kPi = 3.14159265358979323846;        //!< [rad]
+inline constexpr double kTwoPi = 6.28318530717958647692;     //!< [rad]
 inline constexpr double kShieldRadius = pr2::kShieldRadius;  //!< Disc radius [m].
 inline constexpr double kTorsoLift = pr2::kTorsoLift;        //!< torso_lift_joint value the runtime assumes [m].
 //! Joint values beyond this magnitude are treated as invalid input (sin/cos lose all precision long before) [rad].
@@ -28,11 +28,11 @@ inline JointVector to_joint_vector(const std::array<double, kArmJoints>& a) noex
   for (int i = 0; i < kArmJoints; ++i) v(i) = a[static_cast<std::size_t>(i)];
   return v;
 }
-inline JointVector soft_lower() noexcept { return to_joint_vector(pr2::kSoftLower); }   //!< [rad]
-inline JointVector soft_upper() noexcept { return to_joint_vector(pr2::kSoftUpper); }   //!< [rad]
+inline JointVector soft_lower() noexcept { return to_joint_vector(pr2::kSoftLower); }          //!< [rad]
+inline JointVector soft_upper() noexcept { return to_joint_vector(pr2::kSoftUpper); }          //!< [rad]
 inline JointVector velocity_limit() noexcept { return to_joint_vector(pr2::kVelocityLimit); }  //!< URDF [rad/s]
 inline JointVector moveit_max_velocity() noexcept { return to_joint_vector(pr2::kMoveItMaxVelocity); }  //!< [rad/s]
-inline JointVector moveit_max_acceleration() noexcept {  //!< [rad/s^2]
+inline JointVector moveit_max_acceleration() noexcept {                                                 //!< [rad/s^2]
   return to_joint_vector(pr2::kMoveItMaxAcceleration);
 }
 inline bool is_continuous(int joint) noexcept { return pr2::kJointContinuous[static_cast<std::size_t>(joint)]; }

@@ -12,18 +12,18 @@ namespace pavise {
 //! Append new values at the end of their group; never renumber.
 enum class Status : std::uint8_t {
   // --- success ---------------------------------------------------------------------------------------------------
-  kOk = 0,                   //!< The call did what it was asked.
+  kOk = 0,  //!< The call did what it was asked.
 
   // --- misuse: the caller passed something the contract excludes -------------------------------------------------
-  kInvalidInput = 10,        //!< NaN, Inf, or a value outside the documented range (see docs/status.md).
-  kInvalidSurface = 11,      //!< The protective surface itself is malformed (radius <= 0, half-angle outside (0, pi]).
-  kTableMismatch = 12,       //!< A table was built for a different schema or robot model.
-  kNotReady = 13,            //!< An object was used before a successful setup (e.g. Planner::setup).
+  kInvalidInput = 10,    //!< NaN, Inf, or a value outside the documented range (see docs/status.md).
+  kInvalidSurface = 11,  //!< The protective surface itself is malformed (radius <= 0, half-angle outside (0, pi]).
+  kTableMismatch = 12,   //!< A table was built for a different schema or robot model.
+  kNotReady = 13,        //!< An object was used before a successful setup (e.g. Planner::setup).
 
   // --- landing prediction ----------------------------------------------------------------------------------------
-  kMissesSphere = 20,        //!< The parabola never enters the sphere for t > 0.
-  kOutsideCap = 21,          //!< The parabola enters the sphere, but outside the cap's half-angle.
-  kStartsInside = 22,        //!< The object starts inside the sphere (or on it, moving inward).
+  kMissesSphere = 20,  //!< The parabola never enters the sphere for t > 0.
+  kOutsideCap = 21,    //!< The parabola enters the sphere, but outside the cap's half-angle.
+  kStartsInside = 22,  //!< The object starts inside the sphere (or on it, moving inward).
 
   // --- kinematics ------------------------------------------------------------------------------------------------
   kUnreachable = 30,         //!< No joint configuration reaches the pose (for this free angle).
@@ -31,15 +31,15 @@ enum class Status : std::uint8_t {
   kDegenerate = 32,          //!< A kinematic singularity leaves the solution undetermined (e.g. wrist on the pan axis).
 
   // --- planning --------------------------------------------------------------------------------------------------
-  kNotCovered = 40,          //!< No subregion of the table covers any goal candidate.
-  kInCollision = 41,         //!< A configuration or motion collides with the robot's body (runtime motion check).
-  kLate = 42,                //!< A plan was found, but the shield arrives after the object does.
-  kBudgetExhausted = 43,     //!< A named compile-time work bound was hit before the call finished.
-  kCapacityExceeded = 44,    //!< A fixed-capacity output could not hold the result.
-  kTableCorrupt = 45,        //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
-                             //!< walk that misses its attractor, an index out of range): altered flash, not physics.
-  kNoSafeMotion = 46,        //!< Covered goals exist, but no transition to one stays within the joint limits and
-                             //!< passes the motion check: keep the current motion.
+  kNotCovered = 40,        //!< No subregion of the table covers any goal candidate.
+  kInCollision = 41,       //!< A configuration or motion collides with the robot's body (runtime motion check).
+  kLate = 42,              //!< A plan was found, but the shield arrives after the object does.
+  kBudgetExhausted = 43,   //!< A named compile-time work bound was hit before the call finished.
+  kCapacityExceeded = 44,  //!< A fixed-capacity output could not hold the result.
+  kTableCorrupt = 45,      //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
+                           //!< walk that misses its attractor, an index out of range): altered flash, not physics.
+  kNoSafeMotion = 46,      //!< Covered goals exist, but no transition to one stays within the joint limits and
+                           //!< passes the motion check: keep the current motion.
 };
 
 //! A short, constant English description of a status; never null. Unknown values give "unknown status".

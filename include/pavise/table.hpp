@@ -18,8 +18,8 @@
 //! planner finds the extra states of one landing cell and orientation with one bounded binary search. 10 bytes
 //! per extra state.
 
-#include <pavise/ctmp/lattice.hpp>
 #include <pavise/ctmp/greedy_search.hpp>
+#include <pavise/ctmp/lattice.hpp>
 #include <pavise/status.hpp>
 
 #include <cstddef>
@@ -54,8 +54,8 @@ constexpr bool direct_of_word(std::uint16_t word) noexcept { return (word & kDir
 
 //! One subregion. Footprint: 16 bytes.
 struct TableRegion {
-  std::uint64_t attractor;    //!< LatticeState key of the attractor
-  std::uint32_t path_first;   //!< first intermediate waypoint of the home path in Table::waypoints
+  std::uint64_t attractor;   //!< LatticeState key of the attractor
+  std::uint32_t path_first;  //!< first intermediate waypoint of the home path in Table::waypoints
   //! Stored waypoints after home, the last one being the attractor's configuration (continuous joints unwrapped
   //! along the path). 0: the path is the straight segment from home to the attractor's IK, continuous joints
   //! taking the short way.
@@ -65,12 +65,12 @@ struct TableRegion {
 
 //! The goal region's parameters in plain numbers (CapGoalParams without Eigen, so the table stays POD).
 struct TableGoalRegion {
-  double centre[3];        //!< [m]
-  double radius;           //!< [m]
-  double axis[3];          //!< unit
-  double half_angle;       //!< [rad]
-  double shell;            //!< [m]
-  double angle_margin;     //!< [rad]
+  double centre[3];     //!< [m]
+  double radius;        //!< [m]
+  double axis[3];       //!< unit
+  double half_angle;    //!< [rad]
+  double shell;         //!< [m]
+  double angle_margin;  //!< [rad]
   std::uint32_t right_half;
   std::int32_t yaw_first, yaw_length, pitch_min, pitch_max;
   std::uint64_t roll_mask;
@@ -79,30 +79,30 @@ struct TableGoalRegion {
 
 //! One generated table. The struct itself is ~1 KiB; its arrays are what the report's "bytes" counts.
 struct Table {
-  std::uint32_t schema_version;      //!< == kTableSchemaVersion
-  const char* name;                  //!< e.g. "home_050"
-  std::uint64_t inputs_hash;         //!< FNV-1a 64 over every generator input (config, URDF, ACM, robot params)
-  std::uint64_t urdf_hash;           //!< pr2::kUrdfHash the table was built for
-  std::uint64_t robot_config_hash;   //!< pr2::kConfigHash the table was built for
-  double home_shield[6];             //!< home shield pose x, y, z [m], roll, pitch, yaw [rad]
-  double home_joints[kArmJoints];    //!< [rad] the start of every stored path
+  std::uint32_t schema_version;     //!< == kTableSchemaVersion
+  const char* name;                 //!< e.g. "home_050"
+  std::uint64_t inputs_hash;        //!< FNV-1a 64 over every generator input (config, URDF, ACM, robot params)
+  std::uint64_t urdf_hash;          //!< pr2::kUrdfHash the table was built for
+  std::uint64_t robot_config_hash;  //!< pr2::kConfigHash the table was built for
+  double home_shield[6];            //!< home shield pose x, y, z [m], roll, pitch, yaw [rad]
+  double home_joints[kArmJoints];   //!< [rad] the start of every stored path
   LatticeSpec spec;
-  Metric metric;                     //!< kLattice or kJoint (the joint map is the runtime IK rule)
+  Metric metric;  //!< kLattice or kJoint (the joint map is the runtime IK rule)
   std::uint32_t weights[kLatticeDims];
-  double tie_tolerance;              //!< [h units]
-  double r_max;                      //!< the cap used while generating [h units]
+  double tie_tolerance;  //!< [h units]
+  double r_max;          //!< the cap used while generating [h units]
   TableGoalRegion goal;
   // Directory: cell c's states are states[cell_begin[c] .. cell_begin[c+1]), sorted by position code.
-  const std::uint32_t* cell_begin;   //!< cell_count + 1 entries
-  std::uint32_t cell_count;          //!< yaw_length * pitch count * popcount(roll_mask) * free count
+  const std::uint32_t* cell_begin;     //!< cell_count + 1 entries
+  std::uint32_t cell_count;            //!< yaw_length * pitch count * popcount(roll_mask) * free count
   const std::uint16_t* position_code;  //!< per covered state: (ix-x0) * ny*nz + (iy-y0) * nz + (iz-z0)
   //! Per covered state: index into regions (low 15 bits) | kDirectHomePath if the straight segment home -> the
   //! state's configuration (continuous joints the short way) was verified collision free.
   const std::uint16_t* state_region;
-  std::uint32_t state_count;           //!< covered states
+  std::uint32_t state_count;  //!< covered states
   const TableRegion* regions;
   std::uint32_t region_count;
-  const double* waypoints;           //!< kArmJoints doubles per waypoint [rad], continuous joints unwrapped
+  const double* waypoints;  //!< kArmJoints doubles per waypoint [rad], continuous joints unwrapped
   std::uint32_t waypoint_count;
   // Extra goal states E (see above): extra_key ascending (extra_order_key), extra_region parallel to it (format of
   // state_region, or kExtraNotCovered).

@@ -52,7 +52,7 @@ struct Trajectory {
   FixedVector<double, kMaxTrajectoryWaypoints> arrival;         //!< [s]
   FixedVector<double, kMaxTrajectoryWaypoints> departure;       //!< [s]
   FixedVector<Corner, kMaxTrajectoryWaypoints> corner;
-  double duration = 0.0;                                        //!< [s]
+  double duration = 0.0;  //!< [s]
 };
 
 //! Joint state of a trajectory at one instant.

@@ -32,7 +32,8 @@ int main() {
     std::printf("plan: %s (margin %g s)\n", pavise::status_name(planned), plan.margin);
     ++failures;
   }
-  std::printf("pavise %s consumer: planned on %s, shield in place %.3f s before the object; status ok = \"%s\"%s\n", pavise::kVersion, pavise::default_table().name, plan.margin, pavise::to_string(pavise::Status::kOk),
+  std::printf("pavise %s consumer: planned on %s, shield in place %.3f s before the object; status ok = \"%s\"%s\n",
+              pavise::kVersion, pavise::default_table().name, plan.margin, pavise::to_string(pavise::Status::kOk),
               failures == 0 ? "" : " (FAILED)");
   return failures == 0 ? 0 : 1;
 }

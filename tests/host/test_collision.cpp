@@ -90,8 +90,8 @@ TEST(CollisionWorld, GripperInBase) {
 TEST(CollisionWorld, KnownFreeConfigurations) {
   // Straight ahead (elbow and wrist at their soft limits nearest straight), slightly bent, and the right arm
   // "untucked" of pr2.md §2 with the shoulder lifted from 1.0 to 0.6 (see PublishedUntuckedTouchesTuckedLeftArm).
-  for (const ArmConfig& q : {cfg({0, 0, 0, -0.15, 0, -0.1, 0}), cfg({0, 0, 0, -0.5, 0, -0.3, 0}),
-                             cfg({-0.4, 0.6, 0, -2.05, 0, -0.1, 0})}) {
+  for (const ArmConfig& q :
+       {cfg({0, 0, 0, -0.15, 0, -0.1, 0}), cfg({0, 0, 0, -0.5, 0, -0.3, 0}), cfg({-0.4, 0.6, 0, -2.05, 0, -0.1, 0})}) {
     const auto r = world().check(q);
     EXPECT_TRUE(r.valid) << q.transpose();
     EXPECT_GT(r.min_distance, 0.01) << q.transpose();
@@ -233,11 +233,13 @@ TEST(CollisionWorld, SegmentResolutionBoundHolds) {
     const char* link;
     Eigen::Vector3d p;
   };
-  const std::vector<Probe> probes = {
-      {"shield_link", {0.01, 0.09, 0}},         {"shield_link", {-0.01, -0.09 * 0.7071, 0.09 * 0.7071}},
-      {"r_gripper_palm_link", {0.209, 0.07, 0.038}}, {"r_gripper_palm_link", {0.209, -0.07, -0.038}},
-      {"r_elbow_flex_link", {0.103, 0.056, 0.09}},   {"r_upper_arm_link", {0.494, 0.108, 0}},
-      {"r_shoulder_lift_link", {0.132, 0.086, 0.137}}};
+  const std::vector<Probe> probes = {{"shield_link", {0.01, 0.09, 0}},
+                                     {"shield_link", {-0.01, -0.09 * 0.7071, 0.09 * 0.7071}},
+                                     {"r_gripper_palm_link", {0.209, 0.07, 0.038}},
+                                     {"r_gripper_palm_link", {0.209, -0.07, -0.038}},
+                                     {"r_elbow_flex_link", {0.103, 0.056, 0.09}},
+                                     {"r_upper_arm_link", {0.494, 0.108, 0}},
+                                     {"r_shoulder_lift_link", {0.132, 0.086, 0.137}}};
   std::uint64_t st = pavise_test::seed() ^ 0x44;
   double worst = 0.0;
   for (std::size_t c = 0; c < pavise_test::cases(40); ++c) {
@@ -272,8 +274,7 @@ TEST(AllowedCollisions, CommittedFileIsCurrentAndReproducible) {
   ASSERT_EQ(file.key, w.acm().key) << "URDF or parameters changed: rerun `pavise derive-acm`";
   // Byte-identical re-derivation with the file's own sample count and seed.
   const auto again = w.derive_acm(file.samples, file.seed, file.never_margin);
-  EXPECT_EQ(pavise_host::acm_to_json(again, "host_tools/robot/pr2_shield.urdf"), text)
-      << "rerun `pavise derive-acm`";
+  EXPECT_EQ(pavise_host::acm_to_json(again, "host_tools/robot/pr2_shield.urdf"), text) << "rerun `pavise derive-acm`";
 }
 
 TEST(AllowedCollisions, SmallerIndependentSampleAgrees) {

@@ -88,16 +88,16 @@ struct ToyWorld : CtmpOracle {
   bool valid_pure(const LatticeState& s) const {
     const auto& i = s.i;
     if (kind == Kind::kBox) {
-      if (i[0] >= 37 && i[0] <= 38 && i[1] >= -18 && i[1] <= -16) return false;           // a pillar
-      if (i[6] == 42 && i[4] == 10 && i[0] >= 40) return false;                             // a slab
-      if (i[2] == 31 && i[1] == -14 && i[0] == 41 && i[3] == 0) return false;               // one cell
+      if (i[0] >= 37 && i[0] <= 38 && i[1] >= -18 && i[1] <= -16) return false;  // a pillar
+      if (i[6] == 42 && i[4] == 10 && i[0] >= 40) return false;                  // a slab
+      if (i[2] == 31 && i[1] == -14 && i[0] == 41 && i[3] == 0) return false;    // one cell
       return true;
     }
     pavise::Pose pose;
     double fa = 0;
     pavise::state_to_pose(spec(), s, &pose, &fa);
     if ((pose.position - pavise::Vec3(0.80, -0.15, 0.90)).norm() < 0.07 && i[6] >= 42) return false;  // a ball
-    if (i[4] == 10 && i[2] >= 45 && i[2] <= 47) return false;                                           // a slab
+    if (i[4] == 10 && i[2] >= 45 && i[2] <= 47) return false;                                         // a slab
     return true;
   }
   bool edge_pure(const LatticeState& s, const LatticeState& t) const {
@@ -113,7 +113,10 @@ struct ToyWorld : CtmpOracle {
     return !((s.i[0] + s.i[1] + s.i[2]) % 3 == 0 && s.i[6] == 41);
   }
 
-  bool valid(const LatticeState& s) override { ++valid_calls; return valid_pure(s); }
+  bool valid(const LatticeState& s) override {
+    ++valid_calls;
+    return valid_pure(s);
+  }
   bool edge_ok(const LatticeState& s, const LatticeState& t) override {
     ++edge_calls;
     EXPECT_TRUE(valid_pure(s) && valid_pure(t));  // the contract: only asked for valid ends
@@ -296,10 +299,11 @@ TEST(CtmpPreprocess, BoxWorldCoversComponentAndWalksVerify) {
   EXPECT_LE(world.valid_calls, 9216u);
   EXPECT_EQ(world.valid_calls, r.stats.valid_calls);
   EXPECT_EQ(world.home_calls, r.regions.size());
-  std::printf("box: |G_S| %zu valid %zu covered %zu regions %zu longest %u (bound %u) valid_calls %zu edge_calls %zu "
-              "sweeps %zu floods %zu\n",
-              r.stats.goal_states, valid, r.stats.covered_states, r.stats.regions, r.stats.longest_chain, bound,
-              r.stats.valid_calls, r.stats.edge_calls, r.stats.sweeps, r.stats.floods);
+  std::printf(
+      "box: |G_S| %zu valid %zu covered %zu regions %zu longest %u (bound %u) valid_calls %zu edge_calls %zu "
+      "sweeps %zu floods %zu\n",
+      r.stats.goal_states, valid, r.stats.covered_states, r.stats.regions, r.stats.longest_chain, bound,
+      r.stats.valid_calls, r.stats.edge_calls, r.stats.sweeps, r.stats.floods);
 }
 
 TEST(CtmpPreprocess, WeightedCapBoundsChains) {
@@ -481,7 +485,7 @@ TEST(CtmpPreprocess, CapGoalEnumerationMatchesBruteForce) {
         for (int yaw : {34, 35, 0, 1})
           for (int f = 9; f <= 12; ++f) {
             LatticeState s;
-            s.i = {static_cast<std::int16_t>(x), static_cast<std::int16_t>(y), static_cast<std::int16_t>(z), 0, 9,
+            s.i = {static_cast<std::int16_t>(x),   static_cast<std::int16_t>(y), static_cast<std::int16_t>(z), 0, 9,
                    static_cast<std::int16_t>(yaw), static_cast<std::int16_t>(f)};
             if (pavise::cap_goal_contains(cap, s)) brute.push_back(s);
           }

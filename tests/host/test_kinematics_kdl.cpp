@@ -7,8 +7,8 @@
 #include "alloc_trap.hpp"
 #include "cases.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/tree.hpp>
@@ -163,9 +163,10 @@ TEST(KdlReference, IkRoundTripAgainstKdlFk) {
       worst_case = q;
     }
   }
-  std::printf("IK round trip over %zu configurations: %zu failures, max |q - q*| %.3g rad, every solution within "
-              "%.3g m / %.3g rad of the KDL pose, %.4f solutions per pose\n",
-              n, failures, worst_q, worst_p, worst_r, static_cast<double>(total_solutions) / static_cast<double>(n));
+  std::printf(
+      "IK round trip over %zu configurations: %zu failures, max |q - q*| %.3g rad, every solution within "
+      "%.3g m / %.3g rad of the KDL pose, %.4f solutions per pose\n",
+      n, failures, worst_q, worst_p, worst_r, static_cast<double>(total_solutions) / static_cast<double>(n));
   std::printf("  worst case q = [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]\n", worst_case(0), worst_case(1),
               worst_case(2), worst_case(3), worst_case(4), worst_case(5), worst_case(6));
   EXPECT_EQ(failures, 0u);

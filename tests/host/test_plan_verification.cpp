@@ -132,8 +132,9 @@ TEST(PlanVerification, FailsATrajectoryTooFastForTheLimits) {
   pavise::JointLimits fast{2.0 * pavise::robot::moveit_max_velocity(), 4.0 * pavise::robot::moveit_max_acceleration()};
   pavise::Plan broken = p.plan;
   const pavise::Trajectory& t = p.plan.trajectory;
-  ASSERT_EQ(pavise::time_path(t.waypoints.begin(), t.waypoints.size(), fast, pavise::TimingOptions{}, &broken.trajectory),
-            pavise::Status::kOk);
+  ASSERT_EQ(
+      pavise::time_path(t.waypoints.begin(), t.waypoints.size(), fast, pavise::TimingOptions{}, &broken.trajectory),
+      pavise::Status::kOk);
   const pavise_host::VerifyResult r = pavise_host::verify_plan(world(), p.th.start, broken);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.within_limits) << r.failure;

@@ -3,8 +3,8 @@
 //! The query half of CTMP (paper Algorithm 1, GetGreedyPath; docs/ctmp.md): from a covered goal state walk the
 //! shared greedy successor (lattice.hpp greedy_next) to the attractor of the goal's subregion.
 
-#include <pavise/fixed_vector.hpp>
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/fixed_vector.hpp>
 #include <pavise/status.hpp>
 
 #include <cstddef>

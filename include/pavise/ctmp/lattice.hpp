@@ -41,11 +41,11 @@ enum class AxisKind : std::uint8_t {
 //! One coordinate of the lattice. Footprint: 40 bytes.
 struct LatticeAxis {
   AxisKind kind = AxisKind::kCell;
-  double origin = 0.0;          //!< kCell: lower edge of cell 0; kNodal: value of index 0 [m] or [rad]
-  double res = 0.02;            //!< step [m] or [rad], > 0
-  double last = 0.0;            //!< kNodal: value of index count-1, returned exactly (keeps ends inside joint limits)
-  std::int32_t min_index = 0;   //!< smallest index (kNodal and kWrapping: 0)
-  std::int32_t count = 1;       //!< number of indices
+  double origin = 0.0;         //!< kCell: lower edge of cell 0; kNodal: value of index 0 [m] or [rad]
+  double res = 0.02;           //!< step [m] or [rad], > 0
+  double last = 0.0;           //!< kNodal: value of index count-1, returned exactly (keeps ends inside joint limits)
+  std::int32_t min_index = 0;  //!< smallest index (kNodal and kWrapping: 0)
+  std::int32_t count = 1;      //!< number of indices
 };
 
 //! The lattice: one LatticeAxis per coordinate, in LatticeAxisId order. Footprint: 280 bytes.
@@ -222,7 +222,7 @@ struct CapGoalParams {
   //! Yaw window (wrapping): indices first, first+1, ..., first+length-1 (mod count). Default -40..40 deg.
   std::int32_t yaw_first = 32;
   std::int32_t yaw_length = 9;
-  std::int32_t pitch_min = 3;   //!< pitch index range, default -60..60 deg
+  std::int32_t pitch_min = 3;  //!< pitch index range, default -60..60 deg
   std::int32_t pitch_max = 15;
   std::uint64_t roll_mask = 1;  //!< bit k: roll index k allowed. Default roll 0 only (the disc is symmetric)
   std::int32_t free_min = 0;    //!< free-angle index range, default all

@@ -25,6 +25,7 @@
 #include "collision_world.hpp"
 #include "emit_constants.hpp"
 #include "emit_motion_model.hpp"
+#include "hash.hpp"
 #include "throws.hpp"
 
 namespace {

@@ -46,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Mostly the default table; every committed table now and then.
   const std::size_t n_tables = pavise::table_count();
   const pavise::Table& t =
-      (flags >> 2) % 4u == 0u ? *pavise::table_at((flags >> 4) % n_tables) : pavise::default_table();
+      (flags >> 2) % 4u == 3u ? *pavise::table_at((flags >> 4) % n_tables) : pavise::default_table();
 
   const Status st = pavise::plan_block(t, s, opt, &g_plan);
   require(st == g_plan.status);

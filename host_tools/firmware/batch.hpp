@@ -54,6 +54,49 @@ struct Batch {
 //! The compiled-in batch (defined in the generated batch_data.cpp).
 extern const Batch kBatch;
 
+// ---- text --------------------------------------------------------------------------------------------------------
+
+//! One line of output, formatted without the C library's printf (which would bring stdio and its buffers into the
+//! image). Capacity kLineLength - 1 characters; longer text is cut.
+class Line {
+ public:
+  static constexpr std::size_t kLineLength = 128;
+  Line& text(const char* s) {
+    for (std::size_t i = 0; s[i] != '\0' && n_ + 1 < kLineLength; ++i) buf_[n_++] = s[i];  // bounded: kLineLength
+    buf_[n_] = '\0';
+    return *this;
+  }
+  Line& dec(std::uint64_t v) {
+    char d[20];
+    int k = 0;
+    do {  // bounded: 20 digits
+      d[k++] = static_cast<char>('0' + v % 10u);
+      v /= 10u;
+    } while (v != 0u && k < 20);
+    while (k > 0 && n_ + 1 < kLineLength) buf_[n_++] = d[--k];  // bounded: k <= 20
+    buf_[n_] = '\0';
+    return *this;
+  }
+  //! `digits` hexadecimal digits of v, most significant first.
+  Line& hex(std::uint64_t v, int digits = 16) {
+    for (int i = digits - 1; i >= 0 && n_ + 1 < kLineLength; --i)
+      buf_[n_++] = "0123456789abcdef"[(v >> (4 * i)) & 0xFu];
+    buf_[n_] = '\0';
+    return *this;
+  }
+  //! Spaces up to the column.
+  Line& pad(std::size_t column) {
+    while (n_ < column && n_ + 1 < kLineLength) buf_[n_++] = ' ';  // bounded: kLineLength
+    buf_[n_] = '\0';
+    return *this;
+  }
+  const char* c_str() const { return buf_; }
+
+ private:
+  char buf_[kLineLength] = {};
+  std::size_t n_ = 0;
+};
+
 // ---- digest ----------------------------------------------------------------------------------------------------
 
 //! FNV-1a 64 over the little-endian bytes of every recorded value, per section. Optionally prints each value

@@ -21,45 +21,6 @@ namespace {
 
 constexpr std::uint64_t kDigestFormat = 1;  // bump when the recorded fields or their order change
 
-//! Longest formatted line (dump lines, digest lines).
-constexpr std::size_t kLineLength = 96;
-
-// Minimal formatting without the C library's printf (which would bring stdio and its buffers into the image).
-class Line {
- public:
-  Line& text(const char* s) {
-    for (std::size_t i = 0; s[i] != '\0' && n_ + 1 < kLineLength; ++i) buf_[n_++] = s[i];  // bounded: kLineLength
-    buf_[n_] = '\0';
-    return *this;
-  }
-  Line& dec(std::uint64_t v) {
-    char d[21];
-    int k = 0;
-    do {  // bounded: 20 digits
-      d[k++] = static_cast<char>('0' + v % 10u);
-      v /= 10u;
-    } while (v != 0u && k < 20);
-    while (k > 0 && n_ + 1 < kLineLength) buf_[n_++] = d[--k];  // bounded: k <= 20
-    buf_[n_] = '\0';
-    return *this;
-  }
-  Line& hex(std::uint64_t v) {
-    for (int i = 15; i >= 0 && n_ + 1 < kLineLength; --i) buf_[n_++] = "0123456789abcdef"[(v >> (4 * i)) & 0xFu];
-    buf_[n_] = '\0';
-    return *this;
-  }
-  Line& pad(std::size_t column) {
-    while (n_ < column && n_ + 1 < kLineLength) buf_[n_++] = ' ';  // bounded: kLineLength
-    buf_[n_] = '\0';
-    return *this;
-  }
-  const char* c_str() const { return buf_; }
-
- private:
-  char buf_[kLineLength] = {};
-  std::size_t n_ = 0;
-};
-
 std::uint64_t measure_start(const Meter& m) { return m.now != nullptr ? m.now() : 0u; }
 void measure_end(const Meter& m, Op op, std::uint32_t index, std::uint64_t start, std::uint32_t work) {
   if (m.now == nullptr || m.sample == nullptr) return;

@@ -67,38 +67,6 @@ void print(const char* line) {
   for (;;) __asm volatile("wfi");
 }
 
-// Small formatting helper (no printf: it would bring newlib's stdio and its buffers into the image).
-class Text {
- public:
-  Text& s(const char* t) {
-    for (std::size_t i = 0; t[i] != '\0' && n_ + 1 < kMaxLine; ++i) buf_[n_++] = t[i];  // bounded: kMaxLine
-    buf_[n_] = '\0';
-    return *this;
-  }
-  Text& u(std::uint64_t v) {
-    char d[21];
-    int k = 0;
-    do {  // bounded: 20 digits
-      d[k++] = static_cast<char>('0' + v % 10u);
-      v /= 10u;
-    } while (v != 0u && k < 20);
-    while (k > 0 && n_ + 1 < kMaxLine) buf_[n_++] = d[--k];  // bounded: k <= 20
-    buf_[n_] = '\0';
-    return *this;
-  }
-  Text& x(std::uint32_t v) {
-    s("0x");
-    for (int i = 7; i >= 0 && n_ + 1 < kMaxLine; --i) buf_[n_++] = "0123456789abcdef"[(v >> (4 * i)) & 0xFu];
-    buf_[n_] = '\0';
-    return *this;
-  }
-  void out() const { print(buf_); }
-
- private:
-  char buf_[kMaxLine] = {};
-  std::size_t n_ = 0;
-};
-
 // ---- clocks ----------------------------------------------------------------------------------------------------
 
 volatile std::uint32_t& reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
@@ -179,11 +147,18 @@ void section_begin(const char*) {
 void section_end(const char* name) {
   const std::uintptr_t low = lowest_touched();
   const std::uintptr_t depth = top() - low;
-  Text t;
-  t.s("stack ").s(name).s(" high_water=").u(depth).s(" call_site=").u(top() - g_section_sp).s(" reserve=").u(reserve());
-  t.s(" guard=").u(guard());
-  if (low <= address(&_sstack_guard)) t.s(" GUARD_OVERRUN");
-  t.out();
+  pavise_fw::Line t;
+  t.text("stack ")
+      .text(name)
+      .text(" high_water=")
+      .dec(depth)
+      .text(" call_site=")
+      .dec(top() - g_section_sp)
+      .text(" reserve=")
+      .dec(reserve());
+  t.text(" guard=").dec(guard());
+  if (low <= address(&_sstack_guard)) t.text(" GUARD_OVERRUN");
+  print(t.c_str());
 }
 
 // ---- measurement -----------------------------------------------------------------------------------------------
@@ -194,9 +169,9 @@ void sample(pavise_fw::Op op, std::uint32_t index, std::uint64_t ticks, std::uin
   const std::uint64_t dual = g_clock.dual - g_clock.dual_prev;
   const std::uint64_t diff = dual > ticks ? dual - ticks : ticks - dual;
   if (diff > 4u) ++g_overruns;
-  Text t;
-  t.s("count ").s(pavise_fw::op_name(op)).s(" ").u(index).s(" ").u(ticks).s(" ").u(work);
-  t.out();
+  pavise_fw::Line t;
+  t.text("count ").text(pavise_fw::op_name(op)).text(" ").dec(index).text(" ").dec(ticks).text(" ").dec(work);
+  print(t.c_str());
 }
 
 // A loop of known length: 1 + 2 * kCalibrationLoops instructions (movw, then subs + bne per pass).
@@ -214,9 +189,9 @@ void calibrate() {
   const std::uint64_t t0 = now();
   known_loop();
   const std::uint64_t loop = now() - t0;
-  Text t;
-  t.s("calibration loop_ticks=").u(loop).s(" loop_instructions=").u(1u + 2u * kCalibrationLoops);
-  t.out();
+  pavise_fw::Line t;
+  t.text("calibration loop_ticks=").dec(loop).text(" loop_instructions=").dec(1u + 2u * kCalibrationLoops);
+  print(t.c_str());
 }
 
 // --stack-self-test: one frame larger than the reserve, touched at its far end.
@@ -260,32 +235,33 @@ void read_arguments() {
 // table-integrity check (a CRC-32 of each table's constant data, computed by the generator) belongs here too.
 bool startup_checks() {
   const pavise::Status st = pavise::validate_table(pavise::default_table());
-  Text t;
-  t.s("startup validate_table(").s(pavise::default_table().name).s(")=").s(pavise::status_name(st));
-  t.out();
-  Text b;  // the work bound's parameters, for the counted worst case (run_qemu_batch.py)
-  b.s("bounds candidates=").u(pavise::kMaxCandidates).s(" max_chain=").u(pavise::default_table().max_chain);
-  b.out();
+  pavise_fw::Line t;
+  t.text("startup validate_table(").text(pavise::default_table().name).text(")=").text(pavise::status_name(st));
+  print(t.c_str());
+  pavise_fw::Line b;  // the work bound's parameters, for the counted worst case (run_qemu_batch.py)
+  b.text("bounds candidates=").dec(pavise::kMaxCandidates).text(" max_chain=").dec(pavise::default_table().max_chain);
+  print(b.c_str());
   return st == pavise::Status::kOk;
 }
 
 }  // namespace
 
 extern "C" [[noreturn]] void pavise_assert_failed(const char* expr, const char* file, int line) {
-  Text t;
-  t.s("ASSERT ").s(expr).s(" at ").s(file).s(":").u(static_cast<std::uint64_t>(line));
-  t.out();
+  pavise_fw::Line t;
+  t.text("ASSERT ").text(expr).text(" at ").text(file).text(":").dec(static_cast<std::uint64_t>(line));
+  print(t.c_str());
   stop(false);
 }
 
 // Faults and unexpected interrupts (replaces startup.cpp's weak handler): report and stop the emulator.
 extern "C" void Default_Handler() {
-  Text t;
+  pavise_fw::Line t;
   std::uint32_t ipsr;
   __asm volatile("mrs %0, ipsr" : "=r"(ipsr));
-  t.s("FAULT ipsr=").x(ipsr).s(" cfsr=").x(reg(0xE000ED28)).s(" hfsr=").x(reg(0xE000ED2C));
-  t.s(" mmfar=").x(reg(0xE000ED34)).s(" bfar=").x(reg(0xE000ED38));
-  t.out();
+  t.text("FAULT ipsr=0x").hex(ipsr, 8).text(" cfsr=0x").hex(reg(0xE000ED28), 8);
+  t.text(" hfsr=0x").hex(reg(0xE000ED2C), 8).text(" mmfar=0x").hex(reg(0xE000ED34), 8);
+  t.text(" bfar=0x").hex(reg(0xE000ED38), 8);
+  print(t.c_str());
   stop(false);
 }
 
@@ -301,9 +277,10 @@ int main() {
     section_end("self_test");
   }
   for (std::size_t i = 0; i < pavise_fw::kBatch.throw_count; ++i) {  // bounded: batch size
-    Text t;  // what each throw is, for the per-kind breakdown of the counts
-    t.s("item ").u(i).s(" ").u(static_cast<std::uint64_t>(pavise_fw::kBatch.throws[i].kind)).s(" ");
-    t.u(pavise_fw::kBatch.throws[i].options).out();
+    pavise_fw::Line t;  // what each throw is, for the per-kind breakdown of the counts
+    t.text("item ").dec(i).text(" ").dec(static_cast<std::uint64_t>(pavise_fw::kBatch.throws[i].kind)).text(" ");
+    t.dec(pavise_fw::kBatch.throws[i].options);
+    print(t.c_str());
   }
   pavise_fw::Meter meter;
   meter.now = now;
@@ -319,8 +296,8 @@ int main() {
   pavise_fw::print_digest(d, n, print);
   std::uint64_t nans = 0;
   for (std::size_t i = 0; i < n; ++i) nans += d[i].nans;
-  Text t;
-  t.s("done nans=").u(nans).s(" clock_overruns=").u(g_overruns);
-  t.out();
+  pavise_fw::Line t;
+  t.text("done nans=").dec(nans).text(" clock_overruns=").dec(g_overruns);
+  print(t.c_str());
   stop(nans == 0 && g_overruns == 0);
 }

@@ -6,6 +6,7 @@
 #include <pavise/robot.hpp>
 
 #include "detail/arm_geometry.hpp"
+#include "detail/fixed_order.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -26,7 +27,7 @@ void walk_chain(const JointVector& q, Mat3& r, Vec3& p, Visit&& visit) noexcept 
   for (int i = 0; i < kArmJoints; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const auto& o = pr2::kJointOrigins[k];
-    p += r * Vec3(o[0], o[1], o[2]);
+    p += detail::mul(r, Vec3(o[0], o[1], o[2]));
     detail::rotate_local(r, pr2::kJointAxes[k], std::cos(q(i)), std::sin(q(i)));
     visit(i, r, p);
   }
@@ -72,11 +73,12 @@ Status shield_pose(const JointVector& q, Pose* shield_ptr) noexcept {
   Vec3 p = detail::torso_origin();
   walk_chain(q, r, p, [](int, const Mat3&, const Vec3&) {});
   // Tool frame first, then the mount: the same two steps (and roundings) as arm_poses() and a URDF chain.
-  shield.position = (p + r * detail::vec3(pr2::kWristToTool)) + r * detail::vec3(pr2::kShieldMountPosition);
+  shield.position =
+      (p + detail::mul(r, detail::vec3(pr2::kWristToTool))) + detail::mul(r, detail::vec3(pr2::kShieldMountPosition));
   if constexpr (detail::mount_is_identity()) {
     shield.rotation = r;
   } else {
-    shield.rotation = r * detail::mount_rotation();
+    shield.rotation = detail::mul(r, detail::mount_rotation());
   }
   return Status::kOk;
 }
@@ -93,10 +95,10 @@ Status arm_poses(const JointVector& q, ArmPoses* out_ptr) noexcept {
   });
   Pose& tool = out.frames[static_cast<std::size_t>(ArmFrame::kTool)];
   tool.rotation = r;
-  tool.position = p + r * detail::vec3(pr2::kWristToTool);
+  tool.position = p + detail::mul(r, detail::vec3(pr2::kWristToTool));
   Pose& shield = out.frames[static_cast<std::size_t>(ArmFrame::kShield)];
-  shield.position = tool.position + r * detail::vec3(pr2::kShieldMountPosition);
-  shield.rotation = r * detail::mount_rotation();
+  shield.position = tool.position + detail::mul(r, detail::vec3(pr2::kShieldMountPosition));
+  shield.rotation = detail::mul(r, detail::mount_rotation());
   return Status::kOk;
 }
 

@@ -3,6 +3,8 @@
 // the table's rolls x free angles, then that orientation's extra goal states.
 #include <pavise/planner.hpp>
 
+#include "detail/fixed_order.hpp"
+
 #include <cmath>
 
 namespace pavise {
@@ -29,7 +31,7 @@ std::size_t orientations(const LatticeSpec& spec, const LatticeState& base, cons
       const std::int32_t pi = base.i[kAxisPitch] + dp;
       if (pi < 0 || pi >= spec.axis[kAxisPitch].count) continue;
       const Mat3 r = rotation_zyx(0.0, axis_value(spec.axis[kAxisPitch], pi), axis_value(spec.axis[kAxisYaw], yi));
-      o[no++] = Orientation{yi, pi, r.col(0).dot(n)};
+      o[no++] = Orientation{yi, pi, detail::dot3(r.col(0), n)};
     }
   }
   for (std::size_t a = 1; a < no; ++a) {  // bounded: kOrientationCandidates
@@ -47,7 +49,7 @@ std::size_t orientations(const LatticeSpec& spec, const LatticeState& base, cons
 std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, LatticeState* out,
                             std::size_t capacity) noexcept {
   if (out == nullptr || !landing.has_landing) return 0;
-  const double speed = landing.velocity.norm();
+  const double speed = detail::norm3(landing.velocity);
   if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
   // The best shield pose: centre at the landing point, normal against the incoming velocity (roll free).
   const Vec3 n = -landing.velocity / speed;

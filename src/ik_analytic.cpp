@@ -11,6 +11,7 @@
 #include <pavise/robot.hpp>
 
 #include "detail/arm_geometry.hpp"
+#include "detail/fixed_order.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -62,11 +63,12 @@ void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
   const Vec3 elbow_point = lift_point + kD3 * upper_dir;
   Mat3 j;
   j.col(0) = Vec3(-f.y(), f.x(), 0.0);  // ez x f
-  j.col(1) = lift_axis.cross(f - lift_point);
-  j.col(2) = elbow_axis.cross(f - elbow_point);
+  j.col(1) = detail::cross3(lift_axis, f - lift_point);
+  j.col(2) = detail::cross3(elbow_axis, f - elbow_point);
   const double det = j.determinant();
   if (!(std::fabs(det) > 1e-30)) return;  // exactly singular: keep the closed-form values
-  const Vec3 d = j.inverse() * (w - f);
+  const Mat3 j_inv = j.inverse();
+  const Vec3 d = detail::mul(j_inv, Vec3(w - f));
   a.q1 = robot::wrap_once(a.q1 + d(0));
   a.q2 += d(1);
   a.q4 += d(2);
@@ -81,9 +83,9 @@ void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
 bool valid_pose(const Pose& pose) noexcept {
   const Vec3& p = pose.position;
   // Written so NaN fails every comparison.
-  if (!(p.norm() <= kIkMaxPositionMagnitude)) return false;
+  if (!(detail::norm3(p) <= kIkMaxPositionMagnitude)) return false;
   const Mat3& r = pose.rotation;
-  const Mat3 e = r.transpose() * r - Mat3::Identity();
+  const Mat3 e = detail::transposed_mul(r, r) - Mat3::Identity();
   if (!(e.cwiseAbs().maxCoeff() <= kIkOrthonormalityTolerance)) return false;
   return r.determinant() > 0.0;
 }
@@ -95,9 +97,9 @@ Pose wrist_in_torso_from_shield(const Pose& shield) noexcept {
   if constexpr (detail::mount_is_identity()) {
     w.rotation = shield.rotation;
   } else {
-    w.rotation = shield.rotation * detail::mount_rotation().transpose();
+    w.rotation = detail::mul_transposed(shield.rotation, detail::mount_rotation());
   }
-  w.position = shield.position - w.rotation * detail::wrist_to_shield() - detail::torso_origin();
+  w.position = shield.position - detail::mul(w.rotation, detail::wrist_to_shield()) - detail::torso_origin();
   return w;
 }
 
@@ -201,11 +203,11 @@ bool wrist_solutions(const ArmAngles& a, double free_angle, double c3, double s3
   detail::rotate_local(r, 0, c3, s3);
   detail::rotate_local(r, 1, a.c4, a.s4);
   // G = r^T rw = Rx(q5) Ry(q6) Rx(q7): G00 = c6, G01 = s6 s7, G02 = s6 c7, G10 = s5 s6, G20 = -c5 s6.
-  const double g00 = r.col(0).dot(rw.col(0));
-  const double g01 = r.col(0).dot(rw.col(1));
-  const double g02 = r.col(0).dot(rw.col(2));
-  const double g10 = r.col(1).dot(rw.col(0));
-  const double g20 = r.col(2).dot(rw.col(0));
+  const double g00 = detail::col_dot(r, 0, rw, 0);
+  const double g01 = detail::col_dot(r, 0, rw, 1);
+  const double g02 = detail::col_dot(r, 0, rw, 2);
+  const double g10 = detail::col_dot(r, 1, rw, 0);
+  const double g20 = detail::col_dot(r, 2, rw, 0);
   const double abs_s6 = std::sqrt(g01 * g01 + g02 * g02);
   if (abs_s6 < kIkStraightWristTolerance) return false;
   for (int ws = 0; ws < kWristSigns; ++ws) {  // bounded: kWristSigns
@@ -268,7 +270,7 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
       }
       if (!within(0, a.q1)) continue;
       // Cheap verification of the position part: the wrist centre from (q1, q2, q4).
-      if (!((wrist_centre(a, c3, s3) - w).squaredNorm() <= kIkVerifyTolerance * kIkVerifyTolerance)) continue;
+      if (!(detail::squared_norm3(wrist_centre(a, c3, s3) - w) <= kIkVerifyTolerance * kIkVerifyTolerance)) continue;
       if (!wrist_solutions(a, free_angle, c3, s3, target.rotation, (ri << 2) | (es << 1), out)) degenerate = true;
     }
   }

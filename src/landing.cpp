@@ -13,6 +13,8 @@
 #include <pavise/landing.hpp>
 #include <pavise/quartic.hpp>
 
+#include "detail/fixed_order.hpp"
+
 namespace pavise {
 namespace {
 
@@ -38,9 +40,9 @@ struct Trajectory {
     d.z() -= kGravity * t;
     return d;
   }
-  double f(double t) const noexcept { return w(t).squaredNorm() - r2; }
-  double df(double t) const noexcept { return 2.0 * w(t).dot(dw(t)); }
-  double ddf(double t) const noexcept { return 2.0 * (dw(t).squaredNorm() - kGravity * w(t).z()); }
+  double f(double t) const noexcept { return detail::squared_norm3(w(t)) - r2; }
+  double df(double t) const noexcept { return 2.0 * detail::dot3(w(t), dw(t)); }
+  double ddf(double t) const noexcept { return 2.0 * (detail::squared_norm3(dw(t)) - kGravity * w(t).z()); }
 };
 
 // Root of f on (lo, hi], where f(lo) > 0 >= f(hi) and f is monotone: Newton from `guess`, bisection whenever a
@@ -73,8 +75,8 @@ Status validate_surface(const SphericalCap& s) noexcept {
     return Status::kInvalidSurface;
   }
   if (!(s.radius > 0.0 && s.radius <= kMaxSurfaceRadius)) return Status::kInvalidSurface;
-  if (!(s.centre.norm() <= kMaxPositionNorm)) return Status::kInvalidSurface;
-  if (!(std::fabs(s.axis.norm() - 1.0) <= kAxisNormTolerance)) return Status::kInvalidSurface;
+  if (!(detail::norm3(s.centre) <= kMaxPositionNorm)) return Status::kInvalidSurface;
+  if (!(std::fabs(detail::norm3(s.axis) - 1.0) <= kAxisNormTolerance)) return Status::kInvalidSurface;
   if (!(s.half_angle > 0.0 && s.half_angle <= kPi)) return Status::kInvalidSurface;
   return Status::kOk;
 }
@@ -82,17 +84,17 @@ Status validate_surface(const SphericalCap& s) noexcept {
 double cap_angle(const SphericalCap& surface, const Vec3& point) noexcept {
   const Vec3 w = point - surface.centre;
   // atan2 of |a x w| and a.w: accurate near 0 and pi, unlike acos of the normalised dot product.
-  return std::atan2(surface.axis.cross(w).norm(), surface.axis.dot(w));
+  return std::atan2(detail::norm3(detail::cross3(surface.axis, w)), detail::dot3(surface.axis, w));
 }
 
 std::array<double, 5> landing_quartic(const ObjectState& state, const SphericalCap& surface) noexcept {
   const Vec3 w0 = state.position - surface.centre;
   const Vec3& v = state.velocity;
-  return {w0.squaredNorm() - surface.radius * surface.radius,  // e - r^2
-          2.0 * w0.dot(v),                                     // d
-          v.squaredNorm() - kGravity * w0.z(),                 // c
-          -kGravity * v.z(),                                   // b
-          0.25 * kGravity * kGravity};                         // a
+  return {detail::squared_norm3(w0) - surface.radius * surface.radius,  // e - r^2
+          2.0 * detail::dot3(w0, v),                                    // d
+          detail::squared_norm3(v) - kGravity * w0.z(),                 // c
+          -kGravity * v.z(),                                            // b
+          0.25 * kGravity * kGravity};                                  // a
 }
 
 LandingPrediction predict_landing(const ObjectState& state, const SphericalCap& surface) noexcept {
@@ -101,11 +103,11 @@ LandingPrediction predict_landing(const ObjectState& state, const SphericalCap& 
   if (out.status != Status::kOk) return out;
   out.status = Status::kInvalidInput;
   if (!finite_vec(state.position) || !finite_vec(state.velocity)) return out;
-  if (!(state.position.norm() <= kMaxPositionNorm) || !(state.velocity.norm() <= kMaxSpeed)) return out;
+  if (!(detail::norm3(state.position) <= kMaxPositionNorm) || !(detail::norm3(state.velocity) <= kMaxSpeed)) return out;
 
   const double r = surface.radius;
   const Trajectory tr{state.position - surface.centre, state.velocity, r * r};
-  const double dist0 = tr.w0.norm();
+  const double dist0 = detail::norm3(tr.w0);
   // While "armed" the object is known to be outside, so the next local minimum with f <= 0 is an entry.
   bool armed = true;
   if (dist0 < r - kOnSurfaceTolerance) {
@@ -113,7 +115,7 @@ LandingPrediction predict_landing(const ObjectState& state, const SphericalCap& 
     return out;
   }
   if (dist0 <= r + kOnSurfaceTolerance) {
-    const double radial = tr.w0.dot(tr.v);
+    const double radial = detail::dot3(tr.w0, tr.v);
     if (radial < 0.0 || (radial == 0.0 && tr.ddf(0.0) < 0.0)) {
       out.status = Status::kStartsInside;
       return out;

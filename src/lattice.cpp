@@ -1,6 +1,8 @@
 // The workspace lattice, its primitives, the heuristic, the goal region and the shared greedy successor.
 #include <pavise/ctmp/lattice.hpp>
 
+#include "detail/fixed_order.hpp"
+
 #include <cmath>
 
 namespace pavise {
@@ -242,7 +244,7 @@ Status snap_euler(const LatticeSpec& spec, const Vec3& position, double roll, do
 Status snap_pose(const LatticeSpec& spec, const Pose& shield, double free_angle, LatticeState* out) noexcept {
   const Mat3& r = shield.rotation;
   if (!r.allFinite()) return Status::kInvalidInput;
-  const Mat3 err = r.transpose() * r - Mat3::Identity();
+  const Mat3 err = detail::transposed_mul(r, r) - Mat3::Identity();
   if (err.cwiseAbs().maxCoeff() > kOrthonormalTolerance || r.determinant() <= 0.0) return Status::kInvalidInput;
   const double cp = std::sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0));
   const double pitch = std::atan2(-r(2, 0), cp);
@@ -419,16 +421,16 @@ bool cap_goal_contains(const CapGoalRegion& region, const LatticeState& s) noexc
   const Vec3 c = cell_position(spec, s);
   if (p.right_half && !(c.y() < 0.0)) return false;
   const Vec3 d = c - p.surface.centre;
-  const double n = d.norm();
+  const double n = detail::norm3(d);
   if (!(std::fabs(n - p.surface.radius) < p.shell)) return false;
-  return d.dot(p.surface.axis) > n * region.cos_limit;
+  return detail::dot3(d, p.surface.axis) > n * region.cos_limit;
 }
 
 double cap_goal_margin(const CapGoalRegion& region, const LatticeState& s) noexcept {
   const Vec3 d = cell_position(region.spec, s) - region.params.surface.centre;
-  const double n = d.norm();
+  const double n = detail::norm3(d);
   const double shell = std::fabs(region.params.shell - std::fabs(n - region.params.surface.radius));
-  const double cone = std::fabs(d.dot(region.params.surface.axis) - n * region.cos_limit);
+  const double cone = std::fabs(detail::dot3(d, region.params.surface.axis) - n * region.cos_limit);
   return shell < cone ? shell : cone;
 }
 

@@ -11,6 +11,8 @@
 #include <pavise/gen/pr2_constants.hpp>
 #include <pavise/gen/pr2_motion_model.hpp>
 
+#include "detail/fixed_order.hpp"
+
 namespace pavise {
 namespace {
 
@@ -145,21 +147,21 @@ struct Core {
       Vec3 s = centre;
       for (int i = 0; i < 3; ++i) {  // bounded: 3 axes
         const Vec3 axis = rotation.col(i);
-        s += (axis.dot(u) >= 0.0 ? half(i) : -half(i)) * axis;
+        s += (detail::dot3(axis, u) >= 0.0 ? half(i) : -half(i)) * axis;
       }
       return s;
     }
     // Cylinder along the local z axis: the rim point farthest along u, computed in the element frame so that it lies
     // on the cylinder (up to rounding) even when u is nearly axial. A point outside the core would break the lower
     // bound GJK relies on.
-    const Vec3 l = rotation.transpose() * u;
+    const Vec3 l = detail::mul_transposed(rotation, u);
     const double rho = std::sqrt(l.x() * l.x() + l.y() * l.y());
     Vec3 local(0.0, 0.0, l.z() >= 0.0 ? half(2) : -half(2));
     if (rho > 0.0) {
       local.x() = half(0) * (l.x() / rho);
       local.y() = half(0) * (l.y() / rho);
     }
-    return centre + rotation * local;
+    return centre + detail::mul(rotation, local);
   }
 };
 
@@ -188,12 +190,12 @@ struct Simplex {
   // Ericson 5.1.5 with the query point at the origin; writes the closest point and the reduced feature into `out`.
   static Vec3 triangle(const Vec3& a, const Vec3& b, const Vec3& c, Simplex& out) noexcept {
     const Vec3 ab = b - a, ac = c - a;
-    const double d1 = -ab.dot(a), d2 = -ac.dot(a);
+    const double d1 = -detail::dot3(ab, a), d2 = -detail::dot3(ac, a);
     if (d1 <= 0.0 && d2 <= 0.0) {
       out.keep1(a);
       return a;
     }
-    const double d3 = -ab.dot(b), d4 = -ac.dot(b);
+    const double d3 = -detail::dot3(ab, b), d4 = -detail::dot3(ac, b);
     if (d3 >= 0.0 && d4 <= d3) {
       out.keep1(b);
       return b;
@@ -203,7 +205,7 @@ struct Simplex {
       out.keep2(a, b);
       return a + (d1 / (d1 - d3)) * ab;
     }
-    const double d5 = -ab.dot(c), d6 = -ac.dot(c);
+    const double d5 = -detail::dot3(ab, c), d6 = -detail::dot3(ac, c);
     if (d6 >= 0.0 && d5 <= d6) {
       out.keep1(c);
       return c;
@@ -230,8 +232,8 @@ struct Simplex {
     }
     if (n == 2) {
       const Vec3 ab = p[1] - p[0];
-      const double len2 = ab.squaredNorm();
-      const double t = len2 > 0.0 ? -p[0].dot(ab) / len2 : 0.0;
+      const double len2 = detail::squared_norm3(ab);
+      const double t = len2 > 0.0 ? -detail::dot3(p[0], ab) / len2 : 0.0;
       if (t <= 0.0) {
         keep1(p[0]);
       } else if (t >= 1.0) {
@@ -253,10 +255,10 @@ struct Simplex {
     double best = 0.0;
     for (int f = 0; f < 4; ++f) {  // bounded: 4 faces
       const Vec3 &x = *faces[f][0], &y = *faces[f][1], &z = *faces[f][2], &w = *faces[f][3];
-      const Vec3 nrm = (y - x).cross(z - x);
-      const double so = -x.dot(nrm), sw = (w - x).dot(nrm);
+      const Vec3 nrm = detail::cross3(y - x, z - x);
+      const double so = -detail::dot3(x, nrm), sw = detail::dot3(w - x, nrm);
       if (!(so * sw < 0.0)) continue;
-      const double dq = triangle(x, y, z, *this).squaredNorm();
+      const double dq = detail::squared_norm3(triangle(x, y, z, *this));
       if (best_face < 0 || dq < best) {
         best_face = f;
         best = dq;
@@ -284,12 +286,12 @@ GjkResult gjk(const Core& A, const Core& B, double threshold, double stop_above)
   double best_lower = -1.0;
   for (std::uint32_t it = 0; it < kMaxGjkIterations; ++it) {  // bounded: kMaxGjkIterations
     r.iterations = it + 1;
-    const double vv = v.squaredNorm();
+    const double vv = detail::squared_norm3(v);
     if (!(vv > 0.0)) return r;  // touching or overlapping cores
     const Vec3 w = A.support(-v) - B.support(v);
     const double vn = std::sqrt(vv);
     // Every point x of A - B has x.v >= w.v: the cores are at least w.v / |v| apart.
-    const double lower = v.dot(w) / vn;
+    const double lower = detail::dot3(v, w) / vn;
     if (lower > best_lower) best_lower = lower;
     if (best_lower > stop_above) {
       r.separated = true;
@@ -313,7 +315,7 @@ GjkResult gjk(const Core& A, const Core& B, double threshold, double stop_above)
 
 Core moving_core(const mm::Element& e, Posed& p, const ArmPoses& fk) noexcept {
   if (!p.has_rotation) {
-    p.rotation = fk.frames[static_cast<std::size_t>(e.body)].rotation * element_rotation(e);
+    p.rotation = detail::mul(fk.frames[static_cast<std::size_t>(e.body)].rotation, element_rotation(e));
     p.has_rotation = true;
   }
   return Core{e.shape, p.centre, p.rotation, v3(e.half)};
@@ -496,8 +498,8 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
     const mm::Element& e = mm::kElements[i];
     const Pose& f = fk.frames[static_cast<std::size_t>(e.body)];
     // The capsule is centred on the element origin: centre +- half axis.
-    moving[i].centre = f.rotation * v3(e.position) + f.position;
-    const Vec3 half = f.rotation * v3(e.capsule_axis);
+    moving[i].centre = detail::mul(f.rotation, v3(e.position)) + f.position;
+    const Vec3 half = detail::mul(f.rotation, v3(e.capsule_axis));
     for (int c = 0; c < 3; ++c) {  // bounded: 3 coordinates
       moving[i].cap_a[c] = moving[i].centre(c) - half(c);
       moving[i].cap_b[c] = moving[i].centre(c) + half(c);
@@ -514,7 +516,7 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
   for (int a = 0; a < kMoving; ++a) {  // bounded: mm::kMovingElementCount
     const double cx = moving[a].centre.x(), cy = moving[a].centre.y(), cz = moving[a].centre.z();
     for (int k = kTable.first[a]; k < kTable.first_static[a]; ++k)  // bounded: kMotionPairs in all
-      d2[k] = (moving[a].centre - moving[mm::kPairs[k].b].centre).squaredNorm();
+      d2[k] = detail::squared_norm3(moving[a].centre - moving[mm::kPairs[k].b].centre);
     const int k0 = kTable.first_static[a], k1 = kTable.first[a + 1];
     for (int k = k0; k < k1; ++k) {  // bounded: kMotionPairs in all; vectorises
       const double dx = cx - kTable.bx[k], dy = cy - kTable.by[k], dz = cz - kTable.bz[k];

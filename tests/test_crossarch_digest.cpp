@@ -385,10 +385,10 @@ void record_replan(Recorder& r, const pavise::Replan& p) {
   r.add(static_cast<std::int64_t>(p.check.sample_bound));
 }
 
-// Open finding: on the merged main this section differs between x86-64 and aarch64 (found at the end of the session
-// that merged replan and the motion check; the other sections agree). It is left out of the digest until the cause
-// is found (the function stays, to be put back in the section list below).
-[[maybe_unused]] void section_replan(Recorder& r) {
+// The motion check inside replan once differed here: Eigen's NEON products fuse multiply-adds (vfmaq_f64), which
+// -ffp-contract=off does not reach; the runtime now writes its 3-D products out (src/detail/fixed_order.hpp) and the
+// aarch64 build rejects any fused multiply-add in the runtime's objects (test runtime_has_no_fma).
+void section_replan(Recorder& r) {
   Rng rng(0x5245504C414E2121ull);
   static pavise::Planner planner;
   static pavise::Plan plan;
@@ -435,6 +435,7 @@ struct Section {
 constexpr Section kSections[] = {
     {"status_table", section_status_table}, {"quartic", section_quartic}, {"landing", section_landing},
     {"kinematics", section_kinematics},     {"planner", section_planner}, {"retiming", section_retiming},
+    {"replan", section_replan},
 };
 
 constexpr std::uint64_t kDigestFormat = 1;  // bump when the output format (not the sections) changes

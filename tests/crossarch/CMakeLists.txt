@@ -47,3 +47,16 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   set_tests_properties(crossarch_digest_matches_host crossarch_digest_catches_difference PROPERTIES
                        LABELS "runtime;crossarch")
 endif()
+
+# ---- no fused multiply-add in the runtime (aarch64): the reason the digest once differed (src/detail/fixed_order.hpp)
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64" AND CMAKE_OBJDUMP)
+  add_test(NAME runtime_has_no_fma
+           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DINPUT=$<TARGET_FILE:pavise_runtime>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_fma.cmake)
+  add_library(pavise_fma_probe OBJECT fma_probe.cpp)
+  add_test(NAME runtime_fma_check_can_fail
+           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DINPUT=$<TARGET_OBJECTS:pavise_fma_probe>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_fma.cmake)
+  set_tests_properties(runtime_fma_check_can_fail PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(runtime_has_no_fma runtime_fma_check_can_fail PROPERTIES LABELS "runtime;crossarch")
+endif()

@@ -433,8 +433,12 @@ struct Section {
 };
 
 constexpr Section kSections[] = {
-    {"status_table", section_status_table}, {"quartic", section_quartic}, {"landing", section_landing},
-    {"kinematics", section_kinematics},     {"planner", section_planner}, {"retiming", section_retiming},
+    {"status_table", section_status_table},
+    {"quartic", section_quartic},
+    {"landing", section_landing},
+    {"kinematics", section_kinematics},
+    {"planner", section_planner},
+    {"retiming", section_retiming},
     {"replan", section_replan},
 };
 

@@ -42,7 +42,7 @@ find_program(PAVISE_ARM_NM NAMES arm-none-eabi-nm HINTS ${_bin} REQUIRED)
 find_program(PAVISE_ARM_SIZE NAMES arm-none-eabi-size HINTS ${_bin} REQUIRED)
 
 set(_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_image.py
-    --nm ${PAVISE_ARM_NM} --size ${PAVISE_ARM_SIZE} --stack-reserve 24576)
+    --nm ${PAVISE_ARM_NM} --size ${PAVISE_ARM_SIZE} --stack-reserve 23552)  # = _stack_reserve, pavise_sections.ld
 add_test(NAME firmware_image_check
          COMMAND ${_check} --image $<TARGET_FILE:pavise_firmware> --library $<TARGET_FILE:pavise_runtime>
                  --flash-budget 2097152 --ram-budget 32768

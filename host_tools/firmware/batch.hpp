@@ -41,6 +41,18 @@ struct BatchPose {
   double free_angle;   //!< [rad]
 };
 
+//! A replan during a planned throw's motion: the throw (an index into Batch::throws, planned with its options),
+//! the instant of the new estimate as a fraction of that plan's execution time, the reaction latency, and the
+//! estimate's velocity error (the position follows the true parabola). When latency <= kChainedReplanLatency, the
+//! replan is replanned again 20 ms later from its own transition (the other kind of current motion).
+struct BatchReplan {
+  std::uint32_t throw_index;
+  double fraction;     //!< [0, 1)
+  double latency;      //!< [s]
+  double velocity[3];  //!< added to the true velocity [m/s]
+};
+inline constexpr double kChainedReplanLatency = 0.02;  //!< [s]
+
 //! The generated data (batch_data.cpp, written by `pavise_fw_reference --emit-batch`).
 struct Batch {
   const BatchThrow* throws;
@@ -49,6 +61,8 @@ struct Batch {
   std::size_t pose_count;
   const std::uint64_t* states;  //!< LatticeState keys of the default table: lookups, and greedy walks if covered
   std::size_t state_count;
+  const BatchReplan* replans;
+  std::size_t replan_count;
 };
 
 //! The compiled-in batch (defined in the generated batch_data.cpp).
@@ -145,6 +159,7 @@ enum class Op : std::uint8_t {
   kWalk,           //!< greedy_walk to the subregion's attractor
   kTiming,         //!< time_path of a plan's waypoints
   kPlan,           //!< plan_block
+  kReplan,         //!< Planner::replan from a moving arm
   kCount
 };
 const char* op_name(Op op);
@@ -167,7 +182,7 @@ struct SectionDigest {
 };
 
 //! Number of digest sections run_batch produces.
-inline constexpr std::size_t kSections = 8;
+inline constexpr std::size_t kSections = 9;
 
 //! What run_batch does besides running: print every value of the section named dump (nullptr: none), run only the
 //! section named only (nullptr: all), flip the first recorded bit (perturb: the comparison's self-test).

@@ -8,6 +8,7 @@
 #include <pavise/landing.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/quartic.hpp>
+#include <pavise/replan.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/table.hpp>
 #include <pavise/tables.hpp>
@@ -19,7 +20,7 @@ namespace pavise_fw {
 
 namespace {
 
-constexpr std::uint64_t kDigestFormat = 1;  // bump when the recorded fields or their order change
+constexpr std::uint64_t kDigestFormat = 2;  // bump when the recorded fields or their order change
 
 std::uint64_t measure_start(const Meter& m) { return m.now != nullptr ? m.now() : 0u; }
 void measure_end(const Meter& m, Op op, std::uint32_t index, std::uint64_t start, std::uint32_t work) {
@@ -100,10 +101,48 @@ void record_plan(Recorder& r, const pavise::Plan& p) {
   for (std::uint32_t c : counters) r.add(c);
 }
 
+// Status, choice, splice state, every phase of the transition, times, the motion check's result and the counted
+// work of a replan (the sample times follow the clearances, so the counts expose any difference in the check's
+// arithmetic).
+void record_replan(Recorder& r, const pavise::Replan& p) {
+  r.add(p.status);
+  r.add(p.has_plan);
+  record_landing(r, p.landing);
+  const pavise::ReplanWork& w = p.work;
+  const std::uint32_t counters[] = {
+      w.candidates,           w.covered,           w.retimes,        w.limit_rejections,     w.motion_checks,
+      w.collision_rejections, w.budget_rejections, w.motion.samples, w.motion.capsule_tests, w.motion.exact_tests,
+      w.motion.gjk_iterations};
+  for (std::uint32_t c : counters) r.add(c);
+  if (!p.has_plan) return;
+  r.add(p.goal_state.key());
+  r.add(static_cast<std::uint32_t>(p.candidate));
+  r.add(p.start.position);
+  r.add(p.start.velocity);
+  r.add(p.goal_joints);
+  for (const auto& joint : p.trajectory.phases) {
+    for (const pavise::RetimePhase& ph : joint) {
+      r.add(ph.begin);
+      r.add(ph.position);
+      r.add(ph.velocity);
+      r.add(ph.acceleration);
+    }
+  }
+  r.add(p.trajectory.duration);
+  r.add(p.execution_time);
+  r.add(p.margin);
+  r.add(p.check.min_clearance);
+  r.add(p.check.speed_bound);
+  r.add(p.check.sample_bound);
+}
+
 // Kept out of the stack (Plan ~6.3 KiB, Trajectory ~4.9 KiB): the image's RAM budget is the product's.
 pavise::Plan g_plan;
 pavise::Trajectory g_trajectory;
 pavise::GreedyChain g_chain;
+pavise::Planner g_planner;
+pavise::Replan g_replan;
+pavise::Replan g_replan_again;
 
 }  // namespace
 
@@ -125,6 +164,8 @@ const char* op_name(Op op) {
       return "time_path";
     case Op::kPlan:
       return "plan_block";
+    case Op::kReplan:
+      return "replan";
     case Op::kCount:
       break;
   }
@@ -338,6 +379,53 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
     }
     finish(r);
     if (n_out < kSections) out[n_out++] = SectionDigest{rt.section(), rt.count(), rt.nans(), rt.hash()};
+  }
+  if (wanted("replan")) {
+    // Each replan: its throw planned (Planner::plan, pavise's choice), the estimate `fraction` of the execution time
+    // later, the replan from the moving arm, and (short latencies) a replan of that replan 20 ms later.
+    begin("replan");
+    Recorder r("replan", dump_of("replan"), &flip);
+    r.add(g_planner.setup(table));
+    for (std::size_t i = 0; i < batch.replan_count; ++i) {  // bounded: batch size
+      r.item(i);
+      const BatchReplan& b = batch.replans[i];
+      if (b.throw_index >= batch.throw_count) continue;
+      const pavise::ObjectState first = object_of(batch.throws[b.throw_index]);
+      r.add(g_planner.plan(first, &g_plan));
+      if (!g_plan.has_plan) continue;
+      const double g = pavise::kGravity, elapsed = b.fraction * g_plan.execution_time;
+      pavise::ObjectState second;
+      for (int k = 0; k < 3; ++k) {
+        second.position[k] = first.position[k] + first.velocity[k] * elapsed;
+        second.velocity[k] = first.velocity[k] + b.velocity[k];
+      }
+      second.position[2] -= 0.5 * g * elapsed * elapsed;
+      second.velocity[2] -= g * elapsed;
+      pavise::ReplanOptions replan_options;
+      replan_options.reaction_latency = b.latency;
+      const std::uint64_t t0 = measure_start(meter);
+      const pavise::Status st = g_planner.replan(second, pavise::CurrentMotion{&g_plan.trajectory, nullptr}, elapsed,
+                                                 replan_options, &g_replan);
+      measure_end(meter, Op::kReplan, static_cast<std::uint32_t>(2 * i), t0, g_replan.work.motion.samples);
+      r.add(st);
+      record_replan(r, g_replan);
+      if (!g_replan.has_plan || b.latency > kChainedReplanLatency) continue;
+      const double dt = kChainedReplanLatency;
+      pavise::ObjectState later;
+      for (int k = 0; k < 3; ++k) {
+        later.position[k] = second.position[k] + second.velocity[k] * dt;
+        later.velocity[k] = second.velocity[k];
+      }
+      later.position[2] -= 0.5 * g * dt * dt;
+      later.velocity[2] -= g * dt;
+      const std::uint64_t t1 = measure_start(meter);
+      const pavise::Status st2 = g_planner.replan(later, pavise::CurrentMotion{nullptr, &g_replan.trajectory},
+                                                  dt - b.latency, pavise::ReplanOptions{}, &g_replan_again);
+      measure_end(meter, Op::kReplan, static_cast<std::uint32_t>(2 * i + 1), t1, g_replan_again.work.motion.samples);
+      r.add(st2);
+      record_replan(r, g_replan_again);
+    }
+    finish(r);
   }
   return n_out;
 }

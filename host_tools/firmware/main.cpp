@@ -4,6 +4,7 @@
 #include <pavise/landing.hpp>
 #include <pavise/pavise.hpp>
 #include <pavise/planner.hpp>
+#include <pavise/replan.hpp>
 #include <pavise/tables.hpp>
 
 #include <cstddef>
@@ -23,6 +24,9 @@ struct Mailbox {
   std::uint32_t plan_waypoints;     //!< waypoints of that plan
   double plan_execution_time;       //!< [s]
   double plan_margin;               //!< [s]
+  std::uint8_t replan_status;       //!< pavise::Status of the replan during that plan's motion
+  std::uint32_t replan_candidate;   //!< the candidate the replan chose
+  double replan_execution_time;     //!< [s] from the splice
   const char* assert_expr;          //!< Set by pavise_assert_failed.
   const char* assert_file;
   int assert_line;
@@ -84,8 +88,16 @@ void exercise_landing() {
 // A throw of the paper's §IV protocol (the planner's own test data), in RAM like g_throw.
 volatile double g_block_throw[6] = {7.93, -1.04, -3.15, -6.61, 0.87, 9.75};  // position [m], velocity [m/s]
 
-// The plan lives in .bss (~6 KiB), not on the stack; plan_block itself needs ~10 KiB of stack.
+// A better estimate of the same throw, `g_replan_after` [s] into the motion: its velocity changed by g_replan_dv
+// [m/s] (a host would write both). The replan takes over from the moving arm after the default reaction latency.
+volatile double g_replan_after = 0.25;
+volatile double g_replan_dv[3] = {0.0, 0.3, 0.2};
+
+// The planner (its setup state), the plan and the replan live in .bss, not on the stack (Plan ~6 KiB, Replan
+// ~4 KiB); plan() itself needs ~10 KiB of stack.
+pavise::Planner g_planner;
 pavise::Plan g_plan;
+pavise::Replan g_replan;
 
 void exercise_planning() {
   pavise::ObjectState state;
@@ -93,11 +105,25 @@ void exercise_planning() {
     state.position[i] = g_block_throw[i];
     state.velocity[i] = g_block_throw[3 + i];
   }
-  pavise::plan_block(pavise::default_table(), state, pavise::PlanOptions{}, &g_plan);
+  g_planner.plan(state, &g_plan);
   g_mailbox.plan_status = static_cast<std::uint8_t>(g_plan.status);
   g_mailbox.plan_waypoints = static_cast<std::uint32_t>(g_plan.trajectory.waypoints.size());
   g_mailbox.plan_execution_time = g_plan.execution_time;
   g_mailbox.plan_margin = g_plan.margin;
+  if (!g_plan.has_plan) return;
+  // The object g_replan_after later, on its parabola, with the corrected velocity.
+  const double t = g_replan_after;
+  pavise::ObjectState later;
+  for (int i = 0; i < 3; ++i) {
+    later.position[i] = state.position[i] + state.velocity[i] * t;
+    later.velocity[i] = state.velocity[i] + g_replan_dv[i];
+  }
+  later.position[2] -= 0.5 * pavise::kGravity * t * t;
+  later.velocity[2] -= pavise::kGravity * t;
+  g_planner.replan(later, pavise::CurrentMotion{&g_plan.trajectory, nullptr}, t, pavise::ReplanOptions{}, &g_replan);
+  g_mailbox.replan_status = static_cast<std::uint8_t>(g_replan.status);
+  g_mailbox.replan_candidate = static_cast<std::uint32_t>(g_replan.candidate);
+  g_mailbox.replan_execution_time = g_replan.execution_time;
 }
 
 }  // namespace
@@ -125,6 +151,9 @@ int main() {
   g_mailbox.startup_status = static_cast<std::uint8_t>(startup);
   exercise_status_table();
   if (startup != pavise::Status::kOk) return 1;
+  const pavise::Status setup = g_planner.setup(pavise::default_table());
+  g_mailbox.startup_status = static_cast<std::uint8_t>(setup);
+  if (setup != pavise::Status::kOk) return 1;
   exercise_landing();
   exercise_planning();
 #if defined(PAVISE_FIRMWARE_PLANTED_HEAP)

@@ -1,9 +1,10 @@
 /* Output sections shared by the product image (cortex_m7.ld) and the emulated test image (qemu_an500.ld). The
  * including script defines the FLASH and RAM regions, _estack and _stack_guard [bytes]. */
 
-/* The main stack's reserve, the same for both images. plan_block's frame is ~11.5 KiB, its callees < 2 KiB:
- * 24 KiB + ~6.4 KiB of static RAM (the Plan) keeps stack + static within the product's 32 KiB budget. */
-_stack_reserve = 24K;
+/* The main stack's reserve, the same for both images (keep --stack-reserve in CMakeLists.txt equal). The whole call
+ * chain's high-water mark measured under QEMU is 15.2 KiB (Planner::replan; plan() alone 14.9 KiB): 23 KiB keeps
+ * 7.8 KiB spare, and with the product's ~8.6 KiB of static RAM (Planner, Plan, Replan) stays within its 32 KiB. */
+_stack_reserve = 23K;
 
 SECTIONS
 {

@@ -27,7 +27,8 @@ SYSCLK_HZ = 25_000_000  # QEMU's MPS2 SYSCLK (hw/arm/mps2.c): SysTick's processo
 CPU_HZ = 480e6          # the target part's core clock (STM32H7-class Cortex-M7)
 CPI_RANGE = (0.5, 1.0, 2.0, 3.0)  # cycles per instruction, a stated range (not measured): dual issue at best;
                                   # flash wait states, FP divide/square root and cache misses at worst
-OPS = ("validate_table", "predict_landing", "ik_selected", "table_lookup", "greedy_walk", "time_path", "plan_block")
+OPS = ("validate_table", "predict_landing", "ik_selected", "table_lookup", "greedy_walk", "time_path", "plan_block",
+       "replan")
 KIND = {0: "§IV protocol", 1: "aimed at an extra goal state", 2: "aimed at a longest-chain state"}
 
 
@@ -248,6 +249,13 @@ def check_instructions(a, image, meta, report):
                 if not met:
                     failures.append(f"BAR MISSED: plan_block took up to {pm[0]:,.0f} instructions "
                                     f"(bar {a.max_plan_instructions:,})")
+    if "replan" in stats:
+        rp = stats["replan"]
+        per_sample = max((x / w for x, _, w in rp["all"] if w > 0), default=0.0)
+        report.append(f"replan (Planner::replan from a moving arm, after a plan of the same throw), {len(rp['all'])} "
+                      f"calls: p50 {rp['p50']:,.0f}, p99 {rp['p99']:,.0f}, max {rp['max']:,.0f} instructions (call "
+                      f"{rp['at']}, {rp['work']} motion-check samples); the most instructions per motion-check sample "
+                      f"of any call (everything else included): {per_sample:,.0f}.")
     steps = [x / w for x, _, w in stats.get("greedy_walk", {}).get("all", []) if w > 0]
     if steps and bounds and all(k in stats for k in ("predict_landing", "ik_selected", "table_lookup", "time_path")):
         c, chain = bounds["candidates"], bounds["max_chain"]
@@ -270,7 +278,8 @@ def check_instructions(a, image, meta, report):
     for name, (op, key) in (("plan_block p50", ("plan_block", "p50")), ("plan_block max", ("plan_block", "max")),
                             ("plan_block counted worst case", ("bound", "max")),
                             ("predict_landing max", ("predict_landing", "max")),
-                            ("ik_selected max", ("ik_selected", "max"))):
+                            ("ik_selected max", ("ik_selected", "max")), ("replan p50", ("replan", "p50")),
+                            ("replan max", ("replan", "max"))):
         if op in stats:
             n = stats[op][key]
             report.append(f"| {name} | {n:,.0f} | " +

@@ -10,6 +10,7 @@
 #include <pavise/landing.hpp>
 #include <pavise/motion_check.hpp>
 #include <pavise/planner.hpp>
+#include <pavise/portable_math.hpp>
 #include <pavise/quartic.hpp>
 #include <pavise/retiming.hpp>
 #include <pavise/robot.hpp>

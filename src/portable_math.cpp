@@ -58,13 +58,16 @@ DD two_prod(double a, double b) noexcept {
   return {p, ((as.hi * bs.hi - p) + as.hi * bs.lo + as.lo * bs.hi) + as.lo * bs.lo};
 }
 
-// (n.hi + n.lo) / (d.hi + d.lo) as a double-double, relative error ~2^-104; d.hi > 0, n.hi >= 0, both in range.
+// (n.hi + n.lo) / (d.hi + d.lo) as a double-double, relative error ~2^-104; d.hi > 0, both in range.
+// One division: q = n.hi * (1 / d.hi) is within two ulps of the quotient, and the remainder, formed exactly, corrects
+// it.
 DD dd_div(DD n, DD d) noexcept {
-  const double q = n.hi / d.hi;
+  const double inv = 1.0 / d.hi;
+  const double q = n.hi * inv;
   const DD p = two_prod(q, d.hi);
-  // n.hi - p.hi is exact (Sterbenz: p.hi is within an ulp of n.hi); the rest is the remainder's low-order part.
+  // n.hi - p.hi is exact (Sterbenz: p.hi is within a few ulps of n.hi); the rest is the remainder's low-order part.
   const double r = (((n.hi - p.hi) - p.lo) + n.lo) - q * d.lo;
-  return fast_two_sum(q, r / d.hi);
+  return fast_two_sum(q, r * inv);
 }
 
 // sqrt(s.hi + s.lo) as a double-double (one Newton correction of the correctly rounded sqrt); s.hi >= 0.
@@ -196,17 +199,21 @@ DD atan_ratio(DD n, DD d) noexcept {
   if (t0 < kAtanTiny) {
     theta = {t0, 0.0};
   } else {
-    const DD t = dd_div(n, d);  // t in [2^-30, 1 + 2^-52]
-    // atan(t) = atan(c) + atan(u), c = i / 16 the nearest breakpoint, u = (t - c) / (1 + t c), |u| <= 1/32.
-    int i = static_cast<int>(t.hi * 16.0 + 0.5);
-    if (i > kAtanTableLast) i = kAtanTableLast;
-    DD u = t;
-    if (i > 0) {
+    // atan(n/d) = atan(c) + atan(u), c = i / 16 the breakpoint nearest t0, u = (n - c d) / (d + c n): one
+    // double-double division for both the ratio and the reduction; |u| <= 1/32 (+ an ulp).
+    int i = static_cast<int>(t0 * 16.0 + 0.5);
+    if (i > kAtanTableLast) i = kAtanTableLast;  // never taken: n.hi <= d.hi, so t0 <= 1
+    DD u;
+    if (i == 0) {
+      u = dd_div(n, d);
+    } else {
       const double c = i * 0.0625;
-      const DD num = two_sum(t.hi - c, t.lo);  // t.hi - c is exact (Sterbenz: c/2 <= t.hi <= 2c for c >= 1/16)
-      const DD tc = two_prod(t.hi, c);
-      const DD den1 = two_sum(1.0, tc.hi);
-      const DD den = fast_two_sum(den1.hi, (den1.lo + tc.lo) + t.lo * c);
+      const DD cd = two_prod(c, d.hi);
+      const DD nm = two_sum(n.hi, -cd.hi);
+      const DD num = two_sum(nm.hi, nm.lo + ((n.lo - cd.lo) - c * d.lo));
+      const DD cn = two_prod(c, n.hi);
+      const DD dn = two_sum(d.hi, cn.hi);
+      const DD den = fast_two_sum(dn.hi, dn.lo + ((d.lo + cn.lo) + c * n.lo));
       u = dd_div(num, den);
     }
     // atan(u) = u + u^3 P(u^2): Taylor through u^13, the next term below 2^-70 relative.

@@ -19,6 +19,8 @@ endfunction()
 
 # ---- benchmarks, one line each --------------------------------------------------------------------------------
 pavise_add_benchmark(NAME bench_quartic SOURCES bench_quartic.cpp)
+# pavise::pm (portable sin, cos, sincos, atan2, asin, acos) vs the host libm, side by side with the ratio.
+pavise_add_benchmark(NAME bench_portable_math SOURCES bench_portable_math.cpp)
 pavise_add_benchmark(NAME bench_collision SOURCES bench_collision.cpp LIBS fcl)
 # The runtime motion check vs FCL on the same configurations, segments and planned trajectories.
 pavise_add_benchmark(NAME bench_motion_check SOURCES bench_motion_check.cpp LIBS fcl)

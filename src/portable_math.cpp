@@ -12,7 +12,6 @@
 #include <pavise/portable_math.hpp>
 
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace pavise {
@@ -134,8 +133,8 @@ int reduce(double x, DD* r) noexcept {
   }
   const double t = x * kTwoOverPi;
   // Nearest integer (ties away from zero; any neighbour would do, the kernels cover |r| slightly beyond pi/4).
-  // |t| < 2^20, so the conversion is exact and in range.
-  const std::int64_t k = static_cast<std::int64_t>(t + std::copysign(0.5, t));
+  // |t| < 2^20, so the conversion is exact and in range (an int: one instruction on 32-bit targets too).
+  const int k = static_cast<int>(t + std::copysign(0.5, t));
   const double kf = static_cast<double>(k);
   // x - k * part1 is exact: k * part1 is exact (20 + 33 bits) and within a factor 2 of x (Sterbenz). k * part2 and
   // k * part3 are exact too; TwoSum keeps what their subtractions round off; the product with the tail rounds, an
@@ -146,7 +145,7 @@ int reduce(double x, DD* r) noexcept {
   const DD s2 = two_sum(s1.hi, -(kf * kPio2Part3));
   const double lo = (s1.lo + s2.lo) - kf * kPio2Part4;
   *r = two_sum(s2.hi, lo);
-  return static_cast<int>(k & 3);
+  return static_cast<int>(static_cast<unsigned>(k) & 3u);  // k mod 4 in 0..3 for negative k too
 }
 
 // ---- arctangent ----------------------------------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 // current frame, then rotate about one local axis", and the rotation update touches only two columns.
 #include <pavise/kinematics.hpp>
 
+#include <pavise/portable_math.hpp>
 #include <pavise/robot.hpp>
 
 #include "detail/arm_geometry.hpp"
@@ -28,7 +29,7 @@ void walk_chain(const JointVector& q, Mat3& r, Vec3& p, Visit&& visit) noexcept 
     const std::size_t k = static_cast<std::size_t>(i);
     const auto& o = pr2::kJointOrigins[k];
     p += detail::mul(r, Vec3(o[0], o[1], o[2]));
-    detail::rotate_local(r, pr2::kJointAxes[k], std::cos(q(i)), std::sin(q(i)));
+    detail::rotate_local(r, pr2::kJointAxes[k], pm::cos(q(i)), pm::sin(q(i)));
     visit(i, r, p);
   }
 }

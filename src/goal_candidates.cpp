@@ -2,6 +2,7 @@
 // incoming velocity snapped to the lattice and its +-1 neighbours in yaw and pitch (closest normal first), each with
 // the table's rolls x free angles, then that orientation's extra goal states.
 #include <pavise/planner.hpp>
+#include <pavise/portable_math.hpp>
 
 #include "detail/fixed_order.hpp"
 
@@ -53,9 +54,9 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
   if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
   // The best shield pose: centre at the landing point, normal against the incoming velocity (roll free).
   const Vec3 n = -landing.velocity / speed;
-  const double yaw = std::atan2(n.y(), n.x());
+  const double yaw = pm::atan2(n.y(), n.x());
   // |n.z| <= 1 up to rounding of the normalisation; fmin/fmax only absorb that rounding.
-  const double pitch = -std::asin(std::fmax(-1.0, std::fmin(1.0, n.z())));
+  const double pitch = -pm::asin(std::fmax(-1.0, std::fmin(1.0, n.z())));
   LatticeState base;
   const double free_min = axis_value(t.spec.axis[kAxisFree], t.goal.free_min);
   if (snap_euler(t.spec, landing.point, 0.0, pitch, yaw, free_min, &base) != Status::kOk) return 0;

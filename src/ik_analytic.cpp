@@ -8,6 +8,7 @@
 // (q2, q1): no spurious roots to filter, unlike the cosine-equation route. The wrist is an X-Y-X Euler set.
 #include <pavise/ik.hpp>
 
+#include <pavise/portable_math.hpp>
 #include <pavise/robot.hpp>
 
 #include "detail/arm_geometry.hpp"
@@ -72,12 +73,12 @@ void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
   a.q1 = robot::wrap_once(a.q1 + d(0));
   a.q2 += d(1);
   a.q4 += d(2);
-  a.c1 = std::cos(a.q1);
-  a.s1 = std::sin(a.q1);
-  a.c2 = std::cos(a.q2);
-  a.s2 = std::sin(a.q2);
-  a.c4 = std::cos(a.q4);
-  a.s4 = std::sin(a.q4);
+  a.c1 = pm::cos(a.q1);
+  a.s1 = pm::sin(a.q1);
+  a.c2 = pm::cos(a.q2);
+  a.s2 = pm::sin(a.q2);
+  a.c4 = pm::cos(a.q4);
+  a.s4 = pm::sin(a.q4);
 }
 
 bool valid_pose(const Pose& pose) noexcept {
@@ -176,7 +177,7 @@ bool shoulder_angles(const Vec3& w, double h, double c3, double s3, ArmAngles* a
   const double n2 = vx * vx + vz * vz;
   const double c2 = (h * vx + wz * vz) / n2;
   const double s2 = (h * vz - wz * vx) / n2;
-  a->q2 = std::atan2(s2, c2);
+  a->q2 = pm::atan2(s2, c2);
   if (!within(1, a->q2)) return false;
   const double m2 = std::sqrt(c2 * c2 + s2 * s2);
   a->c2 = c2 / m2;
@@ -185,7 +186,7 @@ bool shoulder_angles(const Vec3& w, double h, double c3, double s3, ArmAngles* a
   const double hx = kA1 + a->c2 * vx + a->s2 * vz;
   const double u = w.x() * hx + w.y() * vy;
   const double t = w.y() * hx - w.x() * vy;
-  a->q1 = std::atan2(t, u);
+  a->q1 = pm::atan2(t, u);
   const double m1 = std::sqrt(u * u + t * t);
   a->c1 = u / m1;
   a->s1 = t / m1;
@@ -212,10 +213,10 @@ bool wrist_solutions(const ArmAngles& a, double free_angle, double c3, double s3
   if (abs_s6 < kIkStraightWristTolerance) return false;
   for (int ws = 0; ws < kWristSigns; ++ws) {  // bounded: kWristSigns
     const double sign6 = ws == 0 ? -1.0 : 1.0;
-    const double q6 = std::atan2(sign6 * abs_s6, g00);
+    const double q6 = pm::atan2(sign6 * abs_s6, g00);
     if (!within(5, q6)) continue;
-    const double q7 = std::atan2(sign6 * g01, sign6 * g02);
-    const double q5 = std::atan2(sign6 * g10, -sign6 * g20);
+    const double q7 = pm::atan2(sign6 * g01, sign6 * g02);
+    const double q5 = pm::atan2(sign6 * g10, -sign6 * g20);
     JointVector q;
     q << a.q1, a.q2, free_angle, a.q4, q5, q6, q7;
     const std::size_t slot = out.solutions.size();
@@ -232,8 +233,8 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
 
   const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
   const double wxy2 = w.x() * w.x() + w.y() * w.y();
-  const double s3 = std::sin(free_angle);
-  const double c3 = std::cos(free_angle);
+  const double s3 = pm::sin(free_angle);
+  const double c3 = pm::cos(free_angle);
   const ElbowRoots elbow = elbow_roots(w, c3, s3);
 
   // Wrist centre on the pan axis: every q1 fits equally, so the configuration is undetermined.
@@ -254,7 +255,7 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
     if (!(c4_root >= -1.0 && c4_root <= 1.0)) continue;
     const double h = elbow.k + elbow.l * c4_root;
     const double abs_s4 = std::sqrt((1.0 - c4_root) * (1.0 + c4_root));
-    const double acos4 = std::acos(c4_root);
+    const double acos4 = pm::acos(c4_root);
     for (int es = 0; es < kElbowSigns; ++es) {  // bounded: kElbowSigns
       const double sign4 = es == 0 ? -1.0 : 1.0;
       ArmAngles a;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <pavise/landing.hpp>
+#include <pavise/portable_math.hpp>
 #include <pavise/quartic.hpp>
 
 #include "detail/fixed_order.hpp"
@@ -84,7 +85,7 @@ Status validate_surface(const SphericalCap& s) noexcept {
 double cap_angle(const SphericalCap& surface, const Vec3& point) noexcept {
   const Vec3 w = point - surface.centre;
   // atan2 of |a x w| and a.w: accurate near 0 and pi, unlike acos of the normalised dot product.
-  return std::atan2(detail::norm3(detail::cross3(surface.axis, w)), detail::dot3(surface.axis, w));
+  return pm::atan2(detail::norm3(detail::cross3(surface.axis, w)), detail::dot3(surface.axis, w));
 }
 
 std::array<double, 5> landing_quartic(const ObjectState& state, const SphericalCap& surface) noexcept {

@@ -1,5 +1,6 @@
 // The workspace lattice, its primitives, the heuristic, the goal region and the shared greedy successor.
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/portable_math.hpp>
 
 #include "detail/fixed_order.hpp"
 
@@ -202,9 +203,9 @@ double axis_value(const LatticeAxis& axis, std::int32_t i) noexcept {
 }
 
 Mat3 rotation_zyx(double roll, double pitch, double yaw) noexcept {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), sp = std::sin(pitch);
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  const double cr = pm::cos(roll), sr = pm::sin(roll);
+  const double cp = pm::cos(pitch), sp = pm::sin(pitch);
+  const double cy = pm::cos(yaw), sy = pm::sin(yaw);
   Mat3 r;
   r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
@@ -247,13 +248,13 @@ Status snap_pose(const LatticeSpec& spec, const Pose& shield, double free_angle,
   const Mat3 err = detail::transposed_mul(r, r) - Mat3::Identity();
   if (err.cwiseAbs().maxCoeff() > kOrthonormalTolerance || r.determinant() <= 0.0) return Status::kInvalidInput;
   const double cp = std::sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0));
-  const double pitch = std::atan2(-r(2, 0), cp);
+  const double pitch = pm::atan2(-r(2, 0), cp);
   double roll = 0.0, yaw = 0.0;
   if (cp < kGimbalCos) {
-    roll = std::atan2(-r(1, 2), r(1, 1));
+    roll = pm::atan2(-r(1, 2), r(1, 1));
   } else {
-    yaw = std::atan2(r(1, 0), r(0, 0));
-    roll = std::atan2(r(2, 1), r(2, 2));
+    yaw = pm::atan2(r(1, 0), r(0, 0));
+    roll = pm::atan2(r(2, 1), r(2, 2));
   }
   return snap_euler(spec, shield.position, roll, pitch, yaw, free_angle, out);
 }
@@ -404,7 +405,7 @@ Status make_cap_goal_region(const LatticeSpec& spec, const CapGoalParams& params
   }
   out->spec = spec;
   out->params = params;
-  out->cos_limit = std::cos(params.surface.half_angle + params.angle_margin);
+  out->cos_limit = pm::cos(params.surface.half_angle + params.angle_margin);
   return Status::kOk;
 }
 

@@ -29,7 +29,9 @@ void walk_chain(const JointVector& q, Mat3& r, Vec3& p, Visit&& visit) noexcept 
     const std::size_t k = static_cast<std::size_t>(i);
     const auto& o = pr2::kJointOrigins[k];
     p += detail::mul(r, Vec3(o[0], o[1], o[2]));
-    detail::rotate_local(r, pr2::kJointAxes[k], pm::cos(q(i)), pm::sin(q(i)));
+    double s = 0.0, c = 1.0;
+    pm::sincos(q(i), &s, &c);
+    detail::rotate_local(r, pr2::kJointAxes[k], c, s);
     visit(i, r, p);
   }
 }

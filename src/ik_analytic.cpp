@@ -73,12 +73,9 @@ void polish(const Vec3& w, double c3, double s3, ArmAngles& a) noexcept {
   a.q1 = robot::wrap_once(a.q1 + d(0));
   a.q2 += d(1);
   a.q4 += d(2);
-  a.c1 = pm::cos(a.q1);
-  a.s1 = pm::sin(a.q1);
-  a.c2 = pm::cos(a.q2);
-  a.s2 = pm::sin(a.q2);
-  a.c4 = pm::cos(a.q4);
-  a.s4 = pm::sin(a.q4);
+  pm::sincos(a.q1, &a.s1, &a.c1);
+  pm::sincos(a.q2, &a.s2, &a.c2);
+  pm::sincos(a.q4, &a.s4, &a.c4);
 }
 
 bool valid_pose(const Pose& pose) noexcept {
@@ -233,8 +230,8 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
 
   const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
   const double wxy2 = w.x() * w.x() + w.y() * w.y();
-  const double s3 = pm::sin(free_angle);
-  const double c3 = pm::cos(free_angle);
+  double s3 = 0.0, c3 = 1.0;
+  pm::sincos(free_angle, &s3, &c3);
   const ElbowRoots elbow = elbow_roots(w, c3, s3);
 
   // Wrist centre on the pan axis: every q1 fits equally, so the configuration is undetermined.

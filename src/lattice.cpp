@@ -203,9 +203,10 @@ double axis_value(const LatticeAxis& axis, std::int32_t i) noexcept {
 }
 
 Mat3 rotation_zyx(double roll, double pitch, double yaw) noexcept {
-  const double cr = pm::cos(roll), sr = pm::sin(roll);
-  const double cp = pm::cos(pitch), sp = pm::sin(pitch);
-  const double cy = pm::cos(yaw), sy = pm::sin(yaw);
+  double cr = 1.0, sr = 0.0, cp = 1.0, sp = 0.0, cy = 1.0, sy = 0.0;
+  pm::sincos(roll, &sr, &cr);
+  pm::sincos(pitch, &sp, &cp);
+  pm::sincos(yaw, &sy, &cy);
   Mat3 r;
   r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //

@@ -184,7 +184,13 @@ constexpr double kAtanTiny = 9.313225746154785e-10;  // 2^-30
 // Below this |x|, asin x rounds to x (x^2 / 6 < 2^-56): returned directly, which keeps the sign of zero.
 constexpr double kAsinTiny = 7.450580596923828e-09;  // 2^-27
 
-// atan(n / d) in [0, pi/2] as a double-double, for n, d >= 0, not both zero, whose hi parts lie in [2^-60, 2]
+// atan2 scales its arguments only outside [kUnscaledLow, kUnscaledHigh]: inside, the smaller argument is at least
+// 2^-30 times the larger (else the tiny-ratio path), so every operand of atan_ratio's Dekker products and their
+// error terms (down to ~2^-106 times the operands) stays normal and far from overflow.
+constexpr double kUnscaledLow = 0x1p-400;
+constexpr double kUnscaledHigh = 0x1p400;
+
+// atan(n / d) in [0, pi/2] as a double-double, for n, d >= 0, not both zero, whose hi parts lie in [2^-430, 2^400]
 // (or are exactly zero), except when the ratio min/max of the hi parts is below kAtanTiny (then any finite values).
 DD atan_ratio(DD n, DD d) noexcept {
   const bool swapped = n.hi > d.hi;  // atan(n / d) = pi/2 - atan(d / n)
@@ -330,6 +336,10 @@ double atan2(double y, double x) noexcept {
     const double small = ax > ay ? ay : ax;
     if (small / big < kAtanTiny) {
       theta = atan_ratio({ay, 0.0}, {ax, 0.0});  // the tiny-ratio path: no scaling needed
+    } else if (big >= kUnscaledLow && big <= kUnscaledHigh) {
+      // Dekker's products of these magnitudes neither overflow nor lose their error terms to underflow: no scaling
+      // (the common case; frexp and ldexp are calls into the C library on the Cortex-M7).
+      theta = atan_ratio({ay, 0.0}, {ax, 0.0});
     } else {
       // Scale both by the same power of two so that the larger lies in [0.5, 1): exact (the smaller stays above
       // 2^-31, normal) and keeps Dekker's products in range.

@@ -94,11 +94,8 @@ add_test(NAME firmware_qemu_run COMMAND ${_script} --out ${_out} --run ${_image_
 set_tests_properties(firmware_qemu_run PROPERTIES FIXTURES_SETUP qemu_batch TIMEOUT 1200)
 # The digest of every output bit equals x86-64's (on a mismatch: which values differ, by how many ulps).
 add_test(NAME firmware_qemu_digest_matches_host COMMAND ${_script} --out ${_out} --check digest ${_image_args})
-# Open finding, so not run by default: the image's quartic, landing, IK and timing results differ from x86-64 in the
-# last bits (newlib's libm and Eigen's SIMD summation order on x86-64; the statuses and goal states agree). The test
-# stays registered: `ctest --test-dir build/cortex-m7 -R digest_matches --output-on-failure` shows the difference, and
-# it is enabled again once the runtime computes those values without libm and without vectorised sums.
-set_tests_properties(firmware_qemu_digest_matches_host PROPERTIES DISABLED TRUE)
+# It holds because the runtime uses no libm beyond sqrt (pavise::pm for the elementary functions) and writes its 3-D
+# sums out in one order (src/detail/fixed_order.hpp): newlib, glibc and Eigen's SIMD or scalar code then agree.
 # Instruction counts per call (the report: p50, max, counted worst case, 480 MHz) and the bar on plan_block.
 add_test(NAME firmware_qemu_instructions_within_bar
          COMMAND ${_script} --out ${_out} --check instructions --max-plan-instructions 500000

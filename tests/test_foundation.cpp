@@ -31,7 +31,12 @@ constexpr Status kAllStatuses[] = {Status::kOk,
                                    Status::kCapacityExceeded,
                                    Status::kNotReady,
                                    Status::kTableCorrupt,
-                                   Status::kNoSafeMotion};
+                                   Status::kNoSafeMotion,
+                                   Status::kRejectedByGate,
+                                   Status::kOutOfOrder,
+                                   Status::kNoTrack,
+                                   Status::kTrackLost,
+                                   Status::kGrazing};
 
 TEST(Status, EveryStatusHasADistinctNameAndMessage) {
   for (Status a : kAllStatuses) {

@@ -40,6 +40,14 @@ enum class Status : std::uint8_t {
                            //!< walk that misses its attractor, an index out of range): altered flash, not physics.
   kNoSafeMotion = 46,      //!< Covered goals exist, but no transition to one stays within the joint limits and
                            //!< passes the motion check: keep the current motion.
+
+  // --- estimation ------------------------------------------------------------------------------------------------
+  kRejectedByGate = 50,  //!< A measurement failed the filter's Mahalanobis gate: not used, the state is unchanged.
+  kOutOfOrder = 51,      //!< A time not after the filter's last used measurement: not used, the state is unchanged.
+  kNoTrack = 52,         //!< The filter has no state yet (fewer than two usable measurements since a (re)start).
+  kTrackLost = 53,       //!< The track was dropped (consecutive rejections, a gap, an implausible initial pair);
+                         //!< the measurement starts a new one.
+  kGrazing = 54,         //!< The mean state lands but a nearby state misses: the landing uncertainty is undefined.
 };
 
 //! A short, constant English description of a status; never null. Unknown values give "unknown status".

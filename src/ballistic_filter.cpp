@@ -216,6 +216,47 @@ void BallisticFilter::start_track(const Measurement& m, const Mat3& r) noexcept 
   phase_ = TrackPhase::kInitialising;
 }
 
+Status BallisticFilter::initialise(const Measurement& m, const Mat3& r, double dt) noexcept {
+  // Two-point initialisation at the second point: p = z2, v = (z2 - z1)/dt - g dt/2 e_z (the velocity at t2 of
+  // the parabola through both). Errors: e_p = n2, e_v = (n2 - n1)/dt, so the covariance is exact:
+  // [[R2, R2/dt], [R2/dt, (R1 + R2)/dt^2]] (plus Q(dt) as an approximation when process noise is on).
+  const double inv_dt = 1.0 / dt;
+  Vec3 v = (m.position - first_.position) * inv_dt;
+  v.z() -= 0.5 * kGravity * dt;
+  Mat3 cv = (first_.covariance + r) * (inv_dt * inv_dt);
+  // Plausibility against the velocity prior N(0, sigma^2 I): a pair that implies an impossible throw contains an
+  // outlier; the older point goes, the newer one waits for a partner.
+  Mat3 prior = cv;
+  const double var0 = options_.init_velocity_std * options_.init_velocity_std;
+  for (int a = 0; a < kM; ++a) prior(a, a) += var0;  // bounded: kM axes
+  Mat3 prior_chol;
+  const bool ok = cholesky3(prior, &prior_chol);
+  const double d2 = ok ? detail::squared_norm3(detail::mul(lower_inverse3(prior_chol), v)) : 0.0;
+  if (!ok || !(d2 <= options_.gate_threshold)) {
+    start_track(m, r);
+    return Status::kTrackLost;
+  }
+  for (int j = 0; j < kM; ++j) {    // bounded: kM columns
+    for (int i = 0; i < kM; ++i) {  // bounded: kM rows
+      p_(i, j) = r(i, j);
+      p_(i, j + kM) = r(i, j) * inv_dt;
+      p_(i + kM, j) = r(i, j) * inv_dt;
+      p_(i + kM, j + kM) = cv(i, j);
+    }
+  }
+  add_process_noise(options_.process_noise, dt, &p_);
+  symmetrise6(&p_);
+  for (int a = 0; a < kM; ++a) {  // bounded: kM axes
+    x_(a) = m.position(a);
+    x_(a + kM) = v(a);
+  }
+  last_time_ = m.time;
+  consecutive_rejections_ = 0;
+  track_length_ = 2;
+  phase_ = TrackPhase::kTracking;
+  return Status::kOk;
+}
+
 Status BallisticFilter::update(const Measurement& m) noexcept {
   if (!std::isfinite(m.time) || !(std::fabs(m.time) <= kMaxMeasurementTime)) return Status::kInvalidInput;
   if (!finite3(m.position) || !(detail::norm3(m.position) <= kMaxPositionNorm)) return Status::kInvalidInput;
@@ -233,46 +274,7 @@ Status BallisticFilter::update(const Measurement& m) noexcept {
     return Status::kTrackLost;
   }
 
-  if (phase_ == TrackPhase::kInitialising) {
-    // Two-point initialisation at the second point: p = z2, v = (z2 - z1)/dt - g dt/2 e_z (the velocity at t2 of
-    // the parabola through both). Errors: e_p = n2, e_v = (n2 - n1)/dt, so the covariance is exact:
-    // [[R2, R2/dt], [R2/dt, (R1 + R2)/dt^2]] (plus Q(dt) as an approximation when process noise is on).
-    const double inv_dt = 1.0 / dt;
-    Vec3 v = (m.position - first_.position) * inv_dt;
-    v.z() -= 0.5 * kGravity * dt;
-    Mat3 cv = (first_.covariance + r) * (inv_dt * inv_dt);
-    // Plausibility against the velocity prior N(0, sigma^2 I): a pair that implies an impossible throw contains an
-    // outlier; the older point goes, the newer one waits for a partner.
-    Mat3 prior = cv;
-    const double var0 = options_.init_velocity_std * options_.init_velocity_std;
-    for (int a = 0; a < kM; ++a) prior(a, a) += var0;  // bounded: kM axes
-    Mat3 prior_chol;
-    const bool ok = cholesky3(prior, &prior_chol);
-    const double d2 = ok ? detail::squared_norm3(detail::mul(lower_inverse3(prior_chol), v)) : 0.0;
-    if (!ok || !(d2 <= options_.gate_threshold)) {
-      start_track(m, r);
-      return Status::kTrackLost;
-    }
-    for (int j = 0; j < kM; ++j) {    // bounded: kM columns
-      for (int i = 0; i < kM; ++i) {  // bounded: kM rows
-        p_(i, j) = r(i, j);
-        p_(i, j + kM) = r(i, j) * inv_dt;
-        p_(i + kM, j) = r(i, j) * inv_dt;
-        p_(i + kM, j + kM) = cv(i, j);
-      }
-    }
-    add_process_noise(options_.process_noise, dt, &p_);
-    symmetrise6(&p_);
-    for (int a = 0; a < kM; ++a) {  // bounded: kM axes
-      x_(a) = m.position(a);
-      x_(a + kM) = v(a);
-    }
-    last_time_ = m.time;
-    consecutive_rejections_ = 0;
-    track_length_ = 2;
-    phase_ = TrackPhase::kTracking;
-    return Status::kOk;
-  }
+  if (phase_ == TrackPhase::kInitialising) return initialise(m, r, dt);
 
   // Tracking: predict, gate, update.
   Vec6 xp;

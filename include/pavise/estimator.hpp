@@ -138,6 +138,7 @@ class BallisticFilter {
 
  private:
   void start_track(const Measurement& m, const Mat3& r) noexcept;
+  Status initialise(const Measurement& m, const Mat3& r, double dt) noexcept;  // the second point of a track
 
   EstimatorOptions options_{};
   Vec6 x_ = Vec6::Zero();

@@ -8,6 +8,7 @@ pavise_add_test(HOST NAME test_kinematics_kdl SOURCES test_kinematics_kdl.cpp
 target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
 pavise_add_test(HOST NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_hash SOURCES test_hash.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_stereo_sensor SOURCES test_stereo_sensor.cpp LIBS pavise_host LABELS host)
 
 # ---- CTMP preprocessing core on synthetic worlds (toy oracles; no robot) ----------------------------------------
 pavise_add_test(HOST NAME test_ctmp_preprocess SOURCES test_ctmp_preprocess.cpp LIBS pavise_host LABELS host)

@@ -10,12 +10,14 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "evaluation.hpp"
 #include "replay_export.hpp"
+#include "simulate_stereo.hpp"
 #include "throws.hpp"
 
 namespace {
@@ -27,6 +29,9 @@ struct SimulateOptions {
   std::string markdown_path, json_path, plots_dir;
   std::string export_path;  //!< replay file (JSON) of the first export_throws planned throws per table
   std::size_t export_throws = 3;
+  //! "none": the paper's perfect object state; "stereo": the closed loop through the stereo sensor model
+  std::string perception = "none";
+  pavise_cli::StereoSimulateOptions stereo;
 };
 
 bool write_file(const std::string& path, const std::string& text) {
@@ -40,6 +45,19 @@ bool write_file(const std::string& path, const std::string& text) {
 }
 
 int run_simulate(SimulateOptions o) {
+  if (o.perception == "stereo") {
+    if (o.tables.size() > 1) throw std::runtime_error("--perception stereo takes one --table");
+    pavise_cli::StereoSimulateOptions& s = o.stereo;
+    s.loop.throws = o.eval.throws;
+    s.loop.seed = o.eval.seed;
+    s.loop.verify = !o.no_verify;
+    s.table = o.tables.empty() ? std::string() : o.tables.front();
+    s.markdown_path = o.markdown_path;
+    s.json_path = o.json_path;
+    s.plots_dir = o.plots_dir;
+    s.quiet = o.quiet;
+    return pavise_cli::run_simulate_stereo(s);
+  }
   // Outputs are written after the whole run: refuse missing folders before it.
   pavise_cli::require_output_folder(o.markdown_path, "--markdown");
   pavise_cli::require_output_folder(o.json_path, "--json");
@@ -136,6 +154,26 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--export-throws", o->export_throws, "planned throws per table in the replay file")
       ->check(CLI::Range(1, 1000));
   c->add_flag("--quiet", o->quiet, "no progress bar");
+  // The closed loop (docs/blocker.md, "Closed-loop evaluation").
+  c->add_option("--perception", o->perception,
+                "none: plan from the true object state (the paper); stereo: the closed loop through the stereo sensor "
+                "model, policies (a)-(d)")
+      ->check(CLI::IsMember({"none", "stereo"}));
+  pavise_host::StereoSensorOptions& so = o->stereo.loop.sensor;
+  c->add_option("--rate", so.rate, "stereo: frames per second [Hz]")->check(CLI::Range(1.0, 10000.0));
+  c->add_option("--latency", so.latency, "stereo: capture-to-arrival latency [s]")->check(CLI::Range(0.0, 1.0));
+  c->add_option("--noise-scale", so.noise_scale, "stereo: multiplies the noise standard deviations")
+      ->check(CLI::Range(0.0, 100.0));
+  c->add_option("--outlier-rate", so.outlier_rate, "stereo: probability of an outlier measurement")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--detection-range", so.detection_range, "stereo: range of the first detection [m]")
+      ->check(CLI::Range(0.5, 100.0));
+  c->add_option("--noise-sweep", o->stereo.noise_sweep,
+                "stereo: also run at these noise scales (blocked share table and plot), e.g. 0.5 1 2 4")
+      ->check(CLI::Range(0.0, 100.0));
+  c->add_option("--export-measurements", o->stereo.export_measurements,
+                "stereo: write one throw's measurement stream (JSON lines for pavise track)");
+  c->add_option("--export-throw", o->stereo.export_throw, "stereo: index of the exported throw in the sequence");
   c->callback([o]() { pavise_cli::exit_code_ref() = run_simulate(*o); });
 });
 

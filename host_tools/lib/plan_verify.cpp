@@ -170,4 +170,54 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
   return r;
 }
 
+VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPiece>& pieces, const VerifyOptions& o) {
+  VerifyResult r;
+  if (pieces.empty() || !(o.sample_step > 0.0)) {
+    r.failure = "empty chain";
+    return r;
+  }
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const bool set = (pieces[k].motion.path != nullptr) != (pieces[k].motion.transition != nullptr);
+    if (!set || !std::isfinite(pieces[k].start) || (k > 0 && !(pieces[k].start >= pieces[k - 1].start))) {
+      r.failure = at_time("malformed chain piece", static_cast<double>(k));
+      return r;
+    }
+  }
+  r.collision_free = r.within_limits = r.continuous = true;
+  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  const double t0 = pieces.front().start;
+  pavise::TrajectorySample before, after;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const pavise::CurrentMotion m = pieces[k].motion;
+    const double own = m.path != nullptr ? m.path->duration : m.transition->duration;
+    // Followed until the next splice (possibly past its own end: it rests there), the last one to its end.
+    const double span = k + 1 < pieces.size() ? pieces[k + 1].start - pieces[k].start : own;
+    const double offset = pieces[k].start - t0;
+    if (k > 0) {
+      // The splice: this piece starts where and as fast as the previous one is there.
+      if (pavise::sample(m, 0.0, &after) != pavise::Status::kOk) {
+        fail(r, r.continuous, at_time("a piece cannot be sampled at its start", offset));
+        return r;
+      }
+      for (int j = 0; j < pavise::kArmJoints; ++j) {
+        const double dq = std::fabs(after.position(j) - before.position(j));
+        const double dv = std::fabs(after.velocity(j) - before.velocity(j));
+        r.splice_position_jump = std::fmax(r.splice_position_jump, dq);
+        r.splice_velocity_jump = std::fmax(r.splice_velocity_jump, dv);
+        if (!(dq <= o.splice_position_tolerance))
+          fail(r, r.continuous, joint_at_time("position jumps at a splice", j, offset));
+        if (!(dv <= o.limit_slack * vmax(j)))
+          fail(r, r.continuous, joint_at_time("velocity jumps at a splice", j, offset));
+      }
+    }
+    const Sampler s = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(m, t, out); };
+    if (!check_piece(world, s, span, offset, o, r, &before)) {
+      r.collision_free = r.within_limits = false;
+      return r;
+    }
+  }
+  r.ok = r.collision_free && r.within_limits && r.continuous;
+  return r;
+}
+
 }  // namespace pavise_host

@@ -8,6 +8,7 @@
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 #include <string>
+#include <vector>
 
 #include "collision_world.hpp"
 
@@ -55,5 +56,20 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
 VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectState& object,
                            const pavise::CurrentMotion& current, double elapsed, const pavise::Replan& replan,
                            const VerifyOptions& o = {});
+
+//! One piece of an executed motion chain: a plan or a transition, and the absolute time of its t = 0 [s].
+struct ChainPiece {
+  pavise::CurrentMotion motion{};
+  double start = 0.0;
+};
+
+//! Verifies a whole executed chain (the closed loop's: a plan, then any number of transitions, each spliced in at its
+//! start): piece k is followed from its start to the next piece's start (the last one to its end at rest), sampled
+//! every sample_step with every check of verify_plan (FCL, joint position, velocity and acceleration limits, no jumps
+//! within a piece), and position and velocity are continuous at every splice. Starts must be finite and ascending.
+//! The block is not checked here (the closed loop scores it against the true object): `blocks` stays false and `ok`
+//! is collision_free && within_limits && continuous. An empty chain fails with a reason.
+VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPiece>& pieces,
+                          const VerifyOptions& o = {});
 
 }  // namespace pavise_host

@@ -212,4 +212,104 @@ std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSerie
   return o.str();
 }
 
+namespace {
+
+std::vector<double> linear_ticks(double lo, double hi) {
+  std::vector<double> ticks;
+  const double span = hi - lo, raw = span / 6.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * span; t += step) ticks.push_back(t);
+  return ticks;
+}
+
+}  // namespace
+
+std::string line_svg(const LineSpec& spec, const std::vector<LineSeries>& series) {
+  auto usable_y = [&](double v) { return std::isfinite(v) && (!spec.log_y || v > 0.0); };
+  double xlo = spec.x_min, xhi = spec.x_max, ylo = spec.y_min, yhi = spec.y_max;
+  const bool x_auto = !(xlo < xhi), y_auto = !(ylo < yhi);
+  if (x_auto) xlo = INFINITY, xhi = -INFINITY;
+  if (y_auto) ylo = INFINITY, yhi = -INFINITY;
+  for (const LineSeries& s : series) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !usable_y(s.y[i])) continue;
+      if (x_auto) xlo = std::min(xlo, s.x[i]), xhi = std::max(xhi, s.x[i]);
+      if (y_auto) ylo = std::min(ylo, s.y[i]), yhi = std::max(yhi, s.y[i]);
+    }
+  }
+  if (!(xlo <= xhi)) xlo = 0.0, xhi = 1.0;
+  if (!(ylo <= yhi)) ylo = spec.log_y ? 1.0 : 0.0, yhi = spec.log_y ? 10.0 : 1.0;
+  if (x_auto) {
+    const double pad = (xhi - xlo) * 0.05 + (xhi == xlo ? 1.0 : 0.0);
+    xlo -= pad, xhi += pad;
+  }
+  if (spec.log_y) {
+    ylo = std::pow(10.0, std::floor(std::log10(ylo)));
+    yhi = std::pow(10.0, std::ceil(std::log10(yhi)));
+    if (!(yhi > ylo)) yhi = ylo * 10.0;
+  } else if (y_auto) {
+    const double pad = (yhi - ylo) * 0.05 + (yhi == ylo ? 1.0 : 0.0);
+    ylo -= pad, yhi += pad;
+  }
+  const double top = 44 + 16.0 * static_cast<double>(series.size()), pw = kW - kLeft - kRight, ph = kH - top - kBottom;
+  auto ty = [&](double v) { return spec.log_y ? std::log10(v) : v; };
+  const double ya = ty(ylo), yb = ty(yhi);
+  auto px = [&](double x) { return kLeft + (x - xlo) / (xhi - xlo) * pw; };
+  auto py = [&](double y) { return top + ph - (ty(y) - ya) / (yb - ya) * ph; };
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH << "\" viewBox=\"0 0 " << kW
+    << ' ' << kH << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << kW / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << escape(spec.title)
+    << "</text>\n";
+  o << "<line x1=\"" << kLeft << "\" y1=\"" << top + ph << "\" x2=\"" << kLeft + pw << "\" y2=\"" << top + ph
+    << "\" stroke=\"black\"/>\n<line x1=\"" << kLeft << "\" y1=\"" << top << "\" x2=\"" << kLeft << "\" y2=\""
+    << top + ph << "\" stroke=\"black\"/>\n";
+  for (double t : linear_ticks(xlo, xhi)) {
+    const double x = px(t);
+    o << "<line x1=\"" << num(x) << "\" y1=\"" << top + ph << "\" x2=\"" << num(x) << "\" y2=\"" << top + ph + 5
+      << "\" stroke=\"black\"/><text x=\"" << num(x) << "\" y=\"" << top + ph + 18 << "\" text-anchor=\"middle\">"
+      << tick_label(t) << "</text>\n";
+  }
+  std::vector<double> yticks;
+  if (spec.log_y) {
+    for (double e = std::ceil(ya - 1e-9); e <= yb + 1e-9; e += 1.0) yticks.push_back(std::pow(10.0, e));
+  } else {
+    yticks = linear_ticks(ylo, yhi);
+  }
+  for (double t : yticks) {
+    const double y = py(t);
+    o << "<line x1=\"" << kLeft - 5 << "\" y1=\"" << num(y) << "\" x2=\"" << kLeft + pw << "\" y2=\"" << num(y)
+      << "\" stroke=\"#ddd\"/><text x=\"" << kLeft - 8 << "\" y=\"" << num(y + 4) << "\" text-anchor=\"end\">"
+      << tick_label(t) << "</text>\n";
+  }
+  o << "<text x=\"" << kLeft + pw / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">" << escape(spec.x_label)
+    << "</text>\n<text transform=\"translate(18," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << escape(spec.y_label) << "</text>\n";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const LineSeries& s = series[k];
+    std::ostringstream d, dots;
+    bool pen = false;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !usable_y(s.y[i])) {
+        pen = false;
+        continue;
+      }
+      const double x = px(s.x[i]), y = py(std::min(std::max(s.y[i], ylo), yhi));
+      d << (pen ? " L" : " M") << num(x) << ',' << num(y);
+      pen = true;
+      dots << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"2.5\" fill=\"" << s.colour << "\"/>";
+    }
+    o << "<path d=\"" << d.str() << "\" fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"2\""
+      << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n"
+      << dots.str() << "\n";
+    const double ly = 44 + 16.0 * static_cast<double>(k);
+    o << "<line x1=\"" << kLeft << "\" y1=\"" << ly - 4 << "\" x2=\"" << kLeft + 14 << "\" y2=\"" << ly - 4
+      << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"4 2\"" : "")
+      << "/><text x=\"" << kLeft + 20 << "\" y=\"" << ly << "\">" << escape(s.name) << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
 }  // namespace pavise_host

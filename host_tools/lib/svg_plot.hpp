@@ -23,6 +23,24 @@ struct HistogramSpec {
   std::vector<std::pair<double, std::string>> markers;
 };
 
+//! A line chart's series: points (x[i], y[i]) joined in order (non-finite points, or non-positive y on a log axis,
+//! break the line).
+struct LineSeries {
+  std::string name, colour;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+struct LineSpec {
+  std::string title, x_label, y_label;
+  bool log_y = false;
+  double y_min = 0.0, y_max = 0.0;  //!< y_min >= y_max: from the data
+  double x_min = 0.0, x_max = 0.0;  //!< x_min >= x_max: from the data
+};
+
+//! One SVG document: the series as polylines with point marks, axes, ticks and a legend.
+std::string line_svg(const LineSpec& spec, const std::vector<LineSeries>& series);
+
 //! One SVG document: the series as step outlines over shared bins, with axes, ticks, legend and markers.
 std::string histogram_svg(const HistogramSpec& spec, const std::vector<PlotSeries>& series);
 

@@ -64,3 +64,7 @@ add_test(NAME cli_replan
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_replan_cli.py --pavise $<TARGET_FILE:pavise>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/cli_replan)
 set_tests_properties(cli_replan PROPERTIES LABELS host)
+
+# ---- the closed loop (sensor -> policies -> executed chains -> the true object): the block score against constructed
+# cases and a brute force, the chain verifier on a broken splice, 20 throws with zero verification failures ---------
+pavise_add_test(HOST NAME test_closed_loop SOURCES test_closed_loop.cpp LIBS pavise_host LABELS host)

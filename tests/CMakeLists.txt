@@ -67,6 +67,7 @@ pavise_add_test(NAME test_motion_check SOURCES test_motion_check.cpp LABELS runt
 pavise_add_test(NAME test_replan SOURCES test_replan.cpp LABELS runtime)
 pavise_add_test(NAME test_retiming SOURCES test_retiming.cpp LABELS runtime)
 pavise_add_test(NAME test_estimator SOURCES test_estimator.cpp LABELS runtime)
+pavise_add_test(NAME test_blocker SOURCES test_blocker.cpp LABELS runtime)
 
 # ---- cross-architecture digest: same bits on x86-64 and aarch64 (see crossarch/CMakeLists.txt) ----------------
 add_subdirectory(crossarch)

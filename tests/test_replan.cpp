@@ -12,44 +12,14 @@
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"
+#include "protocol_throws.hpp"
 
 namespace {
 
 using pavise::Status;
 
-// SplitMix64 throws of the paper's §IV protocol (the law of host_tools/lib/throws.cpp, restated so this test stays
-// runtime-only and runs under qemu too).
-struct Rng {
-  std::uint64_t s;
-  double u(double lo, double hi) {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-  pavise::ObjectState next_throw() {
-    const double az = u(-0.4, 0.0), speed = u(3.0, 8.0), h = u(0.4, 1.6), pitch = u(-50.0, 50.0) * M_PI / 180.0;
-    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
-    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
-    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
-    const double rho = -b + std::sqrt(b * b - c);
-    const double T = (8.0 - rho) / speed, g = 9.81;
-    const double vz0 = speed * std::tan(pitch) + g * T;
-    pavise::ObjectState o;
-    o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
-    o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
-    return o;
-  }
-};
-
-// The object `dt` seconds later on its parabola.
-pavise::ObjectState advance(const pavise::ObjectState& o, double dt) {
-  pavise::ObjectState a;
-  a.position = o.position + o.velocity * dt + pavise::Vec3(0.0, 0.0, -0.5 * pavise::kGravity * dt * dt);
-  a.velocity = o.velocity + pavise::Vec3(0.0, 0.0, -pavise::kGravity * dt);
-  return a;
-}
+using Rng = pavise_test::ThrowRng;
+using pavise_test::advance;
 
 struct Fixture {
   pavise::Planner planner;

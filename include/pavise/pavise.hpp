@@ -4,6 +4,7 @@
 //! committed tables are declared in pavise/tables.hpp, target pavise::tables).
 
 #include <pavise/assert.hpp>
+#include <pavise/blocker.hpp>
 #include <pavise/estimator.hpp>
 #include <pavise/fixed_vector.hpp>
 #include <pavise/ik.hpp>

@@ -13,6 +13,8 @@ find_package(ompl REQUIRED)
 # runs ament's Python helpers: configure with -DPython3_EXECUTABLE=/usr/bin/python3 (the presets do).
 find_package(orocos_kdl REQUIRED)
 find_package(kdl_parser REQUIRED)
+# The generator's CRC-32 of each table (lib/table_serialise.cpp), independent of the runtime's own.
+find_package(ZLIB REQUIRED)
 
 # The robot model and the constants emitter (pavise_emit, pavise_emit_constants, target regen_constants).
 add_subdirectory(robot)
@@ -52,6 +54,7 @@ add_library(pavise_host STATIC ${PAVISE_HOST_SOURCES})
 target_include_directories(pavise_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(pavise_host PUBLIC pavise::runtime nlohmann_json::nlohmann_json pavise_collision pavise_emit_motion)
 target_link_libraries(pavise_host PUBLIC pavise_emit)
+target_link_libraries(pavise_host PRIVATE ZLIB::ZLIB)
 target_compile_definitions(pavise_host PUBLIC PAVISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pavise_host PUBLIC fcl urdfdom::urdfdom_model)
 target_include_directories(pavise_host SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

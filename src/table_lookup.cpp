@@ -52,7 +52,14 @@ Status validate_table(const Table& t) noexcept {
   const std::int64_t pitch = static_cast<std::int64_t>(g.pitch_max) - g.pitch_min + 1;
   const std::int64_t free = static_cast<std::int64_t>(g.free_max) - g.free_min + 1;
   const std::int64_t cells = static_cast<std::int64_t>(g.yaw_length) * pitch * roll_mask_count(g.roll_mask) * free;
-  if (g.yaw_length < 1 || pitch < 1 || free < 1 || cells != static_cast<std::int64_t>(t.cell_count)) {
+  if (g.yaw_length < 1 || pitch < 1 || free < 1 || cells != static_cast<std::int64_t>(t.cell_count) ||
+      t.cell_count > kMaxTableCells) {
+    return Status::kTableMismatch;
+  }
+  // The sizes that bound every pass over the arrays (check_table_integrity's among them).
+  if (t.state_count > kMaxTableStates || t.waypoint_count > kMaxTableWaypoints) return Status::kTableMismatch;
+  if ((t.state_count > 0 && (t.position_code == nullptr || t.state_region == nullptr)) ||
+      (t.region_count > 0 && t.regions == nullptr) || (t.waypoint_count > 0 && t.waypoints == nullptr)) {
     return Status::kTableMismatch;
   }
   if (t.cell_begin == nullptr || t.cell_begin[0] != 0 || t.cell_begin[t.cell_count] != t.state_count) {

@@ -5,7 +5,7 @@
 // Report: gen/table_patch.report.md. Layout: include/pavise/table.hpp, docs/tables.md.
 #include <pavise/table.hpp>
 
-static_assert(pavise::kTableSchemaVersion == 2, "this table was generated for table schema 2");
+static_assert(pavise::kTableSchemaVersion == 3, "this table was generated for table schema 3");
 
 namespace pavise {
 namespace tables {
@@ -542,6 +542,7 @@ const Table patch = {
     kWaypoints, 0,
     kExtraKey, kExtraRegion, 358,
     7, 0, 178, 1,
+    0xc945e5bdu,  // data_crc32: CRC-32 of the data above (docs/tables.md, "Integrity")
 };
 
 }  // namespace tables

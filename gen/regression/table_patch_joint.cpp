@@ -5,7 +5,7 @@
 // Report: gen/table_patch_joint.report.md. Layout: include/pavise/table.hpp, docs/tables.md.
 #include <pavise/table.hpp>
 
-static_assert(pavise::kTableSchemaVersion == 2, "this table was generated for table schema 2");
+static_assert(pavise::kTableSchemaVersion == 3, "this table was generated for table schema 3");
 
 namespace pavise {
 namespace tables {
@@ -1562,6 +1562,7 @@ const Table patch_joint = {
     kWaypoints, 0,
     kExtraKey, kExtraRegion, 0,
     1, 0, 204, 0,
+    0x010b9611u,  // data_crc32: CRC-32 of the data above (docs/tables.md, "Integrity")
 };
 
 }  // namespace tables

@@ -47,3 +47,5 @@ pavise_add_benchmark(NAME bench_retiming SOURCES bench_retiming.cpp
                      SMOKE_ARGS --states=64 --rounds=1 --benchmark_min_time=0.001)
 # Planner::replan latency p50/p99/max over seeded mid-motion scenarios, with outcomes and the largest counted work.
 pavise_add_benchmark(NAME bench_replan SOURCES bench_replan.cpp SMOKE_ARGS --scenarios=200)
+# The start-up table-integrity check (validate_table + CRC-32 of the table's data), per table: ms per call, MB/s.
+pavise_add_benchmark(NAME bench_table_integrity SOURCES bench_table_integrity.cpp)

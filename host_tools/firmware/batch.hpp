@@ -137,14 +137,15 @@ class Recorder {
 
 //! What is measured per call on the target (the host passes no clock).
 enum class Op : std::uint8_t {
-  kEmpty = 0,      //!< nothing between the two clock reads: the measurement's own cost, subtracted from the rest
-  kValidateTable,  //!< validate_table(default_table()): the start-up check
-  kLanding,        //!< predict_landing
-  kIk,             //!< ik_selected
-  kLookup,         //!< table_lookup
-  kWalk,           //!< greedy_walk to the subregion's attractor
-  kTiming,         //!< time_path of a plan's waypoints
-  kPlan,           //!< plan_block
+  kEmpty = 0,       //!< nothing between the two clock reads: the measurement's own cost, subtracted from the rest
+  kValidateTable,   //!< validate_table(default_table()): the start-up check
+  kLanding,         //!< predict_landing
+  kIk,              //!< ik_selected
+  kLookup,          //!< table_lookup
+  kWalk,            //!< greedy_walk to the subregion's attractor
+  kTiming,          //!< time_path of a plan's waypoints
+  kPlan,            //!< plan_block
+  kTableIntegrity,  //!< check_table_integrity(default_table()): the start-up CRC-32 of the table's constant data
   kCount
 };
 const char* op_name(Op op);

@@ -125,6 +125,8 @@ const char* op_name(Op op) {
       return "time_path";
     case Op::kPlan:
       return "plan_block";
+    case Op::kTableIntegrity:
+      return "check_table_integrity";
     case Op::kCount:
       break;
   }
@@ -200,6 +202,12 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
     const pavise::Status st = pavise::validate_table(table);
     measure_end(meter, Op::kValidateTable, 0, t0, 0);
     r.add(st);
+    std::uint32_t crc = 0;
+    const std::uint64_t t1 = measure_start(meter);
+    const pavise::Status integrity = pavise::check_table_integrity(table, &crc);
+    measure_end(meter, Op::kTableIntegrity, 0, t1, 0);
+    r.add(integrity);
+    r.add(crc);
     finish(r);
   }
   if (wanted("quartic")) {

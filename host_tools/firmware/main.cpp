@@ -115,10 +115,15 @@ extern "C" [[noreturn]] void pavise_assert_failed(const char* expr, const char* 
 }
 
 // Start-up checks, before anything plans: the default table must belong to this build (schema, robot model,
-// array sizes and bounds: validate_table). The table-integrity check (a CRC-32 of the table's constant data,
-// computed by the generator, checked over the data in flash with a bounded loop) belongs here too. A failed check
-// leaves the status in the mailbox and the planner unused.
-pavise::Status startup_checks() { return pavise::validate_table(pavise::default_table()); }
+// array sizes and bounds: validate_table) and its constant data in flash must be what the generator wrote (the
+// CRC-32 of check_table_integrity, a loop bounded by the sizes validate_table caps). A failed check leaves the
+// status in the mailbox and the planner unused.
+pavise::Status startup_checks() {
+  const pavise::Table& table = pavise::default_table();
+  const pavise::Status shape = pavise::validate_table(table);
+  if (shape != pavise::Status::kOk) return shape;
+  return pavise::check_table_integrity(table);
+}
 
 int main() {
   const pavise::Status startup = startup_checks();

@@ -231,17 +231,25 @@ void read_arguments() {
   }
 }
 
-// Start-up checks, before anything plans: the default table must belong to this build (validate_table). The
-// table-integrity check (a CRC-32 of each table's constant data, computed by the generator) belongs here too.
+// Start-up checks, before anything plans: the default table must belong to this build (validate_table) and its
+// constant data must be what the generator wrote (check_table_integrity: the CRC-32 the generator stored). Both
+// calls are counted again, through the batch's clock, in its "validate" section.
 bool startup_checks() {
-  const pavise::Status st = pavise::validate_table(pavise::default_table());
+  const pavise::Table& table = pavise::default_table();
+  const pavise::Status st = pavise::validate_table(table);
   pavise_fw::Line t;
-  t.text("startup validate_table(").text(pavise::default_table().name).text(")=").text(pavise::status_name(st));
+  t.text("startup validate_table(").text(table.name).text(")=").text(pavise::status_name(st));
   print(t.c_str());
+  std::uint32_t crc = 0;
+  const pavise::Status integrity = st == pavise::Status::kOk ? pavise::check_table_integrity(table, &crc) : st;
+  pavise_fw::Line c;
+  c.text("startup check_table_integrity(").text(table.name).text(")=").text(pavise::status_name(integrity));
+  c.text(" crc=0x").hex(crc, 8).text(" stored=0x").hex(table.data_crc32, 8);
+  print(c.c_str());
   pavise_fw::Line b;  // the work bound's parameters, for the counted worst case (run_qemu_batch.py)
   b.text("bounds candidates=").dec(pavise::kMaxCandidates).text(" max_chain=").dec(pavise::default_table().max_chain);
   print(b.c_str());
-  return st == pavise::Status::kOk;
+  return st == pavise::Status::kOk && integrity == pavise::Status::kOk;
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ SYSCLK_HZ = 25_000_000  # QEMU's MPS2 SYSCLK (hw/arm/mps2.c): SysTick's processo
 CPU_HZ = 480e6          # the target part's core clock (STM32H7-class Cortex-M7)
 CPI_RANGE = (0.5, 1.0, 2.0, 3.0)  # cycles per instruction, a stated range (not measured): dual issue at best;
                                   # flash wait states, FP divide/square root and cache misses at worst
-OPS = ("validate_table", "predict_landing", "ik_selected", "table_lookup", "greedy_walk", "time_path", "plan_block")
+OPS = ("validate_table", "check_table_integrity", "predict_landing", "ik_selected", "table_lookup", "greedy_walk", "time_path", "plan_block")
 KIND = {0: "§IV protocol", 1: "aimed at an extra goal state", 2: "aimed at a longest-chain state"}
 
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "generate_stages.hpp"
+#include "table_serialise.hpp"
 
 namespace pavise_host {
 namespace generate {
@@ -47,6 +48,12 @@ void emit_array(std::ostringstream& o, const char* type, const char* name, const
   o << "};\n";
 }
 
+std::string crc_hex(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(v));
+  return buf;
+}
+
 const char* axis_kind(pavise::AxisKind k) {
   switch (k) {
     case pavise::AxisKind::kCell:
@@ -62,7 +69,8 @@ const char* axis_kind(pavise::AxisKind k) {
 }  // namespace
 
 std::string emit_table_source(const GeneratedTable& t, const std::string& config_path) {
-  const pavise::Table v = t.view();
+  pavise::Table v = t.view();
+  v.data_crc32 = table_data_crc32(v);
   std::ostringstream o;
   o << "// gen/table_" << t.config.name << ".cpp: subregions and home paths for the home shield pose ("
     << num(t.config.home_shield[0]) << ", " << num(t.config.home_shield[1]) << ", " << num(t.config.home_shield[2])
@@ -128,6 +136,7 @@ std::string emit_table_source(const GeneratedTable& t, const std::string& config
     << "    kExtraKey, kExtraRegion, " << v.extra_count << ",\n"
     << "    " << v.max_chain << ", " << v.max_path_count << ", " << v.max_cell_states << ", " << v.max_extra_per_pose
     << ",\n"
+    << "    " << crc_hex(v.data_crc32) << ",  // data_crc32: CRC-32 of the data above (docs/tables.md, \"Integrity\")\n"
     << "};\n\n}  // namespace tables\n}  // namespace pavise\n";
   return o.str();
 }

@@ -7,8 +7,10 @@
 #include <pavise/status.hpp>
 
 #include <stdexcept>
+#include <string>
 
 #include "generate_stages.hpp"
+#include "table_serialise.hpp"
 
 namespace pavise_host {
 namespace generate {
@@ -45,8 +47,15 @@ std::string verify_state(const pavise::Table& view, const pavise::Heuristic& h, 
 
 std::size_t reverify(const GeneratorConfig& c, const GeneratedTable& out, const CtmpResult& result,
                      const DirectSegments& direct, RobotOracle& oracle, bool show_progress) {
-  const pavise::Table view = out.view();
+  pavise::Table view = out.view();
   if (pavise::validate_table(view) != Status::kOk) throw std::runtime_error("the emitted table fails validate_table");
+  // The stored CRC (zlib's, as emitted) must be the one the runtime's start-up check computes.
+  view.data_crc32 = table_data_crc32(view);
+  std::uint32_t runtime_crc = 0;
+  if (pavise::check_table_integrity(view, &runtime_crc) != Status::kOk) {
+    throw std::runtime_error("the runtime's table CRC differs from zlib's: " + std::to_string(runtime_crc) + " vs " +
+                             std::to_string(view.data_crc32));
+  }
   pavise::TableGoal runtime_region;
   if (pavise::table_goal(view, &runtime_region) != Status::kOk) throw std::runtime_error("table goal region");
   const pavise::Heuristic runtime_h = pavise::table_heuristic(view);

@@ -23,7 +23,7 @@ PAVISE_DEBIAN_PACKAGES=(
   libeigen3-dev
   libgtest-dev googletest libbenchmark-dev
   libfcl-dev liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libompl-dev
-  nlohmann-json3-dev libcli11-dev
+  nlohmann-json3-dev libcli11-dev zlib1g-dev
   g++-aarch64-linux-gnu qemu-user qemu-system-arm
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   clang libclang-rt-14-dev

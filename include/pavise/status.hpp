@@ -37,7 +37,8 @@ enum class Status : std::uint8_t {
   kBudgetExhausted = 43,   //!< A named compile-time work bound was hit before the call finished.
   kCapacityExceeded = 44,  //!< A fixed-capacity output could not hold the result.
   kTableCorrupt = 45,      //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
-                           //!< walk that misses its attractor, an index out of range): altered flash, not physics.
+                           //!< walk that misses its attractor, an index out of range) or its CRC-32
+                           //!< (check_table_integrity): altered flash, not physics.
   kNoSafeMotion = 46,      //!< Covered goals exist, but no transition to one stays within the joint limits and
                            //!< passes the motion check: keep the current motion.
 };

@@ -28,7 +28,7 @@
 namespace pavise {
 
 //! Version of the layout below. A generated table static_asserts it equals the one it was written for.
-inline constexpr std::uint32_t kTableSchemaVersion = 2;
+inline constexpr std::uint32_t kTableSchemaVersion = 3;
 //! Binary search steps that cover the largest possible cell (65536 position codes).
 inline constexpr int kTableMaxSearchSteps = 17;
 
@@ -42,6 +42,13 @@ inline constexpr std::uint16_t kExtraNotCovered = 0x7FFFu;
 inline constexpr std::uint32_t kMaxExtraPerPose = 3;
 //! Extra goal states a table can hold (kTableMaxSearchSteps probes find any of them).
 inline constexpr std::uint32_t kMaxExtraStates = 65536;
+//! Orientation cells a table can hold (Table::cell_count; the shipped tables have 195). validate_table refuses more,
+//! which bounds the integrity check's pass over the directory.
+inline constexpr std::uint32_t kMaxTableCells = 1u << 20;
+//! Covered states a table can hold (Table::state_count; 4 bytes each: 64 MiB, far beyond any flash this runs from).
+inline constexpr std::uint32_t kMaxTableStates = 1u << 24;
+//! Stored waypoints a table can hold (Table::waypoint_count; 56 bytes each).
+inline constexpr std::uint32_t kMaxTableWaypoints = 1u << 20;
 
 //! The region word of a covered state (Table::state_region, Table::extra_region): region index | kDirectHomePath.
 constexpr std::uint16_t region_word(std::uint32_t region, bool direct) noexcept {
@@ -114,12 +121,37 @@ struct Table {
   std::uint32_t max_path_count;      //!< longest stored intermediate path
   std::uint32_t max_cell_states;     //!< largest cell (binary search length)
   std::uint32_t max_extra_per_pose;  //!< most extra states sharing one (position, yaw, pitch), <= kMaxExtraPerPose
+  //! CRC-32/ISO-HDLC of the table's constant data in the serialisation of docs/tables.md ("Integrity"), computed by
+  //! the generator (zlib) and checked by check_table_integrity. Not itself covered.
+  std::uint32_t data_crc32;
 };
 
-//! Checks a table against this build: schema, robot model hashes, array sizes and the planner's capacities.
-//! kOk, or kTableMismatch. This checks the table's shape, not every entry: a table whose data contradicts its own
-//! proofs (it cannot, unless its flash was altered) makes a planning call return kTableCorrupt.
+//! Checks a table against this build: schema, robot model hashes, array sizes (kMaxTableCells, kMaxTableStates,
+//! kMaxTableRegions, kMaxTableWaypoints, kMaxExtraStates) and the planner's capacities. kOk, or kTableMismatch. This
+//! checks the table's shape, not every entry: a table whose data contradicts its own proofs (it cannot, unless its
+//! flash was altered) makes a planning call return kTableCorrupt.
 Status validate_table(const Table& table) noexcept;
+
+//! Bytes crc32() accepts in one call (64 MiB: more than any table's constant data).
+inline constexpr std::size_t kMaxCrcBytes = std::size_t{1} << 26;
+
+//! CRC-32/ISO-HDLC (the CRC of zlib, Ethernet and PNG: reflected polynomial 0xEDB88320, initial value and final
+//! xor 0xFFFFFFFF) of size bytes at data into *out; "123456789" gives 0xCBF43926. kOk; kInvalidInput for a null
+//! out, a null data with size > 0, or size > kMaxCrcBytes.
+Status crc32(const std::uint8_t* data, std::size_t size, std::uint32_t* out) noexcept;
+
+//! The start-up integrity check: the CRC-32 of the table's constant data (every array and the header scalars
+//! planning depends on, serialised as docs/tables.md "Integrity" states) against Table::data_crc32, which the
+//! generator computed. kOk; kTableMismatch if validate_table refuses the table (its sizes bound this check's
+//! loops, so they are checked first); kTableCorrupt if the CRCs differ (altered flash, or a table edited by hand).
+//! If computed is not null it receives the CRC of the data as it is now (0 if validate_table refused it).
+//!
+//! A separate call, not part of Planner::setup: it reads every byte of the table (1.67 MB for the default table:
+//! about 2 ms on an x86-64 core and about 13 M instructions on a Cortex-M7, docs/results.md), which a firmware
+//! schedules once at boot before anything plans (and may repeat as a background flash scrub), while setup stays
+//! cheap enough to call again to change options. Heap-free; the work is linear in the table's size, bounded by the
+//! capacities validate_table enforces.
+Status check_table_integrity(const Table& table, std::uint32_t* computed = nullptr) noexcept;
 
 //! The table's home configuration (Table::home_joints) as a joint vector [rad].
 JointVector table_home(const Table& table) noexcept;

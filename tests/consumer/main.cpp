@@ -1,6 +1,6 @@
-// Consumer of an installed pavise: links pavise::runtime and pavise::tables, sets a Planner up on the default table
-// and plans the README's tutorial throw, and checks that the headers and the library agree on the version. Exit
-// status 0 only if everything matches.
+// Consumer of an installed pavise: links pavise::runtime and pavise::tables, checks the default table's integrity,
+// sets a Planner up on it and plans the README's tutorial throw, and checks that the headers and the library agree on
+// the version. Exit status 0 only if everything matches.
 #include <pavise/pavise.hpp>
 #include <pavise/tables.hpp>
 
@@ -15,6 +15,11 @@ int main() {
   }
   if (std::strcmp(pavise::status_name(pavise::Status::kMissesSphere), "misses_sphere") != 0) {
     std::printf("status table: unexpected name %s\n", pavise::status_name(pavise::Status::kMissesSphere));
+    ++failures;
+  }
+  const pavise::Status integrity = pavise::check_table_integrity(pavise::default_table());
+  if (integrity != pavise::Status::kOk) {
+    std::printf("table integrity: %s\n", pavise::status_name(integrity));
     ++failures;
   }
   static pavise::Planner planner;

@@ -26,6 +26,7 @@ pavise_add_test(HOST NAME test_home_planner SOURCES test_home_planner.cpp LIBS p
 # regression patches are what the generator makes now, for any thread count (minutes: the full proof)
 pavise_add_test(HOST NAME test_tables_fresh SOURCES test_tables_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
+pavise_add_test(HOST NAME test_table_crc SOURCES test_table_crc.cpp LIBS pavise_host LABELS host)
 
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
 pavise_add_test(HOST NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)

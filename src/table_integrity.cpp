@@ -26,24 +26,38 @@ constexpr std::array<std::uint32_t, kCrcTableSize> make_crc_table() {
 constexpr std::array<std::uint32_t, kCrcTableSize> kCrcTable = make_crc_table();
 static_assert(kCrcTable[1] == 0x77073096u && kCrcTable[255] == 0x2D02EF8Du, "CRC-32/ISO-HDLC byte table");
 
-// The running CRC register (initial value 0xFFFFFFFF, final xor 0xFFFFFFFF) and the serialisation's value types.
+// One byte through the CRC register.
+[[gnu::always_inline]] constexpr std::uint32_t crc_step(std::uint32_t r, std::uint32_t byte) noexcept {
+  return (r >> 8) ^ kCrcTable[(r ^ byte) & 0xFFu];
+}
+
+// The running CRC register (initial value 0xFFFFFFFF, final xor 0xFFFFFFFF) and the serialisation's value types,
+// each little-endian: least significant byte first. Written out per width and forced inline so the register stays
+// in a register at -Os too (a byte loop with 64-bit shifts and a call per byte cost 31 instructions per byte on
+// the Cortex-M7; this is about 5).
 class Crc {
  public:
-  void byte(std::uint8_t b) noexcept { r_ = (r_ >> 8) ^ kCrcTable[(r_ ^ b) & 0xFFu]; }
-  // Little-endian: least significant byte first. n <= 8.
-  void le(std::uint64_t v, int n) noexcept {
-    for (int k = 0; k < n; ++k) byte(static_cast<std::uint8_t>(v >> (kBitsPerByte * k)));  // bounded: 8 bytes
+  [[gnu::always_inline]] void u8(std::uint8_t v) noexcept { r_ = crc_step(r_, v); }
+  [[gnu::always_inline]] void u16(std::uint16_t v) noexcept {
+    std::uint32_t r = crc_step(r_, v);
+    r_ = crc_step(r, static_cast<std::uint32_t>(v) >> 8);
   }
-  void u8(std::uint8_t v) noexcept { byte(v); }
-  void u16(std::uint16_t v) noexcept { le(v, 2); }
-  void u32(std::uint32_t v) noexcept { le(v, 4); }
-  void i32(std::int32_t v) noexcept { le(static_cast<std::uint32_t>(v), 4); }
-  void u64(std::uint64_t v) noexcept { le(v, 8); }
+  [[gnu::always_inline]] void u32(std::uint32_t v) noexcept {
+    std::uint32_t r = crc_step(r_, v);
+    r = crc_step(r, v >> 8);
+    r = crc_step(r, v >> 16);
+    r_ = crc_step(r, v >> 24);
+  }
+  [[gnu::always_inline]] void i32(std::int32_t v) noexcept { u32(static_cast<std::uint32_t>(v)); }
+  [[gnu::always_inline]] void u64(std::uint64_t v) noexcept {
+    u32(static_cast<std::uint32_t>(v));
+    u32(static_cast<std::uint32_t>(v >> 32));
+  }
   // IEEE-754 binary64 bit pattern.
-  void f64(double v) noexcept {
+  [[gnu::always_inline]] void f64(double v) noexcept {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &v, sizeof bits);
-    le(bits, 8);
+    u64(bits);
   }
   std::uint32_t value() const noexcept { return r_ ^ 0xFFFFFFFFu; }
 
@@ -125,7 +139,7 @@ void add_arrays(const Table& t, Crc& c) noexcept {
 Status crc32(const std::uint8_t* data, std::size_t size, std::uint32_t* out) noexcept {
   if (out == nullptr || (data == nullptr && size > 0) || size > kMaxCrcBytes) return Status::kInvalidInput;
   Crc c;
-  for (std::size_t i = 0; i < size; ++i) c.byte(data[i]);  // bounded: kMaxCrcBytes
+  for (std::size_t i = 0; i < size; ++i) c.u8(data[i]);  // bounded: kMaxCrcBytes
   *out = c.value();
   return Status::kOk;
 }

@@ -76,9 +76,10 @@ constexpr std::uintptr_t kTimer1Load = 0x40002000, kTimer1Value = 0x40002004, kT
 
 constexpr std::uint32_t kSysTickMask = 0xFFFFFFu;  // 24-bit down-counter
 
-// SysTick is the clock that is reported. It wraps every 2^24 ticks (10.5 M instructions at -icount shift=6), so a
-// 32-bit down-counter on the same 25 MHz clock (dual timer 1, free running) measures every interval too: if the
-// two disagree, a call outgrew the SysTick period and its count would be wrong (counted in g_overruns).
+// SysTick is the clock that is reported (but for the start-up CRC: sample()). It wraps every 2^24 ticks (10.5 M
+// instructions at -icount shift=6), so a 32-bit down-counter on the same 25 MHz clock (dual timer 1, free running)
+// measures every interval too: if the two disagree, a call outgrew the SysTick period and its count would be wrong
+// (counted in g_overruns).
 struct Clock {
   std::uint32_t systick_last = 0, dual_last = 0;
   std::uint64_t systick = 0, dual = 0;  // extended counts [ticks]
@@ -167,6 +168,11 @@ void sample(pavise_fw::Op op, std::uint32_t index, std::uint64_t ticks, std::uin
   // measure_end has just read the clock, measure_start read it before the call: the dual timer's count of the same
   // interval must agree with SysTick's (both count the 25 MHz clock; their reads are one instruction apart).
   const std::uint64_t dual = g_clock.dual - g_clock.dual_prev;
+  if (op == pavise_fw::Op::kTableIntegrity) {
+    // The start-up CRC reads the whole table (~1.6 MB): by design longer than SysTick's period. Its count is the
+    // dual timer's, the same 25 MHz clock in 32 bits (2.7 G instructions at shift 6).
+    ticks = dual;
+  }
   const std::uint64_t diff = dual > ticks ? dual - ticks : ticks - dual;
   if (diff > 4u) ++g_overruns;
   pavise_fw::Line t;

@@ -147,10 +147,10 @@ Status crc32(const std::uint8_t* data, std::size_t size, std::uint32_t* out) noe
 //! If computed is not null it receives the CRC of the data as it is now (0 if validate_table refused it).
 //!
 //! A separate call, not part of Planner::setup: it reads every byte of the table (1.67 MB for the default table:
-//! about 2 ms on an x86-64 core and about 13 M instructions on a Cortex-M7, docs/results.md), which a firmware
+//! about 4 ms on an x86-64 core, 11.4 M instructions on the Cortex-M7, docs/results.md), which a firmware
 //! schedules once at boot before anything plans (and may repeat as a background flash scrub), while setup stays
-//! cheap enough to call again to change options. Heap-free; the work is linear in the table's size, bounded by the
-//! capacities validate_table enforces.
+//! cheap (no pass over the data) and can be called again to change options. Heap-free; the work is linear in the
+//! table's size, bounded by the capacities validate_table enforces.
 Status check_table_integrity(const Table& table, std::uint32_t* computed = nullptr) noexcept;
 
 //! The table's home configuration (Table::home_joints) as a joint vector [rad].

@@ -76,9 +76,10 @@ constexpr std::uintptr_t kTimer1Load = 0x40002000, kTimer1Value = 0x40002004, kT
 
 constexpr std::uint32_t kSysTickMask = 0xFFFFFFu;  // 24-bit down-counter
 
-// SysTick is the clock that is reported. It wraps every 2^24 ticks (10.5 M instructions at -icount shift=6), so a
-// 32-bit down-counter on the same 25 MHz clock (dual timer 1, free running) measures every interval too: if the
-// two disagree, a call outgrew the SysTick period and its count would be wrong (counted in g_overruns).
+// SysTick is the clock that is reported (but for the start-up CRC: sample()). It wraps every 2^24 ticks (10.5 M
+// instructions at -icount shift=6), so a 32-bit down-counter on the same 25 MHz clock (dual timer 1, free running)
+// measures every interval too: if the two disagree, a call outgrew the SysTick period and its count would be wrong
+// (counted in g_overruns).
 struct Clock {
   std::uint32_t systick_last = 0, dual_last = 0;
   std::uint64_t systick = 0, dual = 0;  // extended counts [ticks]
@@ -167,6 +168,11 @@ void sample(pavise_fw::Op op, std::uint32_t index, std::uint64_t ticks, std::uin
   // measure_end has just read the clock, measure_start read it before the call: the dual timer's count of the same
   // interval must agree with SysTick's (both count the 25 MHz clock; their reads are one instruction apart).
   const std::uint64_t dual = g_clock.dual - g_clock.dual_prev;
+  if (op == pavise_fw::Op::kTableIntegrity) {
+    // The start-up CRC reads the whole table (~1.6 MB): by design longer than SysTick's period. Its count is the
+    // dual timer's, the same 25 MHz clock in 32 bits (2.7 G instructions at shift 6).
+    ticks = dual;
+  }
   const std::uint64_t diff = dual > ticks ? dual - ticks : ticks - dual;
   if (diff > 4u) ++g_overruns;
   pavise_fw::Line t;
@@ -231,17 +237,25 @@ void read_arguments() {
   }
 }
 
-// Start-up checks, before anything plans: the default table must belong to this build (validate_table). The
-// table-integrity check (a CRC-32 of each table's constant data, computed by the generator) belongs here too.
+// Start-up checks, before anything plans: the default table must belong to this build (validate_table) and its
+// constant data must be what the generator wrote (check_table_integrity: the CRC-32 the generator stored). Both
+// calls are counted again, through the batch's clock, in its "validate" section.
 bool startup_checks() {
-  const pavise::Status st = pavise::validate_table(pavise::default_table());
+  const pavise::Table& table = pavise::default_table();
+  const pavise::Status st = pavise::validate_table(table);
   pavise_fw::Line t;
-  t.text("startup validate_table(").text(pavise::default_table().name).text(")=").text(pavise::status_name(st));
+  t.text("startup validate_table(").text(table.name).text(")=").text(pavise::status_name(st));
   print(t.c_str());
+  std::uint32_t crc = 0;
+  const pavise::Status integrity = st == pavise::Status::kOk ? pavise::check_table_integrity(table, &crc) : st;
+  pavise_fw::Line c;
+  c.text("startup check_table_integrity(").text(table.name).text(")=").text(pavise::status_name(integrity));
+  c.text(" crc=0x").hex(crc, 8).text(" stored=0x").hex(table.data_crc32, 8);
+  print(c.c_str());
   pavise_fw::Line b;  // the work bound's parameters, for the counted worst case (run_qemu_batch.py)
   b.text("bounds candidates=").dec(pavise::kMaxCandidates).text(" max_chain=").dec(pavise::default_table().max_chain);
   print(b.c_str());
-  return st == pavise::Status::kOk;
+  return st == pavise::Status::kOk && integrity == pavise::Status::kOk;
 }
 
 }  // namespace

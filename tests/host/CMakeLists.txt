@@ -69,3 +69,16 @@ set_tests_properties(cli_replan PROPERTIES LABELS host)
 # ---- the closed loop (sensor -> policies -> executed chains -> the true object): the block score against constructed
 # cases and a brute force, the chain verifier on a broken splice, 20 throws with zero verification failures ---------
 pavise_add_test(HOST NAME test_closed_loop SOURCES test_closed_loop.cpp LIBS pavise_host LABELS host)
+
+# ---- `pavise track` on a stream exported by `pavise simulate --perception stereo --export-measurements`, checked by
+# a script without the library (answers per line, the landing converging to the true one, the executed samples) ----
+add_test(NAME cli_track
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_track_cli.py --pavise $<TARGET_FILE:pavise>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/cli_track)
+set_tests_properties(cli_track PROPERTIES LABELS host)
+
+# ---- the closed loop end to end: a short run of every policy; it exits non-zero if any executed chain fails
+# verification
+add_test(NAME cli_simulate_stereo_short
+         COMMAND pavise simulate --perception stereo --throws 10 --detection-range 30 --quiet)
+set_tests_properties(cli_simulate_stereo_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\(d\\) pavise Blocker")

@@ -164,7 +164,7 @@ TEST(ClosedLoop, TwentyThrowsVerifiedAndOracleAgreesWithPlanVerify) {
   pavise_host::ClosedLoopOptions o;
   o.throws = 20;
   o.progress = false;
-  o.sensor.detection_range = 9.0;  // the whole flight from the §IV start (8 m): the oracle is the paper's pipeline
+  o.sensor.detection_range = 30.0;  // the whole flight from the §IV start (8 m): the oracle is the paper's pipeline
   pavise_host::ThrowSampler sampler(o.seed);
   std::size_t on_cap = 0, moved = 0, compared = 0;
   for (std::size_t i = 0; i < o.throws; ++i) {

@@ -193,10 +193,11 @@ Status Blocker::update(const Measurement& m, double now, BlockerUpdate* out_ptr)
   if (phase_ == BlockerPhase::kWaiting) {
     // The first estimate good enough to move on starts the arm; a poorer one waits for the next measurement.
     if (l.time_std <= options_.start_time_std && to_arrival > 0.0) start(l, now, out);
-  } else if (phase_ == BlockerPhase::kMoving) {
-    if (to_arrival < options_.stop_before_arrival) {
-      phase_ = BlockerPhase::kFinal;         // too late for a new motion to move the shield in time: keep this one
-    } else if (now >= start_of(current_)) {  // a transition is replanned only once it has begun
+  } else {
+    // Not sticky: a poor estimate can put the arrival too early for a moment, and a later, better one must still be
+    // able to change course. Too late for a new motion to move the shield in time: keep this one.
+    phase_ = to_arrival < options_.stop_before_arrival ? BlockerPhase::kFinal : BlockerPhase::kMoving;
+    if (phase_ == BlockerPhase::kMoving && now >= start_of(current_)) {  // a transition replans once it has begun
       const Vec3 d = l.point - goal_landing_;
       const double change = detail::norm3(d);
       out.landing_change = change;

@@ -51,3 +51,5 @@ pavise_add_benchmark(NAME bench_retiming SOURCES bench_retiming.cpp
 pavise_add_benchmark(NAME bench_replan SOURCES bench_replan.cpp SMOKE_ARGS --scenarios=200)
 # The start-up table-integrity check (validate_table + CRC-32 of the table's data), per table: ms per call, MB/s.
 pavise_add_benchmark(NAME bench_table_integrity SOURCES bench_table_integrity.cpp)
+# Blocker::update latency p50/p99/max over the stereo streams of seeded throws, by what the update did (bar: p99 <= 50 us).
+pavise_add_benchmark(NAME bench_blocker SOURCES bench_blocker.cpp SMOKE_ARGS --throws=5)

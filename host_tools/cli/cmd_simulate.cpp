@@ -171,6 +171,18 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--noise-sweep", o->stereo.noise_sweep,
                 "stereo: also run at these noise scales (blocked share table and plot), e.g. 0.5 1 2 4")
       ->check(CLI::Range(0.0, 100.0));
+  pavise::BlockerOptions& bo = o->stereo.loop.blocker;
+  c->add_option("--start-std", bo.start_time_std,
+                "stereo: the blocker starts the arm once the landing time's std is at most this [s]")
+      ->check(CLI::Range(1e-6, 10.0));
+  c->add_option("--replan-fraction", bo.replan_radius_fraction,
+                "stereo: the blocker replans only for a landing change beyond this fraction of the disc radius")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--replan-sigma", bo.replan_sigma,
+                "stereo: ... and beyond this many std of the estimate along the change")
+      ->check(CLI::Range(0.0, 10.0));
+  c->add_option("--reaction-latency", bo.reaction_latency, "stereo: the blocker's reaction latency [s]")
+      ->check(CLI::Range(0.0, 1.0));
   c->add_option("--export-measurements", o->stereo.export_measurements,
                 "stereo: write one throw's measurement stream (JSON lines for pavise track)");
   c->add_option("--export-throw", o->stereo.export_throw, "stereo: index of the exported throw in the sequence");

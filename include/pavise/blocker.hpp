@@ -7,8 +7,8 @@
 //! blocker replans from the moving arm (Planner::replan) when the new estimate means the current goal would no
 //! longer block: the estimated landing has moved from the landing the current goal was chosen for by more than
 //! `replan_radius_fraction` of the disc radius AND by more than `replan_sigma` standard deviations of the estimate
-//! along that change (a change the noise explains is not acted on). It stops replanning once the object is due in
-//! less than `stop_before_arrival` (a new motion could no longer change where the shield is).
+//! along that change (a change the noise explains is not acted on). It does not replan while the estimate has the
+//! object due in less than `stop_before_arrival` (a new motion could no longer change where the shield is).
 //!
 //! Times are absolute, in the measurements' epoch [s]. The motion is the plan (its t = 0 at plan_start) followed by
 //! at most one transition at a time (its t = 0 at its splice); sample() gives the commanded state at any time from
@@ -35,14 +35,16 @@ struct BlockerOptions {
   //! the current goal still blocks it. In [0, 1].
   double replan_radius_fraction = 0.5;
   //! A landing change smaller than this many standard deviations of the estimate (along the change) never
-  //! triggers a replan: the noise explains it. In [0, 10].
-  double replan_sigma = 2.0;
+  //! triggers a replan: the noise explains it. In [0, 10]. 0.5 measured best of {0, 0.25, 0.5, 1, 2} in the
+  //! closed-loop evaluation (docs/blocker.md): acting early on a likely change beats waiting for a certain one.
+  double replan_sigma = 0.5;
   //! [s] no replans once the estimated arrival is less than this after the update (0.09 s is where Kim, Shukla and
   //! Billard (T-RO 2014) stop re-predicting). In [0, 1].
   double stop_before_arrival = 0.09;
   //! Only measurements whose landing estimate has a time standard deviation below this start the arm [s]: the
-  //! first estimates of a track (two or three points) are too poor to be worth a motion. In (0, 10].
-  double start_time_std = 0.1;
+  //! first estimates of a track can be too poor to be worth a motion. In (0, 10]. 1 s (measured best of {0.1, 0.25,
+  //! 0.5, 1, 10} with the replan rule above): starting early on a rough estimate and replanning wins.
+  double start_time_std = 1.0;
 };
 
 //! kOk, or kInvalidInput for a field outside its documented range (the filter's options: validate()).
@@ -52,7 +54,8 @@ Status validate(const BlockerOptions& options) noexcept;
 enum class BlockerPhase : std::uint8_t {
   kWaiting = 0,  //!< the arm rests at home: no estimate has started it yet
   kMoving = 1,   //!< the arm follows a plan or a transition; replans may follow
-  kFinal = 2,    //!< the object is due within stop_before_arrival: the motion no longer changes
+  kFinal = 2,    //!< the latest estimate has the object due within stop_before_arrival: no replan now (re-decided
+                 //!< at every update, so that a momentarily poor estimate does not end the replanning)
 };
 
 //! What one update did.

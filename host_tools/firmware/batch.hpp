@@ -53,6 +53,22 @@ struct BatchReplan {
 };
 inline constexpr double kChainedReplanLatency = 0.02;  //!< [s]
 
+//! One stereo measurement of a recorded stream, as pavise::Blocker::update takes it: the capture time, the measured
+//! position, the covariance the noise was drawn with (symmetric: its upper triangle xx, xy, xz, yy, yz, zz) and the
+//! arrival time `now` (capture + the camera's latency).
+struct BatchMeasurement {
+  double time;           //!< [s] capture time (the throw starts at 0)
+  double position[3];    //!< [m] base_footprint
+  double covariance[6];  //!< [m^2] upper triangle, row by row
+  double now;            //!< [s] arrival time
+};
+
+//! Grid of the commanded state the blocker section records for each stream [s], and the samples' bound.
+inline constexpr double kBlockerSampleStep = 0.01;
+inline constexpr std::uint32_t kMaxBlockerSamples = 500;  //!< 5 s at 10 ms: longer than any §IV flight + tail
+//! [s] samples continue this long after the later of the last update and the motion's execution time.
+inline constexpr double kBlockerSampleTail = 0.1;
+
 //! The generated data (batch_data.cpp, written by `pavise_fw_reference --emit-batch`).
 struct Batch {
   const BatchThrow* throws;
@@ -63,6 +79,12 @@ struct Batch {
   std::size_t state_count;
   const BatchReplan* replans;
   std::size_t replan_count;
+  //! Recorded measurement streams of §IV throws for the blocker: stream s is
+  //! measurements[stream_begin[s] .. stream_begin[s + 1]).
+  const BatchMeasurement* measurements;
+  std::size_t measurement_count;
+  const std::uint32_t* stream_begin;  //!< stream_count + 1 offsets
+  std::size_t stream_count;
 };
 
 //! The compiled-in batch (defined in the generated batch_data.cpp).
@@ -161,6 +183,7 @@ enum class Op : std::uint8_t {
   kPlan,            //!< plan_block
   kTableIntegrity,  //!< check_table_integrity(default_table()): the start-up CRC-32 of the table's constant data
   kReplan,          //!< Planner::replan from a moving arm
+  kBlockerUpdate,   //!< Blocker::update on one measurement (work: the plans + replans it ran, 0 or 1)
   kCount
 };
 const char* op_name(Op op);
@@ -183,7 +206,7 @@ struct SectionDigest {
 };
 
 //! Number of digest sections run_batch produces.
-inline constexpr std::size_t kSections = 9;
+inline constexpr std::size_t kSections = 10;
 
 //! What run_batch does besides running: print every value of the section named dump (nullptr: none), run only the
 //! section named only (nullptr: all), flip the first recorded bit (perturb: the comparison's self-test).

@@ -3,7 +3,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <pavise/blocker.hpp>
 #include <pavise/ctmp/greedy_search.hpp>
+#include <pavise/estimator.hpp>
 #include <pavise/ik.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/planner.hpp>
@@ -20,7 +22,7 @@ namespace pavise_fw {
 
 namespace {
 
-constexpr std::uint64_t kDigestFormat = 3;  // bump when the recorded fields or their order change
+constexpr std::uint64_t kDigestFormat = 4;  // bump when the recorded fields or their order change
 
 std::uint64_t measure_start(const Meter& m) { return m.now != nullptr ? m.now() : 0u; }
 void measure_end(const Meter& m, Op op, std::uint32_t index, std::uint64_t start, std::uint32_t work) {
@@ -71,6 +73,27 @@ void record_trajectory(Recorder& r, const pavise::Trajectory& t) {
   r.add(t.duration);
 }
 
+void record_plan_work(Recorder& r, const pavise::PlanWork& w) {
+  const std::uint32_t counters[] = {w.candidates,
+                                    w.lookups,
+                                    w.covered,
+                                    w.greedy_steps,
+                                    w.ik_calls,
+                                    w.timings,
+                                    w.lattice.heuristic_evals,
+                                    w.lattice.joint_calls,
+                                    w.lattice.goal_tests};
+  for (std::uint32_t c : counters) r.add(c);
+}
+
+void record_replan_work(Recorder& r, const pavise::ReplanWork& w) {
+  const std::uint32_t counters[] = {
+      w.candidates,           w.covered,           w.retimes,        w.limit_rejections,     w.motion_checks,
+      w.collision_rejections, w.budget_rejections, w.motion.samples, w.motion.capsule_tests, w.motion.exact_tests,
+      w.motion.gjk_iterations};
+  for (std::uint32_t c : counters) r.add(c);
+}
+
 void record_plan(Recorder& r, const pavise::Plan& p) {
   r.add(p.status);
   r.add(p.has_plan);
@@ -88,17 +111,7 @@ void record_plan(Recorder& r, const pavise::Plan& p) {
   r.add(p.execution_time);
   r.add(p.arrival_time);
   r.add(p.margin);
-  const pavise::PlanWork& w = p.work;
-  const std::uint32_t counters[] = {w.candidates,
-                                    w.lookups,
-                                    w.covered,
-                                    w.greedy_steps,
-                                    w.ik_calls,
-                                    w.timings,
-                                    w.lattice.heuristic_evals,
-                                    w.lattice.joint_calls,
-                                    w.lattice.goal_tests};
-  for (std::uint32_t c : counters) r.add(c);
+  record_plan_work(r, p.work);
 }
 
 // Status, choice, splice state, every phase of the transition, times, the motion check's result and the counted
@@ -108,12 +121,7 @@ void record_replan(Recorder& r, const pavise::Replan& p) {
   r.add(p.status);
   r.add(p.has_plan);
   record_landing(r, p.landing);
-  const pavise::ReplanWork& w = p.work;
-  const std::uint32_t counters[] = {
-      w.candidates,           w.covered,           w.retimes,        w.limit_rejections,     w.motion_checks,
-      w.collision_rejections, w.budget_rejections, w.motion.samples, w.motion.capsule_tests, w.motion.exact_tests,
-      w.motion.gjk_iterations};
-  for (std::uint32_t c : counters) r.add(c);
+  record_replan_work(r, p.work);
   if (!p.has_plan) return;
   r.add(p.goal_state.key());
   r.add(static_cast<std::uint32_t>(p.candidate));
@@ -136,13 +144,62 @@ void record_replan(Recorder& r, const pavise::Replan& p) {
   r.add(p.check.sample_bound);
 }
 
-// Kept out of the stack (Plan ~6.3 KiB, Trajectory ~4.9 KiB): the image's RAM budget is the product's.
+pavise::Measurement measurement_of(const BatchMeasurement& b) {
+  pavise::Measurement m;
+  m.time = b.time;
+  for (int i = 0; i < 3; ++i) m.position[i] = b.position[i];
+  const double* c = b.covariance;  // upper triangle xx, xy, xz, yy, yz, zz
+  m.covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+  return m;
+}
+
+// Everything one Blocker::update answered: statuses, decision, the landing estimate with its uncertainty, the
+// replan test's two distances and the counted work (the plan's or replan's counters when one ran).
+void record_blocker_update(Recorder& r, const pavise::BlockerUpdate& u) {
+  r.add(u.status);
+  r.add(u.filter_status);
+  r.add(static_cast<std::uint32_t>(u.action));
+  r.add(u.plan_status);
+  r.add(static_cast<std::uint32_t>(u.phase));
+  const pavise::LandingEstimate& l = u.landing;
+  r.add(l.status);
+  r.add(l.has_landing);
+  r.add(l.has_covariance);
+  r.add(l.on_cap);
+  r.add(l.time);
+  r.add(l.time_std);
+  r.add(l.point);
+  r.add(l.point_covariance);
+  r.add(l.angle);
+  r.add(u.landing_change);
+  r.add(u.change_std);
+  r.add(u.plan_changed);
+  const pavise::BlockerWork& w = u.work;
+  r.add(w.filter_updates);
+  r.add(w.landing_calls);
+  r.add(w.plans);
+  r.add(w.replans);
+  if (w.plans > 0) record_plan_work(r, w.plan);
+  if (w.replans > 0) record_replan_work(r, w.replan);
+}
+
+void record_sample(Recorder& r, pavise::Status st, const pavise::TrajectorySample& s) {
+  r.add(st);
+  if (st != pavise::Status::kOk) return;
+  r.add(s.position);
+  r.add(s.velocity);
+  r.add(s.acceleration);
+}
+
+// Kept out of the stack (Plan ~6.3 KiB, Trajectory ~4.9 KiB, Blocker ~11 KiB): the image's RAM budget is the
+// product's.
 pavise::Plan g_plan;
 pavise::Trajectory g_trajectory;
 pavise::GreedyChain g_chain;
 pavise::Planner g_planner;
 pavise::Replan g_replan;
 pavise::Replan g_replan_again;
+pavise::Blocker g_blocker;
 
 }  // namespace
 
@@ -168,6 +225,8 @@ const char* op_name(Op op) {
       return "check_table_integrity";
     case Op::kReplan:
       return "replan";
+    case Op::kBlockerUpdate:
+      return "blocker_update";
     case Op::kCount:
       break;
   }
@@ -432,6 +491,55 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
       measure_end(meter, Op::kReplan, static_cast<std::uint32_t>(2 * i + 1), t1, g_replan_again.work.motion.samples);
       r.add(st2);
       record_replan(r, g_replan_again);
+    }
+    finish(r);
+  }
+  if (wanted("blocker")) {
+    // Each recorded stream through a Blocker (default options) on the planner: every update's answer, the motion
+    // after each change, and the commanded state every kBlockerSampleStep from the throw's start. A grid instant
+    // t <= now is sampled just before the update at `now`: a change made at now splices in at now + the reaction
+    // latency or later, so that sample is what the arm executes (sample() serves only the current and the previous
+    // motion, so sampling the whole flight after the stream would not reach back that far).
+    begin("blocker");
+    Recorder r("blocker", dump_of("blocker"), &flip);
+    r.add(g_planner.setup(table));
+    r.add(g_blocker.setup(&g_planner));
+    std::uint32_t update_index = 0;
+    for (std::size_t s = 0; s < batch.stream_count; ++s) {  // bounded: batch size
+      r.item(s);
+      g_blocker.reset();
+      const std::uint32_t first = batch.stream_begin[s], last = batch.stream_begin[s + 1];
+      std::uint32_t k = 0;  // next grid instant k * kBlockerSampleStep
+      pavise::TrajectorySample q;
+      auto sample_up_to = [&](double t_end) {
+        for (; k < kMaxBlockerSamples; ++k) {  // bounded: kMaxBlockerSamples
+          const double t = static_cast<double>(k) * kBlockerSampleStep;
+          if (t > t_end) break;
+          record_sample(r, g_blocker.sample(t, &q), q);
+        }
+      };
+      double now = 0.0;
+      for (std::uint32_t i = first; i < last && i < batch.measurement_count; ++i) {  // bounded: batch size
+        const BatchMeasurement& b = batch.measurements[i];
+        const pavise::Measurement m = measurement_of(b);
+        now = b.now;
+        sample_up_to(now);
+        pavise::BlockerUpdate u;
+        const std::uint64_t t0 = measure_start(meter);
+        const pavise::Status st = g_blocker.update(m, now, &u);
+        measure_end(meter, Op::kBlockerUpdate, update_index++, t0, u.work.plans + u.work.replans);
+        r.add(st);
+        record_blocker_update(r, u);
+        if (!u.plan_changed) continue;
+        const pavise::BlockerMotion motion = g_blocker.current();
+        r.add(motion.motion.path != nullptr);
+        r.add(motion.start);
+        r.add(g_blocker.execution_time());
+        r.add(g_blocker.goal_joints());
+      }
+      r.add(g_blocker.replans());
+      r.add(static_cast<std::uint32_t>(g_blocker.phase()));
+      sample_up_to((now > g_blocker.execution_time() ? now : g_blocker.execution_time()) + kBlockerSampleTail);
     }
     finish(r);
   }

@@ -28,7 +28,7 @@ CPU_HZ = 480e6          # the target part's core clock (STM32H7-class Cortex-M7)
 CPI_RANGE = (0.5, 1.0, 2.0, 3.0)  # cycles per instruction, a stated range (not measured): dual issue at best;
                                   # flash wait states, FP divide/square root and cache misses at worst
 OPS = ("validate_table", "check_table_integrity", "predict_landing", "ik_selected", "table_lookup", "greedy_walk",
-       "time_path", "plan_block", "replan")
+       "time_path", "plan_block", "replan", "blocker_update")
 KIND = {0: "§IV protocol", 1: "aimed at an extra goal state", 2: "aimed at a longest-chain state"}
 
 
@@ -256,6 +256,16 @@ def check_instructions(a, image, meta, report):
                       f"calls: p50 {rp['p50']:,.0f}, p99 {rp['p99']:,.0f}, max {rp['max']:,.0f} instructions (call "
                       f"{rp['at']}, {rp['work']} motion-check samples); the most instructions per motion-check sample "
                       f"of any call (everything else included): {per_sample:,.0f}.")
+    if "blocker_update" in stats:
+        bu = stats["blocker_update"]
+        quiet = [x for x, _, w in bu["all"] if w == 0]  # no plan or replan: the filter and the landing estimate
+        busy = [x for x, _, w in bu["all"] if w > 0]
+        stats["blocker_quiet"] = {"max": max(quiet, default=0.0)}
+        report.append(f"blocker_update (Blocker::update on one measurement of a recorded stereo stream), "
+                      f"{len(bu['all'])} calls: p50 {bu['p50']:,.0f}, p99 {bu['p99']:,.0f}, max {bu['max']:,.0f} "
+                      f"instructions (update {bu['at']}, {bu['work']} plan/replan); the {len(quiet)} updates that ran "
+                      f"no plan or replan (filter + landing estimate alone): max {max(quiet, default=0.0):,.0f}; the "
+                      f"{len(busy)} that ran one: p50 {percentile(busy, 0.5) if busy else 0.0:,.0f}.")
     steps = [x / w for x, _, w in stats.get("greedy_walk", {}).get("all", []) if w > 0]
     if steps and bounds and all(k in stats for k in ("predict_landing", "ik_selected", "table_lookup", "time_path")):
         c, chain = bounds["candidates"], bounds["max_chain"]
@@ -279,7 +289,9 @@ def check_instructions(a, image, meta, report):
                             ("plan_block counted worst case", ("bound", "max")),
                             ("predict_landing max", ("predict_landing", "max")),
                             ("ik_selected max", ("ik_selected", "max")), ("replan p50", ("replan", "p50")),
-                            ("replan max", ("replan", "max"))):
+                            ("replan max", ("replan", "max")), ("blocker_update p50", ("blocker_update", "p50")),
+                            ("blocker_update max", ("blocker_update", "max")),
+                            ("blocker_update max without a plan or replan", ("blocker_quiet", "max"))):
         if op in stats:
             n = stats[op][key]
             report.append(f"| {name} | {n:,.0f} | " +

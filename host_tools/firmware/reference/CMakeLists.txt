@@ -4,8 +4,11 @@
 # which compiles the same batch_data.cpp into the image), or directly with -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON.
 include(PaviseWarnings)
 set(_fw ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_executable(pavise_fw_batch generate.cpp)
-target_include_directories(pavise_fw_batch PRIVATE ${_fw})
+# The blocker's measurement streams come from the host's stereo sensor model: its one source file (it needs only the
+# runtime's headers and the header-only hash.hpp), not the pavise_host library with its FCL/KDL dependencies.
+set(_host_lib ${PROJECT_SOURCE_DIR}/host_tools/lib)
+add_executable(pavise_fw_batch generate.cpp ${_host_lib}/stereo_sensor.cpp)
+target_include_directories(pavise_fw_batch PRIVATE ${_fw} ${_host_lib})
 target_link_libraries(pavise_fw_batch PRIVATE pavise::runtime pavise::tables)
 pavise_target_warnings(pavise_fw_batch)
 

@@ -43,7 +43,7 @@ add_custom_command(OUTPUT ${PAVISE_FUZZ_SEEDS}/stamp
 add_custom_target(fuzz_seeds ALL DEPENDS ${PAVISE_FUZZ_SEEDS}/stamp)
 
 # <target>: <inputs per ctest run> (about 15 s each on one core of the project's machine).
-set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000)
+set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:20000)
 foreach(_entry ${_fuzzers})
   string(REPLACE ":" ";" _parts ${_entry})
   list(GET _parts 0 _f)

@@ -1,7 +1,7 @@
 // Writes the fuzzers' seed corpus: throws of the paper's §IV protocol (as protocol parameters and as the exact
 // doubles of the same throws), throws aimed at the cap, configurations' poses for the IK, and the landing quartics
 // of the §IV throws. Deterministic (SplitMix64 from a fixed seed), so every build has the same seeds.
-//   fuzz_seed_corpus <out_dir>   ->  <out_dir>/{plan,landing,quartic,ik}/seed_NNNN
+//   fuzz_seed_corpus <out_dir>   ->  <out_dir>/{plan,landing,quartic,ik,replan,estimator}/seed_NNNN
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path out = argv[1];
   Writer plan(out / "plan"), landing(out / "landing"), quartic(out / "quartic"), ik(out / "ik");
+  Writer replan(out / "replan"), estimator(out / "estimator");
   SplitMix rng{0x5345454443524Full};
 
   for (int i = 0; i < kProtocolThrows; ++i) {
@@ -86,6 +87,21 @@ int main(int argc, char** argv) {
     raw.push_back(flags);
     plan.write(params);
     plan.write(raw);
+    // replan: the throw, flags 0 (its own motion, the object moved on), latency and splice fractions, a velocity
+    // change; estimator: the throw, noise, time step, 40 measurements of plain points.
+    Bytes rp(params.begin(), params.end() - 1);
+    rp.push_back(0u);
+    for (int k = 0; k < 5; ++k) put_u32(rp, static_cast<std::uint32_t>(rng.next() >> 32));
+    replan.write(rp);
+    Bytes es(params.begin(), params.end() - 1);
+    put_u32(es, static_cast<std::uint32_t>(rng.next() >> 32));
+    put_u32(es, 0x20000000u);  // a 6 ms step
+    es.push_back(38u);
+    for (int k = 0; k < 40; ++k) {
+      es.push_back(0u);
+      for (int c = 0; c < 3; ++c) put_u32(es, static_cast<std::uint32_t>(rng.next() >> 32));
+    }
+    estimator.write(es);
     landing.write(params);
     landing.write(raw);
     // Its landing quartic, raw (a[0] first), for the quartic fuzzer.
@@ -131,7 +147,7 @@ int main(int argc, char** argv) {
     put_double(raw, qv(2));
     ik.write(raw);
   }
-  std::printf("seed corpus in %s: plan %d, landing %d, quartic %d, ik %d files\n", out.c_str(), plan.count(),
-              landing.count(), quartic.count(), ik.count());
+  std::printf("seed corpus in %s: plan %d, landing %d, quartic %d, ik %d, replan %d, estimator %d files\n", out.c_str(),
+              plan.count(), landing.count(), quartic.count(), ik.count(), replan.count(), estimator.count());
   return 0;
 }

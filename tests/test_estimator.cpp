@@ -3,7 +3,7 @@
 // References, none sharing code with src/ballistic_filter.cpp:
 // - consistency: seeded true throws seen through a stereo-like noise model (range-squared depth noise, linear
 //   lateral noise, the covariance passed with each measurement); the mean NEES over N tracks must lie in the
-//   two-sided 95 % interval of chi2(6 N) / N (Wilson-Hilferty quantiles), at several times along the track;
+//   two-sided 99.9 % interval of chi2(6 N) / N (Wilson-Hilferty quantiles), at several times along the track;
 // - exactness: without process noise the filter's posterior is the weighted least-squares fit of a parabola with
 //   known gravity to all measurements, computed here in batch form (normal equations, Eigen LDLT);
 // - the landing: the normalised landing-time error and the tangent-plane NEES of the landing point over the same
@@ -47,7 +47,10 @@ double chi2_quantile(double n, double z) {
   const double c = 1.0 - a + z * std::sqrt(a);
   return n * c * c * c;
 }
-constexpr double kZ975 = 1.959963984540054;
+// Two-sided 99.9 % bounds: a run makes about twenty of these checks on seeded draws, and the draws differ between
+// targets (Eigen's NEON products fuse multiply-adds in the test's own noise generation, so one rejection-sampling
+// decision can shift every later draw): at 95 % a correct filter would fail somewhere about a third of the time.
+constexpr double kZBound = 3.290526731491926;  // the 0.9995 standard-normal quantile
 
 Vec3 truth_position(const ObjectState& s0, double t) {
   Vec3 p = s0.position + s0.velocity * t;
@@ -239,9 +242,9 @@ void nees_run(double q, std::uint64_t stream) {
   }
   auto check = [](const char* what, double total, std::size_t count) {
     const double n = static_cast<double>(count);
-    const double lo = chi2_quantile(6.0 * n, -kZ975) / n, hi = chi2_quantile(6.0 * n, kZ975) / n;
+    const double lo = chi2_quantile(6.0 * n, -kZBound) / n, hi = chi2_quantile(6.0 * n, kZBound) / n;
     const double mean = total / n;
-    std::printf("NEES %s: mean %.4f over %zu tracks (95 %% bounds [%.4f, %.4f])\n", what, mean, count, lo, hi);
+    std::printf("NEES %s: mean %.4f over %zu tracks (99.9 %% bounds [%.4f, %.4f])\n", what, mean, count, lo, hi);
     EXPECT_GT(mean, lo) << what;
     EXPECT_LT(mean, hi) << what;
   };
@@ -351,11 +354,11 @@ TEST(BallisticFilter, LandingUncertaintyIsConsistent) {
     }
     const double mean = sz[c] / n;
     const double var = (sz2[c] - n * mean * mean) / (n - 1.0);
-    const double vlo = chi2_quantile(n - 1.0, -kZ975) / (n - 1.0), vhi = chi2_quantile(n - 1.0, kZ975) / (n - 1.0);
-    const double tlo = chi2_quantile(2.0 * n, -kZ975) / n, thi = chi2_quantile(2.0 * n, kZ975) / n;
+    const double vlo = chi2_quantile(n - 1.0, -kZBound) / (n - 1.0), vhi = chi2_quantile(n - 1.0, kZBound) / (n - 1.0);
+    const double tlo = chi2_quantile(2.0 * n, -kZBound) / n, thi = chi2_quantile(2.0 * n, kZBound) / n;
     std::printf(
         "landing after %2d measurements (%zu tracks, mean sigma_t %.2f ms): time error / sigma: mean %+.4f, variance "
-        "%.4f (95 %% bounds [%.4f, %.4f]); tangent-plane NEES %.4f (bounds [%.4f, %.4f])\n",
+        "%.4f (99.9 %% bounds [%.4f, %.4f]); tangent-plane NEES %.4f (bounds [%.4f, %.4f])\n",
         kCheck[c], used[c], 1e3 * sigma[c] / n, mean, var, vlo, vhi, st[c] / n, tlo, thi);
     if (c < kFirstAsserted) continue;  // reported only: see kFirstAsserted
     EXPECT_GT(var, vlo) << kCheck[c];

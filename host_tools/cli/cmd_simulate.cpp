@@ -55,6 +55,8 @@ int run_simulate(SimulateOptions o) {
     s.markdown_path = o.markdown_path;
     s.json_path = o.json_path;
     s.plots_dir = o.plots_dir;
+    s.export_path = o.export_path;
+    s.export_throws = o.export_throws;
     s.quiet = o.quiet;
     return pavise_cli::run_simulate_stereo(s);
   }
@@ -150,8 +152,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--json", o->json_path, "write every throw's measurements as JSON");
   c->add_option("--plots", o->plots_dir,
                 "write the SVG plots (latency, execution; all homes and per table) into this directory");
-  c->add_option("--export", o->export_path, "write a replay file (JSON) for the 3D replay page");
-  c->add_option("--export-throws", o->export_throws, "planned throws per table in the replay file")
+  c->add_option("--export", o->export_path,
+                "write a replay file (JSON) for the 3D replay page (stereo: the blocker's replanned throws)");
+  c->add_option("--export-throws", o->export_throws,
+                "planned throws per table in the replay file (stereo: replanned throws)")
       ->check(CLI::Range(1, 1000));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   // The closed loop (docs/blocker.md, "Closed-loop evaluation").

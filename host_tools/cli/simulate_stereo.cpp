@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "replay_export.hpp"
 #include "svg_plot.hpp"
 
 namespace pavise_cli {
@@ -93,6 +94,7 @@ int run_simulate_stereo(const StereoSimulateOptions& in) {
   require_output_folder(o.markdown_path, "--markdown");
   require_output_folder(o.json_path, "--json");
   require_output_folder(o.export_measurements, "--export-measurements");
+  require_output_folder(o.export_path, "--export");
   if (!o.plots_dir.empty()) require_directory(o.plots_dir, "--plots");
   const pavise::Table* table = o.table.empty() ? &pavise::default_table() : pavise::find_table(o.table.c_str());
   if (table == nullptr) {
@@ -100,7 +102,8 @@ int run_simulate_stereo(const StereoSimulateOptions& in) {
     return 2;
   }
   o.loop.progress = !o.quiet;
-  o.loop.record_estimates = !o.plots_dir.empty();
+  o.loop.record_estimates = !o.plots_dir.empty() || !o.export_path.empty();
+  o.loop.keep_chains = !o.export_path.empty();
   if (!o.export_measurements.empty()) {
     // One throw's measurement stream, as `pavise track` reads it.
     if (o.export_throw >= o.loop.throws) throw std::runtime_error("--export-throw must be below --throws");
@@ -168,6 +171,18 @@ int run_simulate_stereo(const StereoSimulateOptions& in) {
   std::printf("%s\n(%.1f s)\n", md.c_str(), seconds);
   if (!o.markdown_path.empty()) write_text(o.markdown_path, md);
   if (!o.json_path.empty()) write_text(o.json_path, outcomes_json(r).dump(1) + "\n");
+  if (!o.export_path.empty()) {
+    // The replay page's file: the blocker's throws that replanned at least once (the predicted landing moving, the
+    // shield changing course), the first export_throws of them.
+    std::vector<pavise_host::ReplayClosedLoopThrow> replay;
+    for (const pavise_host::ClosedLoopThrow& t : r) {
+      if (replay.size() >= o.export_throws) break;
+      if (t.on_cap && t.policy[static_cast<int>(pavise_host::Policy::kBlocker)].replans > 0)
+        replay.push_back(pavise_host::ReplayClosedLoopThrow{table, &t});
+    }
+    write_text(o.export_path, pavise_host::replay_closed_loop_json(replay, 0.01, table).dump() + "\n");
+    std::printf("replay file: %s (%zu of the blocker's replanned throws)\n", o.export_path.c_str(), replay.size());
+  }
   if (!o.plots_dir.empty()) {
     const std::string p1 = o.plots_dir + "/closed_loop_landing_error.svg";
     write_text(p1, landing_error_svg(r));

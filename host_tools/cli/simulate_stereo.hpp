@@ -15,6 +15,8 @@ struct StereoSimulateOptions {
   std::string markdown_path, json_path, plots_dir;
   std::string export_measurements;  //!< JSON lines of one throw's measurement stream
   std::size_t export_throw = 0;     //!< index of that throw in the seeded sequence
+  std::string export_path;          //!< replay file (JSON) of the blocker's first export_throws replanned throws
+  std::size_t export_throws = 3;
   bool quiet = false;
 };
 

@@ -247,6 +247,7 @@ ClosedLoopThrow run_closed_loop_throw(const pavise::Planner& planner, const Coll
       blocker->update(m.measurement, m.arrival_time, &u);
       if (u.action == pavise::BlockerAction::kStarted || (first_plan && u.action == pavise::BlockerAction::kPlanFailed))
         r.policy[3].status = u.plan_status;
+      if (u.action == pavise::BlockerAction::kReplanned) r.replan_times.push_back(m.arrival_time);
       if (u.plan_changed) {
         first_plan = false;
         const pavise::BlockerMotion bm = blocker->current();
@@ -269,6 +270,14 @@ ClosedLoopThrow run_closed_loop_throw(const pavise::Planner& planner, const Coll
         e.sigma = std::sqrt(std::fmax(0.0, u.landing.point_covariance.trace()));
         e.time_error = u.landing.time - truth.time;
         e.time_std = u.landing.time_std;
+        e.point = u.landing.point;
+        const Eigen::SelfAdjointEigenSolver<pavise::Mat2> es(u.landing.tangent_covariance);
+        for (int k = 0; k < 2; ++k) {
+          const int i = 1 - k;  // eigenvalues ascending: the major axis first
+          const Eigen::Vector2d d = es.eigenvectors().col(i);
+          e.axes[k] = std::sqrt(std::fmax(0.0, es.eigenvalues()(i))) *
+                      (d(0) * u.landing.tangent_u + d(1) * u.landing.tangent_v);
+        }
         r.estimates.push_back(e);
       }
     }

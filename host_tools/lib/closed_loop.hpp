@@ -86,11 +86,15 @@ struct PolicyOutcome {
 
 //! One update of the blocker: its landing estimate against the truth (for the landing-error plot).
 struct EstimateSample {
-  double now = 0.0;                         //!< [s] absolute
-  double time_to_impact = 0.0;              //!< [s] true arrival - now
-  double error = 0.0;                       //!< [m] |estimated landing point - true landing point|
-  double sigma = 0.0;                       //!< [m] sqrt(trace(point_covariance)): the predicted RMS of that error
-  double time_error = 0.0, time_std = 0.0;  //!< [s]
+  double now = 0.0;                           //!< [s] absolute
+  double time_to_impact = 0.0;                //!< [s] true arrival - now
+  double error = 0.0;                         //!< [m] |estimated landing point - true landing point|
+  double sigma = 0.0;                         //!< [m] sqrt(trace(point_covariance)): the predicted RMS of that error
+  double time_error = 0.0, time_std = 0.0;    //!< [s]
+  pavise::Vec3 point = pavise::Vec3::Zero();  //!< [m] the estimated landing point
+  //! [m] the 1-sigma semi-axes of the landing point's tangent-plane ellipse (major first): the eigenvectors of
+  //! LandingEstimate::tangent_covariance in (tangent_u, tangent_v), scaled by the square roots of its eigenvalues
+  std::array<pavise::Vec3, 2> axes{{pavise::Vec3::Zero(), pavise::Vec3::Zero()}};
 };
 
 struct ClosedLoopThrow {
@@ -102,6 +106,7 @@ struct ClosedLoopThrow {
   double detection_time = 0.0;   //!< [s] capture time of the first one
   std::array<PolicyOutcome, kPolicyCount> policy{};
   std::vector<EstimateSample> estimates;  //!< the blocker's updates with a covariance (record_estimates)
+  std::vector<double> replan_times;       //!< [s] absolute: the updates whose action was kReplanned
   ExecutedChain blocker_chain;            //!< kept only with keep_chains
 };
 

@@ -219,7 +219,10 @@ json replay_body_json(const std::string& urdf_path) {
   return body;
 }
 
-nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt, const pavise::Table* empty_table) {
+namespace {
+
+// The document without throws: surface, robot, the tables in `used` (or `empty_table` when none).
+json document_json(const std::vector<const pavise::Table*>& used, double dt, const pavise::Table* empty_table) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::runtime_error("replay: dt must be positive");
   json j;
   j["schema"] = "pavise-replay";
@@ -238,22 +241,170 @@ nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt, co
   j["robot"] = robot;
 
   json tables = json::object();
-  for (const ReplayThrow& r : throws)
-    if (r.table != nullptr && !tables.contains(r.table->name)) tables[r.table->name] = table_json(*r.table);
-  if (throws.empty()) {
+  for (const pavise::Table* t : used)
+    if (t != nullptr && !tables.contains(t->name)) tables[t->name] = table_json(*t);
+  if (used.empty()) {
     // Still a drawable document: the surface and home of the table the caller names.
     if (empty_table != nullptr) tables[empty_table->name] = table_json(*empty_table);
   }
   j["tables"] = tables;
-  const std::string first = throws.empty() ? (tables.empty() ? std::string() : tables.begin().key())
-                                           : std::string(throws.front().table->name);
+  const std::string first =
+      used.empty() ? (tables.empty() ? std::string() : tables.begin().key()) : std::string(used.front()->name);
   j["surface"] = first.empty() ? json(nullptr) : tables[first]["surface"];
   j["default_table"] = first;
-
   j["throws"] = json::array();
+  return j;
+}
+
+json pose_json(const pavise::Pose& d) {
+  return {{"p", array_of(d.position)}, {"normal", array_of(pavise::shield_normal(d))}};
+}
+
+json closed_loop_throw_json(const pavise::Table& table, const ClosedLoopThrow& r, double dt) {
+  const PolicyOutcome& b = r.policy[static_cast<int>(Policy::kBlocker)];
+  const ExecutedChain& chain = r.blocker_chain;
+  const Throw& th = r.th;
+  json j;
+  j["table"] = table.name;
+  j["perception"] = "stereo";
+  j["policy"] = policy_name(Policy::kBlocker);
+  j["status"] = pavise::status_name(b.status);
+  j["message"] = pavise::to_string(b.status);
+  j["index"] = th.index;
+  j["throw"] = {{"p0", array_of(th.start.position)},
+                {"v0", array_of(th.start.velocity)},
+                {"azimuth", rounded(th.azimuth)},
+                {"speed", rounded(th.speed)},
+                {"height", rounded(th.height)},
+                {"pitch", rounded(th.pitch)},
+                {"aimed_point", array_of(th.aimed_point)},
+                {"aimed_time", rounded(th.aimed_time)}};
+  const pavise::LandingPrediction truth = pavise::predict_landing(th.start, pavise::default_surface());
+  if (truth.has_landing) {
+    j["landing"] = {{"t", rounded(truth.time)},
+                    {"p", array_of(truth.point)},
+                    {"v", array_of(truth.velocity)},
+                    {"on_cap", truth.on_cap},
+                    {"angle", rounded(truth.angle)}};
+  } else {
+    j["landing"] = nullptr;
+  }
+  const bool moved = chain.moved();
+  const double execution = moved ? chain.end_time() : 0.0;
+  j["has_plan"] = moved;
+  j["in_time"] = b.in_time;
+  j["blocked"] = b.blocked;
+  j["crossing_distance"] = std::isfinite(b.crossing_distance) ? json(rounded(b.crossing_distance)) : json(nullptr);
+  j["detection_time"] = rounded(r.detection_time);
+  j["arrival_time"] = rounded(r.arrival);
+  j["execution_time"] = moved ? json(rounded(execution)) : json(nullptr);
+  j["margin"] = moved ? json(rounded(r.arrival - execution)) : json(nullptr);
+  j["plan_us"] = nullptr;
+  j["dt"] = dt;
+
+  auto shield_at = [&](double t, pavise::JointVector* q, pavise::ArmPoses* poses) {
+    pavise::TrajectorySample s;
+    if (chain.sample(t, &s) != pavise::Status::kOk || pavise::arm_poses(s.position, poses) != pavise::Status::kOk)
+      throw std::runtime_error("replay: the executed chain cannot be sampled");
+    if (q != nullptr) *q = s.position;
+  };
+  j["goal"] = nullptr;
+  if (moved) {
+    pavise::JointVector q;
+    pavise::ArmPoses poses;
+    shield_at(execution, &q, &poses);
+    json g = pose_json(poses[pavise::ArmFrame::kShield]);
+    g["joints"] = array_of(q);
+    j["goal"] = g;
+  }
+  json motions = json::array();
+  for (const ExecutedMotion& m : chain.motions) {
+    // The motion's own end (not the chain's state then: a later motion may be in force by that time).
+    pavise::TrajectorySample end;
+    pavise::ArmPoses poses;
+    if (pavise::sample(m.motion(), m.duration(), &end) != pavise::Status::kOk ||
+        pavise::arm_poses(end.position, &poses) != pavise::Status::kOk)
+      throw std::runtime_error("replay: an executed motion cannot be sampled");
+    motions.push_back({{"start", rounded(m.start)},
+                       {"kind", m.is_plan ? "plan" : "transition"},
+                       {"goal", pose_json(poses[pavise::ArmFrame::kShield])}});
+  }
+  j["motions"] = motions;
+  json replans = json::array();
+  for (std::size_t k = 0; k < r.replan_times.size(); ++k)
+    replans.push_back({{"k", k + 1}, {"t", rounded(r.replan_times[k])}});
+  j["replans"] = replans;
+  json estimates = json::array();
+  for (const EstimateSample& e : r.estimates) {
+    json axes = json::array();
+    append(axes, e.axes[0]);
+    append(axes, e.axes[1]);
+    estimates.push_back({{"t", rounded(e.now)},
+                         {"p", array_of(e.point)},
+                         {"std", rounded(e.axes[0].norm())},
+                         {"sigma", rounded(e.sigma)},
+                         {"axes", axes},
+                         {"time", rounded(r.arrival + e.time_error)},
+                         {"time_std", rounded(e.time_std)}});
+  }
+  j["estimates"] = estimates;
+
+  // The true object's path (the same sampling as a planned throw's).
+  const double t_end = std::max(truth.has_landing ? r.arrival : 0.0, execution) + kReplayTail;
+  json object = json::array();
+  const long n_object = static_cast<long>(std::ceil(t_end / dt));
+  for (long k = 0; k <= n_object; ++k)
+    object.push_back(array_of(object_position(th.start, static_cast<double>(k) * dt)));
+  j["object"] = object;
+
+  // The executed chain every dt over [0, execution_time] (home at rest before the first motion), the last sample
+  // exactly at execution_time: the planned throws' convention, so the page plays both alike.
+  json arm = json::array(), shield = json::array(), joints = json::array();
+  if (moved) {
+    const long n_arm = static_cast<long>(std::ceil(execution / dt - 1e-9));
+    for (long k = 0; k <= n_arm; ++k) {
+      const double t = std::min(static_cast<double>(k) * dt, execution);
+      pavise::JointVector q;
+      pavise::ArmPoses poses;
+      shield_at(t, &q, &poses);
+      arm.push_back(frame_origins(poses));
+      const pavise::Pose& d = poses[pavise::ArmFrame::kShield];
+      json c = json::array();
+      append(c, d.position);
+      append(c, pavise::shield_normal(d));
+      shield.push_back(c);
+      joints.push_back(array_of(q));
+    }
+  }
+  j["arm"] = arm;
+  j["shield"] = shield;
+  j["joints"] = joints;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt, const pavise::Table* empty_table) {
+  std::vector<const pavise::Table*> used;
+  for (const ReplayThrow& r : throws)
+    if (r.table != nullptr) used.push_back(r.table);
+  json j = document_json(used, dt, empty_table);
   for (const ReplayThrow& r : throws) {
     if (r.table == nullptr) continue;
     j["throws"].push_back(throw_json(r, dt));
+  }
+  return j;
+}
+
+nlohmann::json replay_closed_loop_json(const std::vector<ReplayClosedLoopThrow>& throws, double dt,
+                                       const pavise::Table* empty_table) {
+  std::vector<const pavise::Table*> used;
+  for (const ReplayClosedLoopThrow& r : throws)
+    if (r.table != nullptr && r.run != nullptr) used.push_back(r.table);
+  json j = document_json(used, dt, empty_table);
+  for (const ReplayClosedLoopThrow& r : throws) {
+    if (r.table == nullptr || r.run == nullptr) continue;
+    j["throws"].push_back(closed_loop_throw_json(*r.table, *r.run, dt));
   }
   return j;
 }

@@ -15,6 +15,16 @@
 //            goal {p, normal, joints}, dt, object [[x,y,z] at t = k dt, k = 0 .. until max(arrival, execution) + 0.3],
 //            arm [[27 numbers: the 9 frame origins] at t = k dt over [0, execution_time], last sample at
 //            execution_time], shield [[centre x,y,z, normal x,y,z] per arm sample]}]
+//
+// Closed-loop throws (`pavise simulate --perception stereo --export FILE`: the Blocker's executed chain) are the
+// same throw objects with perception "stereo", policy "blocker", and: landing = the TRUE landing; arrival_time = the
+// true arrival; execution_time = when the executed chain has the shield at its last goal at rest (null: never
+// moved); goal = that last goal; status/message = the first plan's; plan_us null; object = the true path; arm, shield
+// and joints ([[7 joints]]) sampled from the executed chain (home at rest before its first motion) every dt over
+// [0, execution_time]; blocked, crossing_distance, detection_time; motions [{start, kind "plan"|"transition", goal
+// {p, normal}}] (the shield pose at each motion's end); replans [{k (1-based), t}] (the updates that replanned);
+// estimates [{t (the update), p (predicted landing point), std (larger tangent-plane std), sigma (sqrt trace of the
+// point covariance), axes [6: the two 1-sigma semi-axes of the tangent-plane ellipse], time, time_std}].
 #include <pavise/planner.hpp>
 #include <pavise/table.hpp>
 
@@ -23,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "throws.hpp"
 
 namespace pavise_host {
@@ -45,6 +56,18 @@ struct ReplayThrow {
 //! or dt is not positive. With no throws, the document still draws the surface and home of `empty_table` (if given).
 nlohmann::json replay_json(const std::vector<ReplayThrow>& throws, double dt = 0.01,
                            const pavise::Table* empty_table = nullptr);
+
+//! One closed-loop throw to replay: the table and the run (kept with ClosedLoopOptions::keep_chains and
+//! record_estimates).
+struct ReplayClosedLoopThrow {
+  const pavise::Table* table = nullptr;
+  const ClosedLoopThrow* run = nullptr;
+};
+
+//! The export document of closed-loop throws (same schema and version as replay_json, the extra fields above).
+//! Throws std::runtime_error if the URDF cannot be read, dt is not positive or a chain cannot be sampled.
+nlohmann::json replay_closed_loop_json(const std::vector<ReplayClosedLoopThrow>& throws, double dt = 0.01,
+                                       const pavise::Table* empty_table = nullptr);
 
 //! The static robot body (see above) from a URDF (empty path: default_urdf_path()). Throws std::runtime_error if
 //! the file cannot be parsed.

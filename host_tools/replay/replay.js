@@ -1,5 +1,7 @@
 // The replay page's script (inlined by build.mjs). World frame: the robot's base_footprint (x forward, y left, z up),
-// metres and seconds, exactly as in the export. URL parameters: ?throw=K (0-based) &t=SECONDS (starts paused there).
+// metres and seconds, exactly as in the export. Closed-loop (perception "stereo") throws also draw the predicted
+// landing of the latest update with its 1-sigma ellipse, the goal of the motion in force, and the replans in the
+// overlay; data-predicted / data-replans-shown on <body> say what is drawn (for the test). URL parameters: ?throw=K (0-based) &t=SECONDS (starts paused there).
 import * as THREE from 'three';
 
 const overlay = document.getElementById('overlay');
@@ -135,6 +137,15 @@ scene.add(object);
 const landingMark = new THREE.Mesh(new THREE.SphereGeometry(0.018, 16, 12), new THREE.MeshBasicMaterial({ color: 0xffe66d }));
 scene.add(landingMark);
 let pathLine = null, pastLine = null;
+// Closed-loop (stereo) throws: the blocker's predicted landing at the latest update, with its 1-sigma tangent-plane
+// ellipse (a unit circle mapped by the matrix [axis1 axis2 normal | p]).
+const predictedMark = new THREE.Mesh(new THREE.SphereGeometry(0.022, 16, 12), new THREE.MeshBasicMaterial({ color: 0x4cc9f0 }));
+scene.add(predictedMark);
+const ellipse = new THREE.Mesh(new THREE.CircleGeometry(1, 48), new THREE.MeshBasicMaterial({
+  color: 0x4cc9f0, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+ellipse.matrixAutoUpdate = false;
+scene.add(ellipse);
+predictedMark.visible = ellipse.visible = false;
 
 function orientDisc(mesh, centre, normal) {
   mesh.position.copy(centre);
@@ -185,6 +196,30 @@ function lerpSamples(samples, times, time, width) {
   return out;
 }
 
+const isStereo = (th) => th.perception === 'stereo' && Array.isArray(th.estimates);
+
+// The last entry of `list` (sorted by `key`) at or before `time`, or null.
+function lastAtOrBefore(list, time, key) {
+  let lo = 0, hi = list.length;  // first index with key > time
+  while (lo < hi) { const mid = (lo + hi) >> 1; if (list[mid][key] <= time) lo = mid + 1; else hi = mid; }
+  return lo > 0 ? list[lo - 1] : null;
+}
+
+// The predicted landing at time `time` (the latest update's estimate): marker and ellipse; sets data-predicted.
+function placePrediction(time) {
+  const e = isStereo(current) ? lastAtOrBefore(current.estimates, time, 't') : null;
+  predictedMark.visible = ellipse.visible = !!e;
+  document.body.dataset.predicted = e ? e.p.join(',') : '';
+  if (!e) return;
+  const p = v3(e.p), a1 = v3(e.axes, 0), a2 = v3(e.axes, 3);
+  predictedMark.position.copy(p);
+  const n = new THREE.Vector3().crossVectors(a1, a2);
+  if (n.lengthSq() < 1e-16) { ellipse.visible = false; return; }
+  n.normalize().multiplyScalar(1e-3);  // the circle is flat: any small third column keeps the matrix invertible
+  ellipse.matrix.makeBasis(a1, a2, n).setPosition(p);
+  ellipse.matrixWorldNeedsUpdate = true;
+}
+
 function selectThrow(i) {
   current = throws[i];
   current.armTimes = armTimes(current);
@@ -201,6 +236,7 @@ function selectThrow(i) {
   if (current.landing) landingMark.position.copy(v3(current.landing.p));
   goalDisc.visible = !!current.goal;
   if (current.goal) orientDisc(goalDisc, v3(current.goal.p), v3(current.goal.normal));
+  if (!isStereo(current)) predictedMark.visible = ellipse.visible = false;
   select.value = String(i);
   setTime(0);
 }
@@ -217,6 +253,14 @@ function setTime(time) {
   else if (table.home && table.home.shield) orientDisc(shield, v3(table.home.shield.p), v3(table.home.shield.normal));
   const o = lerpSamples(current.object, current.objectTimes, t, 3);
   if (o) object.position.copy(v3(o));
+  if (isStereo(current)) {
+    placePrediction(t);
+    // The goal of the motion in force: it moves at every replan (the shield changing course).
+    const m = lastAtOrBefore(current.motions || [], t, 'start');
+    goalDisc.visible = !!m;
+    if (m) orientDisc(goalDisc, v3(m.goal.p), v3(m.goal.normal));
+    document.body.dataset.replansShown = String(current.replans.filter((r) => r.t <= t).length);
+  }
   pastLine.geometry.setDrawRange(0, Math.min(current.object.length, Math.floor(t / current.dt) + 1));
   slider.value = String(T > 0 ? Math.round((1000 * t) / T) : 0);
   tlabel.textContent = `t = ${t.toFixed(3)} s`;
@@ -232,6 +276,26 @@ function updateOverlay() {
     : `<span class="late">no plan</span>`;
   const armState = exec === null ? 'no motion' : (t >= exec ? 'shield at goal' : 'shield moving');
   const objState = t >= arr ? 'object has reached the surface' : 'object in flight';
+  if (isStereo(th)) {
+    const e = lastAtOrBefore(th.estimates, t, 't');
+    const first = th.motions && th.motions.length ? th.motions[0].start : null;
+    const replans = th.replans.map((r) => (r.t <= t ? `<span class="ok">replan ${r.k} at t = ${fmt(r.t)} s</span>`
+                                                    : `replan ${r.k} at t = ${fmt(r.t)} s`)).join('\n');
+    const moving = first === null ? 'no motion' : (t < first ? 'arm at home' : armState);
+    overlay.innerHTML =
+      `<b>throw ${i + 1} / ${throws.length}</b> (sequence #${th.index}) on table ${th.table}: stereo closed loop, ` +
+      `blocker\n` +
+      `${th.blocked ? '<span class="ok">blocked</span>' : '<span class="late">not blocked</span>'}, ` +
+      `${th.in_time ? '<span class="ok">in time</span>' : '<span class="late">not in time</span>'}; ` +
+      `${th.replans.length} replan(s); first plan: ${th.status}\n` +
+      `detected at ${fmt(th.detection_time)} s, arm starts at ${fmt(first)} s, object arrives at ${fmt(arr)} s, ` +
+      `shield at its last goal at ${fmt(exec)} s\n` +
+      (e ? `predicted landing (update at ${fmt(e.t)} s): [${e.p.map(fmt).join(', ')}] m, std ${fmt(e.std)} m`
+         : 'no landing estimate yet') + '\n' +
+      `${replans}\n` +
+      `t = ${t.toFixed(3)} s: ${moving}, ${objState}`;
+    return;
+  }
   overlay.innerHTML =
     `<b>throw ${i + 1} / ${throws.length}</b> (sequence #${th.index}) on table ${th.table}\n` +
     `status: ${th.status} (${th.message}) - ${verdict}\n` +
@@ -243,7 +307,8 @@ function updateOverlay() {
 throws.forEach((th, i) => {
   const opt = document.createElement('option');
   opt.value = String(i);
-  opt.textContent = `#${i + 1} ${th.table} ${th.status}`;
+  opt.textContent = isStereo(th) ? `#${i + 1} ${th.table} stereo, ${th.replans.length} replan(s)`
+                                 : `#${i + 1} ${th.table} ${th.status}`;
   select.appendChild(opt);
 });
 select.addEventListener('change', () => selectThrow(Number(select.value)));
@@ -291,7 +356,7 @@ if (throws.length === 0) {
     if (table.home.origins && table.home.origins.length === 27) placeArm(table.home.origins);
     if (table.home.shield) orientDisc(shield, v3(table.home.shield.p), v3(table.home.shield.normal));
   }
-  object.visible = landingMark.visible = goalDisc.visible = false;
+  object.visible = landingMark.visible = goalDisc.visible = predictedMark.visible = ellipse.visible = false;
   overlay.textContent = 'this replay file holds no throws';
   playing = false;
   playButton.textContent = 'play';

@@ -4,7 +4,8 @@
 //  (2) the screenshot's 3D area is not blank: many distinct colours, a decent share of pixels away from the
 //      background colour, and shield-orange pixels present.
 // Then the check is shown to fail: a page built from an export with no throws fails (1), a page whose three.js is
-// broken fails (1) and (2).
+// broken fails (1) and (2). Last, a closed-loop export (`pavise simulate --perception stereo --export`): its data
+// (estimates, replans, executed chain, true path) and the page's moving landing marker.
 //
 // node tests/host/test_replay_page.mjs --pavise BIN --replay host_tools/replay --work DIR [--chromium /usr/bin/chromium]
 import { spawnSync } from 'node:child_process';
@@ -115,7 +116,7 @@ function openPage(html, query, png) {
     `file://${html}${query}`]);
   const title = (/<title>([^<]*)<\/title>/.exec(r.stdout) || [])[1] || '';
   const body = (/<body([^>]*)>/.exec(r.stdout) || [])[1] || '';
-  return { title, rendered: /data-rendered="1"/.test(body), error: (/data-error="([^"]*)"/.exec(body) || [])[1],
+  return { title, body, rendered: /data-rendered="1"/.test(body), error: (/data-error="([^"]*)"/.exec(body) || [])[1],
            png: existsSync(png) ? png : null, status: r.status, stderr: r.stderr };
 }
 const pageOk = (p, throws) => p.rendered && !p.error && p.title === `pavise replay: rendered ${throws} throws`;
@@ -186,6 +187,79 @@ const bs = broken.png ? screenshotStats(broken.png) : null;
 check(!pageOk(broken, doc.throws.length), `negative: broken script is rejected by the page check (title "${broken.title}")`);
 check(bs !== null && !screenshotOk(bs), `negative: broken script is rejected by the screenshot check` +
       (bs ? ` (${bs.distinct} colours, ${(100 * bs.away).toFixed(1)} % off the background, ${bs.orange} shield pixels)` : ''));
+
+// ---- a closed-loop (stereo) export: the blocker's replanned throws ----------------------------------------------
+// The data the page embeds (read back from the built HTML) is checked against the stereo export and against the
+// throw's own physics; then the page, opened at two instants, must draw the predicted landing of the latest update
+// (computed here from the estimates, independently of replay.js) and count the replans passed.
+const stereoExport = join(work, 'stereo.json');
+const ssim = run(args.pavise, ['simulate', '--perception', 'stereo', '--throws', '6', '--detection-range', '30',
+                               '--quiet', '--export', stereoExport, '--export-throws', '2']);
+if (ssim.status !== 0) die(`pavise simulate --perception stereo failed (${ssim.status}):\n${ssim.stdout}${ssim.stderr}`);
+const stereoHtml = join(work, 'stereo.html');
+build(stereoExport, stereoHtml);
+const embedded = /<script type="application\/json" id="replay-data">([\s\S]*?)<\/script>/.exec(readFileSync(stereoHtml, 'utf8'));
+if (!embedded) die('cannot find the replay data in the stereo page');
+const sdoc = JSON.parse(embedded[1]);
+check(JSON.stringify(sdoc) === JSON.stringify(JSON.parse(readFileSync(stereoExport, 'utf8'))),
+      'stereo page: embeds the export unchanged');
+check(sdoc.schema === 'pavise-replay' && sdoc.version === 1 && sdoc.throws.length === 2,
+      `stereo export: ${sdoc.throws.length} throws (--export-throws 2)`);
+const increasing = (a) => a.every((x, k) => k === 0 || x > a[k - 1]);
+const near = (a, b, tol) => a.length === b.length && a.every((x, k) => Math.abs(x - b[k]) <= tol);
+for (const [n, st] of sdoc.throws.entries()) {
+  const tag = `stereo throw ${n} (#${st.index})`;
+  const home = sdoc.tables[st.table].home;
+  check(st.perception === 'stereo' && st.policy === 'blocker' && st.replans.length >= 1 &&
+        st.motions.length === st.replans.length + 1 && st.motions[0].kind === 'plan' &&
+        st.motions.slice(1).every((m) => m.kind === 'transition'),
+        `${tag}: ${st.replans.length} replans, ${st.motions.length} motions (one plan, then transitions)`);
+  const et = st.estimates.map((e) => e.t), rt = st.replans.map((r) => r.t), mt = st.motions.map((m) => m.start);
+  check(st.estimates.length > 10 && increasing(et) && increasing(rt) && increasing(mt) &&
+        st.replans.every((r, k) => r.k === k + 1 && et.includes(r.t)) && et[0] >= st.detection_time &&
+        rt[rt.length - 1] < st.arrival_time,
+        `${tag}: ${st.estimates.length} estimates and the replans at increasing update times within the flight`);
+  check(st.estimates.every((e) => e.p.length === 3 && e.axes.length === 6 && e.std >= 0 && e.sigma >= e.std - 1e-5 &&
+        Math.abs(Math.hypot(e.axes[0], e.axes[1], e.axes[2]) - e.std) < 2e-5),
+        `${tag}: each estimate has a point, its ellipse axes, std <= sqrt(trace)`);
+  // The predicted landing lies on the surface's sphere and moves over the throw.
+  const c = sdoc.tables[st.table].surface.centre, R = sdoc.tables[st.table].surface.radius;
+  check(st.estimates.every((e) => Math.abs(gap(e.p, c) - R) < 1e-3), `${tag}: predicted landings on the sphere`);
+  const moved = Math.max(...st.estimates.map((e) => gap(e.p, st.estimates[0].p)));
+  check(moved > 0.04, `${tag}: the predicted landing moves ${(100 * moved).toFixed(1)} cm over the throw`);
+  // The executed chain: home at rest until the first motion, every dt to execution_time, the goal changing course.
+  check(st.arm.length === st.joints.length && st.arm.length === st.shield.length && st.joints.every((q) => q.length === 7) &&
+        Math.abs((st.arm.length - 1) * st.dt - st.execution_time) <= st.dt + 1e-9,
+        `${tag}: ${st.arm.length} executed samples every ${st.dt} s over [0, ${st.execution_time}] s`);
+  const atHome = st.joints.filter((q, k) => k * st.dt < mt[0] - 1e-9);
+  check(atHome.length > 0 && atHome.every((q) => near(q, home.joints, 1e-6)) &&
+        st.arm.slice(0, atHome.length).every((o) => near(o, home.origins, 1e-4)),
+        `${tag}: at home for the ${atHome.length} samples before the first motion (t = ${mt[0]} s)`);
+  const g = st.motions.map((m) => m.goal.p), course = Math.max(...g.map((p) => gap(p, g[0])));
+  check(course > 0.05 && gap(st.shield[st.shield.length - 1], st.goal.p) < 1e-3 &&
+        gap(st.motions[st.motions.length - 1].goal.p, st.goal.p) < 1e-3,
+        `${tag}: the shield changes course (goals up to ${(100 * course).toFixed(1)} cm apart), ends at the last goal`);
+  check(st.object.every((o, k) => gap(o, flight(st, k * st.dt)) < 1e-4) &&
+        gap(flight(st, st.arrival_time), st.landing.p) < 1e-3, `${tag}: the true path on the parabola to the true landing`);
+}
+const st0 = sdoc.throws[0];
+const tEarly = st0.estimates[0].t, tLate = st0.replans[st0.replans.length - 1].t + 1e-3;
+const expected = (time) => st0.estimates.filter((e) => e.t <= time).pop().p.join(',');
+const early = openPage(stereoHtml, `?throw=0&t=${tEarly}`, join(work, 'stereo_early.png'));
+const late = openPage(stereoHtml, `?throw=0&t=${tLate}`, join(work, 'stereo_late.png'));
+const attr = (p, name) => (new RegExp(`data-${name}="([^"]*)"`).exec(p.body) || [])[1];
+check(pageOk(early, sdoc.throws.length) && pageOk(late, sdoc.throws.length),
+      `stereo page reports rendering (titles "${early.title}", "${late.title}")`);
+check(attr(early, 'predicted') === expected(tEarly) && attr(late, 'predicted') === expected(tLate) &&
+      attr(early, 'predicted') !== attr(late, 'predicted'),
+      `stereo page: the landing marker moves (${attr(early, 'predicted')} at ${tEarly} s, ` +
+      `${attr(late, 'predicted')} at ${tLate.toFixed(3)} s)`);
+check(attr(early, 'replans-shown') === String(st0.replans.filter((r) => r.t <= tEarly).length) &&
+      attr(late, 'replans-shown') === String(st0.replans.length),
+      `stereo page: replans passed ${attr(early, 'replans-shown')} then ${attr(late, 'replans-shown')}`);
+const ls = late.png ? screenshotStats(late.png) : null;
+check(ls !== null && screenshotOk(ls), `stereo screenshot not blank` +
+      (ls ? ` (${ls.distinct} colours, ${ls.orange} shield pixels)` : ''));
 
 if (failures > 0) die(`${failures} check(s) failed`);
 console.log('test_replay_page: all checks passed');

@@ -44,9 +44,11 @@ add_custom_target(fuzz_seeds ALL DEPENDS ${PAVISE_FUZZ_SEEDS}/stamp)
 
 # <target>: <inputs per ctest run> (about 15 s each on one core of the project's machine).
 set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:20000)
+set(_fuzz_names)
 foreach(_entry ${_fuzzers})
   string(REPLACE ":" ";" _parts ${_entry})
   list(GET _parts 0 _f)
+  list(APPEND _fuzz_names ${_f})
   list(GET _parts 1 _runs)
   add_executable(fuzz_${_f} fuzz_${_f}.cpp)
   target_link_libraries(fuzz_${_f} PRIVATE pavise_runtime_fuzz pavise::tables)
@@ -73,6 +75,8 @@ foreach(_entry ${_fuzzers})
 endforeach()
 
 if(PAVISE_FUZZ_COVERAGE)
+  string(REPLACE ";" "," _fuzz_list "${_fuzz_names}")
+  list(TRANSFORM _fuzz_names APPEND _cov OUTPUT_VARIABLE _cov_targets)
   find_program(PAVISE_LLVM_PROFDATA NAMES llvm-profdata-14 llvm-profdata REQUIRED)
   find_program(PAVISE_LLVM_COV NAMES llvm-cov-14 llvm-cov REQUIRED)
   # Corpus directories to replay: the seeds, plus PAVISE_FUZZ_CORPUS_ROOT/<target> if given (a long run's corpus).
@@ -80,9 +84,9 @@ if(PAVISE_FUZZ_COVERAGE)
   add_custom_target(fuzz_coverage_report
     COMMAND ${CMAKE_COMMAND} -DBIN=${CMAKE_CURRENT_BINARY_DIR} -DSEEDS=${PAVISE_FUZZ_SEEDS}
             -DCORPUS_ROOT=${PAVISE_FUZZ_CORPUS_ROOT} -DPROFDATA=${PAVISE_LLVM_PROFDATA} -DCOV=${PAVISE_LLVM_COV}
-            -DSRC=${PROJECT_SOURCE_DIR}/src -DFUZZERS=plan,landing,quartic,ik
+            -DSRC=${PROJECT_SOURCE_DIR}/src -DFUZZERS=${_fuzz_list}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/coverage_report.cmake
-    DEPENDS fuzz_plan_cov fuzz_landing_cov fuzz_quartic_cov fuzz_ik_cov fuzz_seeds
+    DEPENDS ${_cov_targets} fuzz_seeds
     USES_TERMINAL VERBATIM
     COMMENT "Replaying the corpora through the llvm-cov copies of the fuzzers")
 endif()

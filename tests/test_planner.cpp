@@ -8,6 +8,7 @@
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"
+#include "protocol_throws.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,31 +19,7 @@ namespace {
 
 using pavise::Status;
 
-// SplitMix64 throws of the paper's §IV protocol (the same law as host_tools/lib/throws.cpp, restated here so this
-// test stays runtime-only and runs under qemu too).
-struct ThrowGen {
-  std::uint64_t s;
-  double u(double lo, double hi) {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-  pavise::ObjectState next() {
-    const double az = u(-0.4, 0.0), speed = u(3.0, 8.0), h = u(0.4, 1.6), pitch = u(-50.0, 50.0) * M_PI / 180.0;
-    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
-    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
-    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
-    const double rho = -b + std::sqrt(b * b - c);
-    const double T = (8.0 - rho) / speed, g = 9.81;
-    const double vz0 = speed * std::tan(pitch) + g * T;
-    pavise::ObjectState o;
-    o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
-    o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
-    return o;
-  }
-};
+using ThrowGen = pavise_test::ThrowRng;
 
 // Inverse of pavise::extra_order_key (yaw 6 | pitch 6 | x 10 | y 10 | z 10 | roll 6 | free 8), restated here.
 pavise::LatticeState from_extra_key(std::uint64_t e) {
@@ -262,7 +239,7 @@ TEST(Planner, RandomThrowsStayWithinTheWorkBoundWithoutHeap) {
   std::size_t planned = 0, late = 0, not_covered = 0, outside = 0;
   pavise::PlanWork worst{};
   for (std::size_t i = 0; i < n; ++i) {
-    const pavise::ObjectState o = gen.next();
+    const pavise::ObjectState o = gen.next_throw();
     Status st;
     {
       pavise_test::NoHeapScope no_heap;
@@ -345,7 +322,7 @@ TEST(Planner, EarliestArrivalIsNeverLaterThanFirstCandidate) {
   double sum_a = 0, sum_b = 0;
   std::size_t planned = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const pavise::ObjectState o = gen.next();
+    const pavise::ObjectState o = gen.next_throw();
     pavise::plan_block(t, o, {}, &a);
     pavise::plan_block(t, o, first, &b);
     ASSERT_EQ(a.has_plan, b.has_plan);

@@ -43,7 +43,7 @@ add_custom_command(OUTPUT ${PAVISE_FUZZ_SEEDS}/stamp
 add_custom_target(fuzz_seeds ALL DEPENDS ${PAVISE_FUZZ_SEEDS}/stamp)
 
 # <target>: <inputs per ctest run> (about 15 s each on one core of the project's machine).
-set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:20000)
+set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:20000 blocker:3000)
 set(_fuzz_names)
 foreach(_entry ${_fuzzers})
   string(REPLACE ":" ";" _parts ${_entry})
@@ -76,7 +76,7 @@ endforeach()
 
 if(PAVISE_FUZZ_COVERAGE)
   string(REPLACE ";" "," _fuzz_list "${_fuzz_names}")
-  list(TRANSFORM _fuzz_names APPEND _cov OUTPUT_VARIABLE _cov_targets)
+  list(TRANSFORM _fuzz_names REPLACE "^(.+)$" "fuzz_\\1_cov" OUTPUT_VARIABLE _cov_targets)
   find_program(PAVISE_LLVM_PROFDATA NAMES llvm-profdata-14 llvm-profdata REQUIRED)
   find_program(PAVISE_LLVM_COV NAMES llvm-cov-14 llvm-cov REQUIRED)
   # Corpus directories to replay: the seeds, plus PAVISE_FUZZ_CORPUS_ROOT/<target> if given (a long run's corpus).

@@ -1,7 +1,7 @@
 // Writes the fuzzers' seed corpus: throws of the paper's §IV protocol (as protocol parameters and as the exact
 // doubles of the same throws), throws aimed at the cap, configurations' poses for the IK, and the landing quartics
 // of the §IV throws. Deterministic (SplitMix64 from a fixed seed), so every build has the same seeds.
-//   fuzz_seed_corpus <out_dir>   ->  <out_dir>/{plan,landing,quartic,ik,replan,estimator}/seed_NNNN
+//   fuzz_seed_corpus <out_dir>   ->  <out_dir>/{plan,landing,quartic,ik,replan,estimator,blocker}/seed_NNNN
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path out = argv[1];
   Writer plan(out / "plan"), landing(out / "landing"), quartic(out / "quartic"), ik(out / "ik");
-  Writer replan(out / "replan"), estimator(out / "estimator");
+  Writer replan(out / "replan"), estimator(out / "estimator"), blocker(out / "blocker");
   SplitMix rng{0x5345454443524Full};
 
   for (int i = 0; i < kProtocolThrows; ++i) {
@@ -102,6 +102,17 @@ int main(int argc, char** argv) {
       for (int c = 0; c < 3; ++c) put_u32(es, static_cast<std::uint32_t>(rng.next() >> 32));
     }
     estimator.write(es);
+    // blocker: the throw, small noise, a 10 ms step, 20 ms latency, 90 plain points.
+    Bytes bl(params.begin(), params.end() - 1);
+    put_u32(bl, 0x01000000u);
+    put_u32(bl, 0x30000000u);
+    put_u32(bl, 0x66666666u);
+    bl.push_back(88u);
+    for (int k = 0; k < 90; ++k) {
+      bl.push_back(0u);
+      for (int c = 0; c < 3; ++c) put_u32(bl, static_cast<std::uint32_t>(rng.next() >> 32));
+    }
+    blocker.write(bl);
     landing.write(params);
     landing.write(raw);
     // Its landing quartic, raw (a[0] first), for the quartic fuzzer.

@@ -31,7 +31,7 @@ target_compile_options(pavise_headers INTERFACE -ffp-contract=off)
 target_compile_definitions(pavise_headers INTERFACE EIGEN_MPL2_ONLY)
 
 # ---- pavise::runtime: the algorithm stages in this folder ------------------------------------------------------
-# A glob keeps new stage files from needing CMake edits; CONFIGURE_DEPENDS re-globs on build.
+# A glob keeps added stage files from needing CMake edits; CONFIGURE_DEPENDS re-globs on build.
 file(GLOB PAVISE_RUNTIME_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
 
 # pavise_add_runtime(<target>): one build of the runtime sources with the runtime's rules (no exceptions, no RTTI).

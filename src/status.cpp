@@ -34,8 +34,8 @@ constexpr StatusEntry kStatusTable[] = {
     {Status::kRejectedByGate, "rejected_by_gate", "measurement rejected by the gate: state unchanged"},
     {Status::kOutOfOrder, "out_of_order", "measurement not after the last used one: state unchanged"},
     {Status::kNoTrack, "no_track", "the filter has no state yet"},
-    {Status::kTrackLost, "track_lost", "track dropped: the measurement starts a new one"},
-    {Status::kGrazing, "grazing", "the throw grazes the sphere: landing uncertainty undefined"},
+    {Status::kTrackLost, "track_lost", "track dropped: this measurement starts another"},
+    {Status::kGrazing, "grazing", "the object grazes the sphere: landing uncertainty undefined"},
 };
 
 const StatusEntry* find(Status s) noexcept {

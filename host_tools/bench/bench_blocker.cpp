@@ -10,52 +10,28 @@
 #include <cstring>
 #include <pavise/blocker.hpp>
 #include <pavise/tables.hpp>
+#include <string>
 #include <vector>
 
+#include "bench_args.hpp"
+#include "latency_stats.hpp"
 #include "stereo_sensor.hpp"
 #include "throws.hpp"
-
-namespace {
-
-struct Stats {
-  double p50 = 0, p99 = 0, max = 0;
-  std::size_t n = 0;
-};
-
-Stats summarise(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  Stats s{};
-  s.n = v.size();
-  if (v.empty()) return s;
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, (v.size() * 99) / 100)];
-  s.max = v.back();
-  return s;
-}
-
-bool flag(const char* arg, const char* name, const char** value) {
-  const std::size_t n = std::strlen(name);
-  if (std::strncmp(arg, name, n) != 0 || arg[n] != '=') return false;
-  *value = arg + n + 1;
-  return true;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::size_t throws = 500;
   std::uint64_t seed = 1;
   double range = 30.0, noise = 1.0;
   for (int i = 1; i < argc; ++i) {
-    const char* v = nullptr;
-    if (flag(argv[i], "--throws", &v)) {
-      throws = std::strtoull(v, nullptr, 10);
-    } else if (flag(argv[i], "--seed", &v)) {
-      seed = std::strtoull(v, nullptr, 10);
-    } else if (flag(argv[i], "--range", &v)) {
-      range = std::strtod(v, nullptr);
-    } else if (flag(argv[i], "--noise", &v)) {
-      noise = std::strtod(v, nullptr);
+    std::string v;
+    if (pavise_bench::flag_value(argc, argv, i, "--throws", &v)) {
+      throws = pavise_bench::parse_count(argv[0], "--throws", v);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--seed", &v)) {
+      seed = pavise_bench::parse_count(argv[0], "--seed", v);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--range", &v)) {
+      range = std::strtod(v.c_str(), nullptr);
+    } else if (pavise_bench::flag_value(argc, argv, i, "--noise", &v)) {
+      noise = std::strtod(v.c_str(), nullptr);
     } else {
       std::fprintf(stderr, "usage: bench_blocker [--throws=N] [--seed=S] [--range=METRES] [--noise=SCALE]\n");
       return 2;
@@ -118,7 +94,7 @@ int main(int argc, char** argv) {
               {"with a start (plan)", &starts},
               {"with a replan", &replans}};
   for (const auto& r : rows) {
-    const Stats s = summarise(*r.v);
+    const pavise_bench::LatencyStats s = pavise_bench::summarise(*r.v);
     std::printf("%-28s %10.2f %10.2f %10.2f %10zu\n", r.name, s.p50, s.p99, s.max, s.n);
   }
   std::printf(

@@ -12,28 +12,8 @@
 #include <vector>
 
 #include "bench_args.hpp"
+#include "latency_stats.hpp"
 #include "throws.hpp"
-
-namespace {
-
-struct Stats {
-  double p50, p99, max, mean;
-};
-
-Stats summarise(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  Stats s{};
-  if (v.empty()) return s;
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, (v.size() * 99) / 100)];
-  s.max = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  return s;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::size_t n = 20000;
@@ -96,7 +76,8 @@ int main(int argc, char** argv) {
       ta_planned.push_back(ta.back());
     }
   }
-  const Stats a = summarise(ta), b = summarise(tb), c = summarise(ta_planned);
+  const pavise_bench::LatencyStats a = pavise_bench::summarise(ta), b = pavise_bench::summarise(tb),
+                                   c = pavise_bench::summarise(ta_planned);
   std::printf("table %s, %zu throws of the §IV protocol (seed %llu), %zu with a plan\n", t->name, n,
               static_cast<unsigned long long>(seed), planned);
   std::printf("%-34s %10s %10s %10s %10s\n", "plan_block latency [us]", "p50", "p99", "max", "mean");

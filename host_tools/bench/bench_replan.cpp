@@ -19,26 +19,10 @@
 #include <thread>
 #include <vector>
 
+#include "latency_stats.hpp"
 #include "replan_scenarios.hpp"
 
 namespace {
-
-struct Stats {
-  double p50 = 0, p99 = 0, max = 0, mean = 0;
-};
-
-Stats summarise(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  Stats s{};
-  if (v.empty()) return s;
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, (v.size() * 99) / 100)];
-  s.max = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  return s;
-}
 
 pavise::Status transition_positions(const void* context, double t, pavise::JointVector* q) noexcept {
   pavise::TrajectorySample s;
@@ -179,7 +163,7 @@ int main(int argc, char** argv) {
     most.motion.exact_tests = std::max(most.motion.exact_tests, w.motion.exact_tests);
     most.motion.gjk_iterations = std::max(most.motion.gjk_iterations, w.motion.gjk_iterations);
   }
-  const Stats a = summarise(all), b = summarise(accepted_us);
+  const pavise_bench::LatencyStats a = pavise_bench::summarise(all), b = pavise_bench::summarise(accepted_us);
   std::printf("table %s, %zu mid-motion scenarios (seed %llu) x %zu rounds, %.1f %% with a replan\n", t->name, n,
               static_cast<unsigned long long>(seed), rounds,
               100.0 * static_cast<double>(accepted_us.size()) / static_cast<double>(all.size()));
@@ -188,7 +172,7 @@ int main(int argc, char** argv) {
   std::printf("\n%-34s %10s %10s %10s %10s\n", "replan latency [us]", "p50", "p99", "max", "mean");
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "all calls", a.p50, a.p99, a.max, a.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "calls with a replan", b.p50, b.p99, b.max, b.mean);
-  const Stats c = summarise(check_us), d = summarise(per_sample_us);
+  const pavise_bench::LatencyStats c = pavise_bench::summarise(check_us), d = pavise_bench::summarise(per_sample_us);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "  its chosen transition's check", c.p50, c.p99, c.max, c.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "  that check per sample", d.p50, d.p99, d.max, d.mean);
   std::printf("slowest call: scenario %zu\n", worst_index);

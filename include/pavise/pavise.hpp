@@ -10,6 +10,7 @@
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/motion_check.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/portable_math.hpp>

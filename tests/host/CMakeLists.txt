@@ -9,6 +9,7 @@ target_include_directories(test_kinematics_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS
 pavise_add_test(HOST NAME test_mirror_kdl SOURCES test_mirror_kdl.cpp
                 LIBS pavise_host ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} LABELS host)
 target_include_directories(test_mirror_kdl PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
+pavise_add_test(HOST NAME test_mirror_symmetry SOURCES test_mirror_symmetry.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_constants_fresh SOURCES test_constants_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_hash SOURCES test_hash.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_stereo_sensor SOURCES test_stereo_sensor.cpp LIBS pavise_host LABELS host)

@@ -132,6 +132,25 @@ Status mirror_object(const ObjectState& object, ObjectState* out) noexcept {
   return Status::kOk;
 }
 
+Status mirror_trajectory(const Trajectory& in, Trajectory* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  for (std::size_t i = 0; i < in.waypoints.size(); ++i) {  // bounded: kMaxTrajectoryWaypoints
+    if (!valid_joints(in.waypoints[i])) return Status::kInvalidInput;
+  }
+  for (std::size_t i = 0; i < in.velocity.size(); ++i) {  // bounded: kMaxTrajectoryWaypoints
+    for (int j = 0; j < kArmJoints; ++j)                  // bounded: kArmJoints
+      if (!std::isfinite(in.velocity[i](j))) return Status::kInvalidInput;
+  }
+  if (out != &in) *out = in;
+  for (std::size_t i = 0; i < out->waypoints.size(); ++i) {  // bounded: kMaxTrajectoryWaypoints
+    out->waypoints[i] = reflected(out->waypoints[i]);
+  }
+  for (std::size_t i = 0; i < out->velocity.size(); ++i) {  // bounded: kMaxTrajectoryWaypoints
+    out->velocity[i] = reflected(out->velocity[i]);
+  }
+  return Status::kOk;
+}
+
 bool surface_is_symmetric(const SphericalCap& surface) noexcept {
   return surface.centre(1) == 0.0 && surface.axis(1) == 0.0;
 }

@@ -7,6 +7,10 @@
 // then examined in order of that bound: greedy walk to the attractor, IK of the chain, the joined path timed; the
 // search stops once the bound of the next candidate cannot beat the best plan.
 // The result is the earliest-arriving plan among all candidates, exactly.
+//
+// Two arms (docs/planner.md, "Two arms"): when the table serves both, the left arm's candidates are those of the
+// landing's mirror image on the same table, with the left arm's limits; both arms' candidates go into one list
+// ordered by bound, so the earliest arrival is taken across the arms, and a left plan is mirrored back at the end.
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 
@@ -16,22 +20,28 @@ namespace pavise {
 namespace {
 
 struct Candidate {
-  LatticeState state{};
+  LatticeState state{};  // a state of the table (for the left arm: of the mirror image)
   std::uint32_t region = 0;
   bool direct = false;     // the straight segment home -> goal is verified: the plan is that segment
   double bound = 0.0;      // [s] lower bound on the execution time
-  std::uint8_t index = 0;  // position in candidate order
+  std::uint8_t index = 0;  // position in its arm's candidate order
+  Arm arm = Arm::kRight;
+  // Tie-break rank across arms: the right arm's candidates first, each arm's in candidate order.
+  std::uint8_t rank() const noexcept {
+    return static_cast<std::uint8_t>(index + (arm == Arm::kLeft ? kMaxCandidates : 0));
+  }
 };
 
-//! Marks "no plan yet" in the best candidate index (candidate indices are < kMaxCandidates).
+//! Marks "no plan yet" in the best candidate rank (ranks are < kMaxArmCandidates).
 constexpr std::uint8_t kNoCandidate = 0xFF;
-static_assert(kMaxCandidates < kNoCandidate, "candidate indices must fit below the sentinel");
+static_assert(kMaxArmCandidates < kNoCandidate, "candidate ranks must fit below the sentinel");
 
 // Resets a plan in place: assigning Plan{} would put a ~6 KiB temporary on the stack.
 void reset(Plan& p) noexcept {
   p.status = Status::kInvalidInput;
   p.has_plan = false;
   p.landing = LandingPrediction{};
+  p.arm = Arm::kRight;
   p.goal_state = LatticeState{};
   p.goal_pose = Pose{};
   p.goal_joints.setZero();
@@ -122,11 +132,13 @@ std::size_t build_path(const Table& t, const JointVector& home, const TableRegio
 
 // Stage 1: the candidates' subregions and, for the earliest-arrival choice, their goal IK and lower bounds.
 // Returns the number of covered candidates, or sets *status to kTableCorrupt.
-std::size_t covered_candidates(const Planner& planner, const LatticeState* states, std::size_t n_states,
-                               Candidate* cands, PlanWork* work, Status* status) noexcept {
+// The candidates are those of one arm (states in the table's frame: the landing's mirror image for the left arm);
+// they are appended to cands[n0 ..). Returns the new count.
+std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeState* states, std::size_t n_states,
+                               Candidate* cands, std::size_t n0, PlanWork* work, Status* status) noexcept {
   const Table& table = *planner.table();
   const bool earliest = planner.options().choice == Choice::kEarliestArrival;
-  std::size_t n = 0;
+  std::size_t n = n0;
   *status = Status::kOk;
   for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
     ++work->lookups;
@@ -143,12 +155,14 @@ std::size_t covered_candidates(const Planner& planner, const LatticeState* state
     c.region = r;
     c.direct = direct;
     c.index = static_cast<std::uint8_t>(k);
+    c.arm = arm;
     // The bound orders the earliest-arrival search; the paper's rule takes candidates in their own order and
     // needs no goal IK before it plans one.
     if (earliest) {
       JointVector goal_q;
       if (joints_of(table.spec, c.state, &goal_q, work) != Status::kOk) continue;  // not for a valid table
-      c.bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits());
+      // In the table's frame both arms start at the table's home; the left arm's limits are its own.
+      c.bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits(arm));
     }
     cands[n++] = c;
   }
@@ -157,7 +171,7 @@ std::size_t covered_candidates(const Planner& planner, const LatticeState* state
 
 // Stage 2: ascending lower bound, ties in candidate order (a stable insertion sort).
 void order_by_bound(Candidate* cands, std::size_t n) noexcept {
-  for (std::size_t a = 1; a < n; ++a) {  // bounded: kMaxCandidates
+  for (std::size_t a = 1; a < n; ++a) {  // bounded: kMaxArmCandidates
     for (std::size_t b = a; b > 0 && cands[b].bound < cands[b - 1].bound; --b) {
       const Candidate tmp = cands[b];
       cands[b] = cands[b - 1];
@@ -210,11 +224,15 @@ Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   TableGoal goal;
   if (table_goal(table, &goal) != Status::kOk) return Status::kTableMismatch;
   JointLimits limits = options.limits;
+  JointLimits limits_left = options.limits;  // user limits: the same numbers for both arms
   if (options.use_moveit_limits) {
-    limits.max_velocity = robot::moveit_max_velocity();
-    limits.max_acceleration = robot::moveit_max_acceleration();
+    limits.max_velocity = moveit_max_velocity(Arm::kRight);
+    limits.max_acceleration = moveit_max_acceleration(Arm::kRight);
+    limits_left.max_velocity = moveit_max_velocity(Arm::kLeft);
+    limits_left.max_acceleration = moveit_max_acceleration(Arm::kLeft);
   }
-  if (!positive_finite(limits.max_velocity) || !positive_finite(limits.max_acceleration)) {
+  if (!positive_finite(limits.max_velocity) || !positive_finite(limits.max_acceleration) ||
+      !positive_finite(limits_left.max_velocity) || !positive_finite(limits_left.max_acceleration)) {
     return Status::kInvalidInput;
   }
   if (!(options.timing.max_deviation > 0.0) || !std::isfinite(options.timing.max_deviation)) {
@@ -222,6 +240,8 @@ Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   }
   options_ = options;
   limits_ = limits;
+  limits_left_ = limits_left;
+  two_arms_ = options.both_arms && table_serves_both_arms(table) && surface_is_symmetric(goal.cap.params.surface);
   home_ = table_home(table);
   goal_ = goal;
   heuristic_ = table_heuristic(table);
@@ -239,17 +259,30 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   if (plan.landing.status != Status::kOk) return plan.status = plan.landing.status;
   plan.arrival_time = plan.landing.time;
 
-  // 1. Candidates, their subregions and the goal IK -> lower bounds.
+  // 1. Candidates of each arm, their subregions and the goal IK -> lower bounds. The left arm's are those of the
+  // landing's mirror image on the same table (the table's frame is the right arm's).
   LatticeState states[kMaxCandidates];
-  const std::size_t n_states = goal_candidates(plan.landing, states, kMaxCandidates);
-  plan.work.candidates = static_cast<std::uint32_t>(n_states);
-  Candidate cands[kMaxCandidates];
-  Status covered_status = Status::kOk;
-  const std::size_t n = covered_candidates(*this, states, n_states, cands, &plan.work, &covered_status);
-  if (covered_status != Status::kOk) return plan.status = covered_status;
-  if (n == 0) return plan.status = Status::kNotCovered;
+  Candidate cands[kMaxArmCandidates];
+  std::size_t n = 0;
+  const int arms = two_arms_ ? 2 : 1;
+  for (int a = 0; a < arms; ++a) {  // bounded: 2 arms
+    const Arm arm = a == 0 ? Arm::kRight : Arm::kLeft;
+    LandingPrediction landing = plan.landing;
+    if (arm == Arm::kLeft && mirror_landing(plan.landing, &landing) != Status::kOk) break;  // not for a landing
+    const std::size_t n_states = goal_candidates(landing, states, kMaxCandidates);
+    plan.work.candidates += static_cast<std::uint32_t>(n_states);
+    Status covered_status = Status::kOk;
+    n = covered_candidates(*this, arm, states, n_states, cands, n, &plan.work, &covered_status);
+    if (covered_status != Status::kOk) return plan.status = covered_status;
+  }
+  if (n == 0) {
+    // A one-arm planner cannot serve the left half: say so rather than call the goal uncovered.
+    const bool left_half = plan.landing.point(1) > goal_.cap.params.surface.centre(1);
+    return plan.status = (!two_arms_ && left_half) ? Status::kLeftArmUnavailable : Status::kNotCovered;
+  }
 
-  // 2. Examination order: the paper's candidate order, or ascending lower bound (ties: candidate order).
+  // 2. Examination order: the paper's candidate order (the right arm's first), or ascending lower bound (ties:
+  // that order).
   if (options_.choice == Choice::kEarliestArrival) order_by_bound(cands, n);
 
   // 3. Plan candidates until none can beat the best.
@@ -258,10 +291,10 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   GreedyChain chain;
   Status failure = Status::kNotCovered;
   double best = INFINITY;
-  std::uint8_t best_index = kNoCandidate;
-  for (std::size_t k = 0; k < n; ++k) {  // bounded: kMaxCandidates
+  std::uint8_t best_rank = kNoCandidate;
+  for (std::size_t k = 0; k < n; ++k) {  // bounded: kMaxArmCandidates
     const Candidate& c = cands[k];
-    if (c.bound > best || (c.bound == best && c.index > best_index)) break;  // sorted: no later one can win
+    if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // sorted: no later one can win
     Status built = Status::kOk;
     const std::size_t count = candidate_path(*this, c, waypoints, &chain, &plan.work, &built);
     if (built != Status::kOk) {
@@ -269,16 +302,19 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
       continue;
     }
     ++plan.work.timings;
-    if (time_path(waypoints, count, limits_, options_.timing, &scratch) != Status::kOk) {
+    // The left arm's path is the mirror image of this one; |dq| per joint is the same, so timing it here with the
+    // left arm's limits gives the left trajectory's times (mirror_trajectory).
+    if (time_path(waypoints, count, limits(c.arm), options_.timing, &scratch) != Status::kOk) {
       failure = Status::kTableCorrupt;  // setup checked the limits: only a path the table should not hold fails
       continue;
     }
-    const bool better = scratch.duration < best || (scratch.duration == best && c.index < best_index);
+    const bool better = scratch.duration < best || (scratch.duration == best && c.rank() < best_rank);
     if (better) {
       best = scratch.duration;
-      best_index = c.index;
+      best_rank = c.rank();
       plan.trajectory = scratch;
       plan.chain = chain;
+      plan.arm = c.arm;
       plan.goal_state = c.state;
       plan.region = c.region;
       plan.candidate = c.index;
@@ -287,15 +323,36 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
     }
     if (options_.choice == Choice::kFirstCandidate) break;
   }
-  if (best_index == kNoCandidate) return plan.status = failure;
+  if (best_rank == kNoCandidate) return plan.status = failure;
 
   double fa = 0.0;
   state_to_pose(table.spec, plan.goal_state, &plan.goal_pose, &fa);
+  if (plan.arm == Arm::kLeft) {
+    // Back to the left arm: exact negations of values the table's proofs produced (never fails for them).
+    const Pose table_pose = plan.goal_pose;
+    const JointVector table_goal = plan.goal_joints;
+    if (mirror_pose(table_pose, &plan.goal_pose) != Status::kOk ||
+        mirror_joints(table_goal, &plan.goal_joints) != Status::kOk ||
+        mirror_trajectory(plan.trajectory, &plan.trajectory) != Status::kOk) {
+      return plan.status = Status::kTableCorrupt;
+    }
+  }
   plan.has_plan = true;
   plan.execution_time = plan.trajectory.duration;
   plan.margin = plan.arrival_time - plan.execution_time;
   plan.status = plan.margin >= 0.0 ? Status::kOk : Status::kLate;
   return plan.status;
+}
+
+JointVector Planner::home(Arm arm) const noexcept {
+  JointVector h = home_;
+  if (arm == Arm::kLeft) mirror_joints(home_, &h);  // a table's home is within the limits: never refused
+  return h;
+}
+
+bool table_serves_both_arms(const Table& table) noexcept {
+  (void)table;
+  return false;  // placeholder until the tables record the other arm's rest pose
 }
 
 Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept {

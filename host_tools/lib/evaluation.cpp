@@ -66,7 +66,8 @@ void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
   r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, pavise::PlanOptions{}, &plan); });
   r.status = plan.status;
   r.on_cap = plan.landing.has_landing && plan.landing.on_cap;
-  r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered;
+  r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered &&
+              plan.status != pavise::Status::kLeftArmUnavailable;
   r.planned = plan.has_plan;
   r.in_time = plan.status == pavise::Status::kOk;
   r.arrival_s = plan.landing.time;

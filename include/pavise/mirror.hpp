@@ -19,6 +19,7 @@
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/status.hpp>
+#include <pavise/trajectory.hpp>
 #include <pavise/types.hpp>
 
 #include <pavise/gen/pr2_constants.hpp>
@@ -79,6 +80,12 @@ Status mirror_joint_rates(const JointVector& qd, JointVector* out) noexcept;
 //! The mirror image of an object state (position and velocity). kInvalidInput for a null out or a component that
 //! is non-finite or beyond kMirrorMaxMagnitude (predict_landing would refuse it as well).
 Status mirror_object(const ObjectState& object, ObjectState* out) noexcept;
+
+//! The mirror image of a timed joint trajectory: waypoints and cruise velocities mapped like mirror_joints, every
+//! time and corner kept (the timing law depends on |dq| per joint only, and the limits are the same for a joint and
+//! its negation). out may be &in. kInvalidInput for a null out or a waypoint that mirror_joints refuses (out is then
+//! unchanged).
+Status mirror_trajectory(const Trajectory& in, Trajectory* out) noexcept;
 
 //! True if the cap is its own mirror image: centre and axis with y exactly 0. Only then does a landing on it map to
 //! a landing on it (default_surface() is symmetric).

@@ -12,6 +12,7 @@
 #include <pavise/ctmp/lattice.hpp>
 #include <pavise/ctmp/table_index.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/replan.hpp>
 #include <pavise/status.hpp>
 #include <pavise/table.hpp>
@@ -28,6 +29,8 @@ inline constexpr std::size_t kOrientationCandidates = 9;
 //! Goal candidates examined per call (orientations x (the table's rolls x its free angles + its extra goal states
 //! per orientation, <= max_extra_per_pose)); validate_table and plan_block refuse tables that would exceed it.
 inline constexpr std::size_t kMaxCandidates = 54;
+//! Goal candidates of one call over both arms: kMaxCandidates per arm (docs/planner.md, "Two arms").
+inline constexpr std::size_t kMaxArmCandidates = 2 * kMaxCandidates;
 
 //! How the candidate is chosen among those that plan.
 enum class Choice : std::uint8_t {
@@ -44,9 +47,14 @@ struct PlanOptions {
   //! Use the verified straight segment home -> goal where the table has one. false: always the paper's path, the
   //! greedy walk to the attractor joined to its stored home path (for comparisons with the paper).
   bool direct_segments = true;
+  //! Plan with the left arm as well where the table serves both arms (table_serves_both_arms): the landing's mirror
+  //! image is planned on the same table and the plan mirrored back; the candidates of both arms compete under
+  //! `choice`. false: the right arm only (the paper's setting).
+  bool both_arms = true;
 };
 
-//! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time).
+//! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time). With two arms
+//! each count is the sum over both (at most twice the one-arm bound).
 struct PlanWork {
   std::uint32_t candidates = 0;    //!< goal candidates enumerated
   std::uint32_t lookups = 0;       //!< table lookups
@@ -59,20 +67,23 @@ struct PlanWork {
 
 //! The answer of plan_block.
 struct Plan {
-  Status status = Status::kInvalidInput;          //!< kOk, kLate (plan present but late), or why there is none
-  bool has_plan = false;                          //!< kOk or kLate
-  LandingPrediction landing{};                    //!< always filled when the input was valid
-  LatticeState goal_state{};                      //!< the chosen goal cell (lattice state)
-  Pose goal_pose{};                               //!< its shield pose (cell centre) [m]
-  JointVector goal_joints = JointVector::Zero();  //!< [rad], as executed (continuous joints unwrapped)
+  Status status = Status::kInvalidInput;  //!< kOk, kLate (plan present but late), or why there is none
+  bool has_plan = false;                  //!< kOk or kLate
+  LandingPrediction landing{};            //!< always filled when the input was valid
+  Arm arm = Arm::kRight;                  //!< the arm that moves (valid iff has_plan)
+  //! The chosen goal cell (lattice state of the table). For the left arm it is the cell of the mirror image: the
+  //! table's lattice is the right arm's, and the left arm's goal is the mirror image of this state.
+  LatticeState goal_state{};
+  Pose goal_pose{};                               //!< its shield pose (cell centre) for `arm` [m]
+  JointVector goal_joints = JointVector::Zero();  //!< [rad] of `arm`, as executed (continuous joints unwrapped)
   std::uint32_t region = 0;                       //!< subregion of the table used
-  std::uint8_t candidate = 0;                     //!< index of the chosen candidate in candidate order
+  std::uint8_t candidate = 0;                     //!< index of the chosen candidate in its arm's candidate order
   bool direct = false;                            //!< the plan is the verified straight segment home -> goal
-  GreedyChain chain;                              //!< goal ... attractor (just the goal when direct)
-  Trajectory trajectory;                          //!< home ... goal, timed; its waypoints are the plan's waypoints
-  double execution_time = 0.0;                    //!< [s] trajectory duration: the shield is at the goal then
-  double arrival_time = 0.0;                      //!< [s] when the object reaches the surface (landing.time)
-  double margin = 0.0;                            //!< [s] arrival_time - execution_time (negative: late)
+  GreedyChain chain;      //!< goal ... attractor (just the goal when direct); table states, as goal_state
+  Trajectory trajectory;  //!< home ... goal of `arm`, timed with its limits; its waypoints are the plan's waypoints
+  double execution_time = 0.0;  //!< [s] trajectory duration: the shield is at the goal then
+  double arrival_time = 0.0;    //!< [s] when the object reaches the surface (landing.time)
+  double margin = 0.0;          //!< [s] arrival_time - execution_time (negative: late)
   PlanWork work{};
 };
 
@@ -90,8 +101,10 @@ class Planner {
   //! True after a successful setup.
   bool ready() const noexcept { return table_ != nullptr; }
 
-  //! Plans a block of `object`. Statuses: kOk; kLate (a plan, but the shield arrives after the object);
-  //! kMissesSphere / kOutsideCap / kStartsInside (nothing to block); kNotCovered (no candidate covered);
+  //! Plans a block of `object` with the right arm, and with the left arm too when two_arms(). Statuses: kOk; kLate
+  //! (a plan, but the shield arrives after the object); kMissesSphere / kOutsideCap / kStartsInside (nothing to
+  //! block); kNotCovered (no candidate of an arm the planner uses is covered); kLeftArmUnavailable (none covered, the
+  //! landing is on the left half, and the planner uses the right arm only);
   //! kInvalidInput (NaN, Inf, absurd magnitudes, null out); kNotReady (no successful setup); kTableCorrupt /
   //! kCapacityExceeded (the table's data broke its own proven bounds: never for an unaltered table).
   Status plan(const ObjectState& object, Plan* out) const noexcept;
@@ -113,8 +126,14 @@ class Planner {
 
   const Table* table() const noexcept { return table_; }  //!< nullptr when not ready
   const PlanOptions& options() const noexcept { return options_; }
-  const JointLimits& limits() const noexcept { return limits_; }      //!< the limits plans are timed with
-  const JointVector& home() const noexcept { return home_; }          //!< [rad] where every plan starts
+  const JointLimits& limits() const noexcept { return limits_; }  //!< the limits right-arm plans are timed with
+  //! The limits plans of `arm` are timed with (the left arm's own MoveIt limits when use_moveit_limits).
+  const JointLimits& limits(Arm arm) const noexcept { return arm == Arm::kLeft ? limits_left_ : limits_; }
+  //! True if plan() uses the left arm as well: options.both_arms, a table that serves both arms, a symmetric cap.
+  bool two_arms() const noexcept { return two_arms_; }
+  const JointVector& home() const noexcept { return home_; }  //!< [rad] where every right-arm plan starts
+  //! [rad] where every plan of `arm` starts (the left home is the mirror image of the right one).
+  JointVector home(Arm arm) const noexcept;
   const TableGoal& goal() const noexcept { return goal_; }            //!< the table's G_S
   const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
 
@@ -122,10 +141,17 @@ class Planner {
   const Table* table_ = nullptr;
   PlanOptions options_{};
   JointLimits limits_{};
+  JointLimits limits_left_{};
+  bool two_arms_ = false;
   JointVector home_ = JointVector::Zero();
   TableGoal goal_{};
   Heuristic heuristic_{};
 };
+
+//! True if the table serves both arms: its world holds the other arm at the mirror image of the table's home, so the
+//! left arm's problem is the mirror image of the right arm's (docs/planner.md, "Two arms"). A table whose world keeps
+//! the left arm tucked serves the right arm only.
+bool table_serves_both_arms(const Table& table) noexcept;
 
 //! The goal candidates of a landing on a table, in examination order (Planner::goal_candidates without the setup:
 //! the generator calls it on a table it is still building). Returns the number written (<= kMaxCandidates).

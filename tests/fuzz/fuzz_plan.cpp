@@ -67,7 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!g_plan.has_plan) {
-    require(st == Status::kNotCovered);
+    require(st == Status::kNotCovered || st == Status::kLeftArmUnavailable);
     return 0;
   }
   const pavise::Trajectory& tr = g_plan.trajectory;

@@ -58,11 +58,11 @@ void Blocker::reset() noexcept {
 CurrentMotion Blocker::motion_of(Motion m) const noexcept {
   switch (m) {
     case Motion::kPlan:
-      return CurrentMotion{&plan_.trajectory, nullptr};
+      return CurrentMotion{&plan_.trajectory, nullptr, plan_.arm};
     case Motion::kTransition0:
-      return CurrentMotion{nullptr, &transitions_[0].trajectory};
+      return CurrentMotion{nullptr, &transitions_[0].trajectory, transitions_[0].arm};
     case Motion::kTransition1:
-      return CurrentMotion{nullptr, &transitions_[1].trajectory};
+      return CurrentMotion{nullptr, &transitions_[1].trajectory, transitions_[1].arm};
     case Motion::kNone:
       break;
   }

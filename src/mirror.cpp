@@ -151,6 +151,36 @@ Status mirror_trajectory(const Trajectory& in, Trajectory* out) noexcept {
   return Status::kOk;
 }
 
+Status mirror_retimed(const RetimedTrajectory& in, RetimedTrajectory* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    const std::size_t k = static_cast<std::size_t>(j);
+    if (!std::isfinite(in.goal(j)) || !std::isfinite(in.lowest(j)) || !std::isfinite(in.highest(j))) {
+      return Status::kInvalidInput;
+    }
+    for (const RetimePhase& p : in.phases[k]) {  // bounded: kRetimePhases
+      if (!std::isfinite(p.position) || !std::isfinite(p.velocity) || !std::isfinite(p.acceleration)) {
+        return Status::kInvalidInput;
+      }
+    }
+  }
+  if (out != &in) *out = in;
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    if (!mirror_negates_joint(j)) continue;
+    const std::size_t k = static_cast<std::size_t>(j);
+    for (RetimePhase& p : out->phases[k]) {  // bounded: kRetimePhases
+      p.position = -p.position;
+      p.velocity = -p.velocity;
+      p.acceleration = -p.acceleration;
+    }
+    out->goal(j) = -out->goal(j);
+    const double lo = out->lowest(j);
+    out->lowest(j) = -out->highest(j);
+    out->highest(j) = -lo;
+  }
+  return Status::kOk;
+}
+
 bool surface_is_symmetric(const SphericalCap& surface) noexcept {
   return surface.centre(1) == 0.0 && surface.axis(1) == 0.0;
 }

@@ -7,7 +7,11 @@
 // earliest arrival among all candidates that can pass. At most kMaxReplanChecks transitions are checked.
 // Only (duration, index) is kept per candidate: an examined one's goal IK is solved again (<= kMaxReplanChecks
 // more IK calls, deterministic, so the same joints), which keeps ~3 KiB of goal joints off the stack.
+//
+// Either arm: a left-arm replan is the right arm's on the mirror image (object, start state) in the table's frame,
+// with the left arm's limits, mirrored back; the moving arm is the one replanned (no switch of arms mid-motion).
 #include <cmath>
+#include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 
@@ -23,6 +27,7 @@ void reset(Replan& r) noexcept {
   r.status = Status::kInvalidInput;
   r.has_plan = false;
   r.landing = LandingPrediction{};
+  r.arm = Arm::kRight;
   r.goal_state = LatticeState{};
   r.goal_pose = Pose{};
   r.goal_joints.setZero();
@@ -71,7 +76,8 @@ Status goal_joints(const Table& table, const LatticeState& state, const JointVec
 
 // Stage 1: the candidate states, and for the covered ones their transition durations, in candidate order.
 std::size_t timed_candidates(const Planner& planner, const LandingPrediction& landing, const ArmState& start,
-                             LatticeState* states, Candidate* cands, ReplanWork* work) noexcept {
+                             const JointLimits& limits, LatticeState* states, Candidate* cands,
+                             ReplanWork* work) noexcept {
   const Table& table = *planner.table();
   const std::size_t n_states = planner.goal_candidates(landing, states, kMaxCandidates);
   work->candidates = static_cast<std::uint32_t>(n_states);
@@ -86,7 +92,7 @@ std::size_t timed_candidates(const Planner& planner, const LandingPrediction& la
     Candidate c;
     c.index = static_cast<std::uint8_t>(k);
     ++work->durations;
-    if (minimum_retime_duration(start.position, start.velocity, goal, planner.limits(), &c.duration) != Status::kOk) {
+    if (minimum_retime_duration(start.position, start.velocity, goal, limits, &c.duration) != Status::kOk) {
       continue;
     }
     cands[n++] = c;
@@ -152,8 +158,12 @@ Status Planner::replan(const ObjectState& object, const CurrentMotion& current, 
   ArmState start;
   start.position = at_splice.position;
   start.velocity = at_splice.velocity;
+  start.arm = current.arm;
+  if (current.arm != Arm::kRight && current.arm != Arm::kLeft) return out->status = Status::kInvalidInput;
   ArmState repaired;
-  if (splice_state(start, limits_, true, &repaired) != Status::kOk) return out->status = Status::kInvalidInput;
+  if (splice_state(start, limits(current.arm), true, &repaired) != Status::kOk) {
+    return out->status = Status::kInvalidInput;
+  }
   // The repaired state is within the limits: the overload below accepts it as given.
   return replan(object, repaired, options, out);
 }
@@ -166,17 +176,33 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   if (!ready()) return r.status = Status::kNotReady;
   const double latency = options.reaction_latency;
   if (!(latency >= 0.0) || latency > kMaxReactionLatency) return r.status = Status::kInvalidInput;
+  const Arm arm = start_in.arm;
+  if (arm != Arm::kRight && arm != Arm::kLeft) return r.status = Status::kInvalidInput;
+  const JointLimits& lim = limits(arm);
   ArmState start;
-  if (splice_state(start_in, limits_, false, &start) != Status::kOk) return r.status = Status::kInvalidInput;
+  if (splice_state(start_in, lim, false, &start) != Status::kOk) return r.status = Status::kInvalidInput;
   r.landing = predict_landing(object, goal_.cap.params.surface);
   if (r.landing.status != Status::kOk) return r.status = r.landing.status;
+  if (arm == Arm::kLeft && !two_arms_) return r.status = Status::kLeftArmUnavailable;
+  r.arm = arm;
   r.arrival_time = r.landing.time;
   r.start = start;
   r.splice_time = latency;
 
+  // The problem in the table's frame: the left arm's is the mirror image (exact; valid input stays valid).
+  ArmState s = start;
+  LandingPrediction landing = r.landing;
+  if (arm == Arm::kLeft) {
+    if (mirror_joints(start.position, &s.position) != Status::kOk ||
+        mirror_joint_rates(start.velocity, &s.velocity) != Status::kOk ||
+        mirror_landing(r.landing, &landing) != Status::kOk) {
+      return r.status = Status::kInvalidInput;
+    }
+  }
+
   LatticeState states[kMaxCandidates];
   Candidate cands[kMaxCandidates];
-  const std::size_t n = timed_candidates(*this, r.landing, start, states, cands, &r.work);
+  const std::size_t n = timed_candidates(*this, landing, s, lim, states, cands, &r.work);
   if (r.work.covered == 0) return r.status = Status::kNotCovered;
   order_by_duration(cands, n);
 
@@ -185,9 +211,9 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
     const Candidate& c = cands[k];
     const LatticeState& state = states[c.index];
     JointVector goal;
-    if (goal_joints(*table_, state, start.position, &goal, &r.work) != Status::kOk) continue;  // never: solved above
+    if (goal_joints(*table_, state, s.position, &goal, &r.work) != Status::kOk) continue;  // never: solved above
     ++r.work.retimes;
-    if (retime(start.position, start.velocity, goal, limits_, &r.trajectory) != Status::kOk) continue;
+    if (retime(s.position, s.velocity, goal, lim, &r.trajectory) != Status::kOk) continue;
     if (!sweeps_within_limits(r.trajectory)) {
       ++r.work.limit_rejections;
       continue;
@@ -208,6 +234,13 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
     state_to_pose(table_->spec, state, &r.goal_pose, &fa);
     r.goal_state = state;
     r.goal_joints = goal;
+    if (arm == Arm::kLeft) {  // back to the left arm: negations of values the checks accepted
+      const Pose p = r.goal_pose;
+      if (mirror_pose(p, &r.goal_pose) != Status::kOk || mirror_joints(goal, &r.goal_joints) != Status::kOk ||
+          mirror_retimed(r.trajectory, &r.trajectory) != Status::kOk) {
+        return r.status = Status::kTableCorrupt;
+      }
+    }
     r.candidate = c.index;
     r.has_plan = true;
     r.execution_time = latency + r.trajectory.duration;

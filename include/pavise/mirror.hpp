@@ -18,6 +18,7 @@
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/retiming.hpp>
 #include <pavise/status.hpp>
 #include <pavise/trajectory.hpp>
 #include <pavise/types.hpp>
@@ -86,6 +87,11 @@ Status mirror_object(const ObjectState& object, ObjectState* out) noexcept;
 //! its negation). out may be &in. kInvalidInput for a null out or a waypoint that mirror_joints refuses (out is then
 //! unchanged).
 Status mirror_trajectory(const Trajectory& in, Trajectory* out) noexcept;
+
+//! The mirror image of a retimed transition: on every negated joint the phases' positions, velocities and
+//! accelerations, the goal, and lowest/highest (swapped) negated; durations and peak speeds kept. out may be &in.
+//! kInvalidInput for a null out or a non-finite entry (out is then unchanged).
+Status mirror_retimed(const RetimedTrajectory& in, RetimedTrajectory* out) noexcept;
 
 //! True if the cap is its own mirror image: centre and axis with y exactly 0. Only then does a landing on it map to
 //! a landing on it (default_surface() is symmetric).

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <pavise/ctmp/lattice.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/motion_check.hpp>
 #include <pavise/retiming.hpp>
 #include <pavise/status.hpp>
@@ -30,10 +31,11 @@ inline constexpr std::uint32_t kMaxReplanChecks = 4;
 //! Longest reaction latency a replan accepts [s].
 inline constexpr double kMaxReactionLatency = 1.0;
 
-//! The arm's joint state: positions [rad] and velocities [rad/s].
+//! The moving arm's joint state: positions [rad] and velocities [rad/s] of `arm`'s joints.
 struct ArmState {
   JointVector position = JointVector::Zero();
   JointVector velocity = JointVector::Zero();
+  Arm arm = Arm::kRight;  //!< the arm in motion (a replan moves this arm; the other one rests at its home)
 };
 
 //! The motion the arm follows now: a plan's trajectory (Plan::trajectory) or a replan's transition
@@ -41,6 +43,7 @@ struct ArmState {
 struct CurrentMotion {
   const Trajectory* path = nullptr;
   const RetimedTrajectory* transition = nullptr;
+  Arm arm = Arm::kRight;  //!< the arm following it (Plan::arm, Replan::arm); its joints are that arm's
 };
 
 //! The state of a current motion at time t >= 0 [s] after its start; past its end the arm rests at its last
@@ -86,11 +89,13 @@ struct ReplanWork {
 struct Replan {
   //! kOk; kLate (a checked transition, but the shield arrives after the object); kNoSafeMotion (covered candidates,
   //! none reachable within the limits and the motion check: keep the current motion); the landing statuses;
-  //! kNotCovered; kInvalidInput; kNotReady; kTableCorrupt.
+  //! kNotCovered; kInvalidInput; kNotReady; kTableCorrupt; kLeftArmUnavailable (the left arm moves, but the
+  //! planner uses the right arm only). A replan moves the arm that is moving: it never switches arms.
   Status status = Status::kInvalidInput;
   bool has_plan = false;                          //!< kOk or kLate: `trajectory` is a checked motion from `start`
   LandingPrediction landing{};                    //!< filled when the object state was valid
-  LatticeState goal_state{};                      //!< the chosen goal cell
+  Arm arm = Arm::kRight;                          //!< the arm that moves: always the start state's
+  LatticeState goal_state{};                      //!< the chosen goal cell (of the table: as Plan::goal_state)
   Pose goal_pose{};                               //!< its shield pose [m]
   JointVector goal_joints = JointVector::Zero();  //!< [rad], unwrapped toward the start
   std::uint8_t candidate = 0;                     //!< index of the chosen candidate in candidate order

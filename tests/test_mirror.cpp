@@ -3,7 +3,9 @@
 // typed in here independently of the generated constants), the left IK round trip, and every status. The
 // independent check against KDL on the URDF's left chain is tests/host/test_mirror_kdl.cpp.
 #include <pavise/mirror.hpp>
+#include <pavise/retiming.hpp>
 #include <pavise/robot.hpp>
+#include <pavise/trajectory.hpp>
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"
@@ -225,6 +227,60 @@ TEST(Mirror, LeftIkRoundTrip) {
   }
   EXPECT_EQ(failures, 0u);
   EXPECT_LE(worst, 1e-9);
+}
+
+TEST(Mirror, TimedMotionsMirrorExactly) {
+  // A timed path and a retimed transition of the left arm are the mirror images of the right arm's on the mirrored
+  // joints: the timing laws see |dq| per joint only. Reference: timing the left joints directly.
+  std::mt19937_64 rng(pavise_test::seed() ^ 0x15);
+  pavise::JointLimits lim;
+  lim.max_velocity = pavise::moveit_max_velocity(Arm::kLeft);
+  lim.max_acceleration = pavise::moveit_max_acceleration(Arm::kLeft);
+  static pavise::Trajectory left, right, back;
+  for (std::size_t c = 0; c < pavise_test::cases(500); ++c) {
+    JointVector w[4], m[4];
+    for (auto& q : w) q = random_left(rng);
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(pavise::mirror_joints(w[i], &m[i]), Status::kOk);
+    pavise::RetimedTrajectory rl, rr, rb;
+    JointVector v0 = JointVector::Zero(), mv0;
+    for (int j = 0; j < 7; ++j) v0(j) = std::uniform_real_distribution<double>(-0.9, 0.9)(rng) * lim.max_velocity(j);
+    ASSERT_EQ(pavise::mirror_joint_rates(v0, &mv0), Status::kOk);
+    {
+      pavise_test::NoHeapScope no_heap;
+      ASSERT_EQ(pavise::time_path(w, 4, lim, pavise::TimingOptions{}, &left), Status::kOk);
+      ASSERT_EQ(pavise::time_path(m, 4, lim, pavise::TimingOptions{}, &right), Status::kOk);
+      ASSERT_EQ(pavise::mirror_trajectory(right, &back), Status::kOk);
+      ASSERT_EQ(pavise::retime(w[0], v0, w[3], lim, &rl), Status::kOk);
+      ASSERT_EQ(pavise::retime(m[0], mv0, m[3], lim, &rr), Status::kOk);
+      ASSERT_EQ(pavise::mirror_retimed(rr, &rb), Status::kOk);
+    }
+    EXPECT_EQ(back.duration, left.duration);
+    ASSERT_EQ(back.waypoints.size(), left.waypoints.size());
+    for (std::size_t i = 0; i < left.waypoints.size(); ++i)
+      EXPECT_TRUE(same_values(back.waypoints[i], left.waypoints[i]));
+    EXPECT_EQ(rb.duration, rl.duration);
+    EXPECT_TRUE(same_values(rb.goal, rl.goal) && same_values(rb.lowest, rl.lowest) &&
+                same_values(rb.highest, rl.highest));
+    for (int k = 0; k <= 8; ++k) {
+      const double t = left.duration * k / 8.0, u = rl.duration * k / 8.0;
+      pavise::TrajectorySample a, b, x, y;
+      ASSERT_EQ(pavise::sample(left, t, &a), Status::kOk);
+      ASSERT_EQ(pavise::sample(back, t, &b), Status::kOk);
+      ASSERT_EQ(pavise::sample(rl, u, &x), Status::kOk);
+      ASSERT_EQ(pavise::sample(rb, u, &y), Status::kOk);
+      EXPECT_LE((a.position - b.position).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LE((a.velocity - b.velocity).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LE((x.position - y.position).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LE((x.velocity - y.velocity).cwiseAbs().maxCoeff(), 1e-12);
+    }
+  }
+  pavise::Trajectory bad;
+  bad.waypoints.push_back(JointVector::Constant(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(pavise::mirror_trajectory(bad, &back), Status::kInvalidInput);
+  EXPECT_EQ(pavise::mirror_trajectory(bad, nullptr), Status::kInvalidInput);
+  pavise::RetimedTrajectory rbad;
+  rbad.goal(0) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(pavise::mirror_retimed(rbad, &rbad), Status::kInvalidInput);
 }
 
 TEST(Mirror, Statuses) {

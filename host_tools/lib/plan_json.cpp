@@ -45,6 +45,7 @@ nlohmann::json plan_to_json(const pavise::Plan& p, const pavise::Table& table, d
   j["message"] = pavise::to_string(p.status);
   j["table"] = table.name;
   landing_json(p.landing, j);
+  j["arm"] = p.has_plan ? nlohmann::json(pavise::arm_name(p.arm)) : nlohmann::json(nullptr);
   if (p.has_plan) {
     const pavise::Vec3 n = p.goal_pose.rotation.col(0);
     nlohmann::json state = nlohmann::json::array();
@@ -95,6 +96,7 @@ nlohmann::json replan_to_json(const pavise::Replan& r, const pavise::Table& tabl
   j["message"] = pavise::to_string(r.status);
   j["table"] = table.name;
   landing_json(r.landing, j);
+  j["arm"] = r.has_plan ? nlohmann::json(pavise::arm_name(r.arm)) : nlohmann::json(nullptr);
   if (r.has_plan) {
     const pavise::Vec3 n = r.goal_pose.rotation.col(0);
     nlohmann::json state = nlohmann::json::array();

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <functional>
 #include <pavise/kinematics.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/trajectory.hpp>
 
@@ -34,11 +35,12 @@ using Sampler = std::function<pavise::Status(double, pavise::TrajectorySample*)>
 // One piece of a motion, t in [0, duration], sampled at k * step (not accumulated, so the last sample is exactly the
 // duration): FCL, limits, and no joint moving further between two samples than its velocity limit allows. Failures
 // are reported at offset + t. `last` gets the final sample. False if the piece cannot be sampled.
-bool check_piece(const CollisionWorld& world, const Sampler& sample, double duration, double offset,
+// The arm's limits are its own (the left arm's MoveIt limits differ); a left configuration is checked with FCL as
+// its mirror image in `world` (see plan_verify.hpp).
+bool check_piece(const CollisionWorld& world, pavise::Arm arm, const Sampler& sample, double duration, double offset,
                  const VerifyOptions& o, VerifyResult& r, pavise::TrajectorySample* last) {
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity(),
-                            amax = pavise::robot::moveit_max_acceleration();
-  const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
+  const pavise::JointVector vmax = pavise::moveit_max_velocity(arm), amax = pavise::moveit_max_acceleration(arm);
+  const pavise::JointVector lo = pavise::soft_lower(arm), hi = pavise::soft_upper(arm);
   pavise::TrajectorySample prev, cur;
   const std::size_t steps = static_cast<std::size_t>(std::ceil(duration / o.sample_step));
   for (std::size_t k = 0; k <= steps; ++k) {
@@ -48,7 +50,11 @@ bool check_piece(const CollisionWorld& world, const Sampler& sample, double dura
       return false;
     }
     ++r.samples;
-    if (r.collision_free && !world.is_valid(cur.position)) fail(r, r.collision_free, at_time("collision", offset + t));
+    pavise::JointVector in_world = cur.position;
+    if (arm == pavise::Arm::kLeft && pavise::mirror_joints(cur.position, &in_world) != pavise::Status::kOk) {
+      fail(r, r.collision_free, at_time("invalid configuration", offset + t));
+    }
+    if (r.collision_free && !world.is_valid(in_world)) fail(r, r.collision_free, at_time("collision", offset + t));
     for (int j = 0; j < pavise::kArmJoints; ++j) {
       const bool pos_ok =
           pavise::robot::is_continuous(j) || (cur.position(j) >= lo(j) - 1e-9 && cur.position(j) <= hi(j) + 1e-9);
@@ -68,10 +74,10 @@ bool check_piece(const CollisionWorld& world, const Sampler& sample, double dura
 
 // The block: the shield in configuration q against the object's parabola. The sign change of the distance to the
 // disc plane within 0.3 s of the predicted landing time, found by bisection.
-void check_block(const pavise::ObjectState& object, const pavise::JointVector& q, double landing_time,
+void check_block(const pavise::ObjectState& object, pavise::Arm arm, const pavise::JointVector& q, double landing_time,
                  const VerifyOptions& o, VerifyResult& r) {
   pavise::Pose shield;
-  if (pavise::shield_pose(q, &shield) != pavise::Status::kOk) {
+  if (pavise::shield_pose(arm, q, &shield) != pavise::Status::kOk) {
     if (r.failure.empty()) r.failure = "forward kinematics of the final configuration failed";
     return;
   }
@@ -115,11 +121,11 @@ VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState&
   r.collision_free = r.within_limits = r.continuous = true;
   pavise::TrajectorySample last;
   const Sampler s = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(tr, t, out); };
-  if (!check_piece(world, s, tr.duration, 0.0, o, r, &last)) {
+  if (!check_piece(world, plan.arm, s, tr.duration, 0.0, o, r, &last)) {
     r.collision_free = r.within_limits = false;
     return r;
   }
-  check_block(object, last.position, plan.landing.time, o, r);
+  check_block(object, plan.arm, last.position, plan.landing.time, o, r);
   r.ok = r.collision_free && r.within_limits && r.continuous && r.blocks;
   return r;
 }
@@ -139,7 +145,11 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
   // Piece 1: the current motion from its start to the splice.
   pavise::TrajectorySample before, after, last;
   const Sampler s1 = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(current, t, out); };
-  if (!check_piece(world, s1, splice, 0.0, o, r, &before)) {
+  if (current.arm != replan.arm) {
+    r.failure = "the replan moves another arm than the current motion";
+    return r;
+  }
+  if (!check_piece(world, current.arm, s1, splice, 0.0, o, r, &before)) {
     r.collision_free = r.within_limits = false;
     return r;
   }
@@ -148,7 +158,7 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
     fail(r, r.continuous, "the transition cannot be sampled at its start");
     return r;
   }
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  const pavise::JointVector vmax = pavise::moveit_max_velocity(replan.arm);
   for (int j = 0; j < pavise::kArmJoints; ++j) {
     const double dq = std::fabs(after.position(j) - before.position(j));
     const double dv = std::fabs(after.velocity(j) - before.velocity(j));
@@ -161,11 +171,11 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
   }
   // Piece 2: the transition, to its goal at rest.
   const Sampler s2 = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(tr, t, out); };
-  if (!check_piece(world, s2, tr.duration, splice, o, r, &last)) {
+  if (!check_piece(world, replan.arm, s2, tr.duration, splice, o, r, &last)) {
     r.collision_free = r.within_limits = false;
     return r;
   }
-  check_block(object, last.position, replan.landing.time, o, r);
+  check_block(object, replan.arm, last.position, replan.landing.time, o, r);
   r.ok = r.collision_free && r.within_limits && r.continuous && r.blocks;
   return r;
 }
@@ -178,13 +188,15 @@ VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPi
   }
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const bool set = (pieces[k].motion.path != nullptr) != (pieces[k].motion.transition != nullptr);
-    if (!set || !std::isfinite(pieces[k].start) || (k > 0 && !(pieces[k].start >= pieces[k - 1].start))) {
+    if (!set || !std::isfinite(pieces[k].start) || (k > 0 && !(pieces[k].start >= pieces[k - 1].start)) ||
+        pieces[k].motion.arm != pieces.front().motion.arm) {
       r.failure = at_time("malformed chain piece", static_cast<double>(k));
       return r;
     }
   }
   r.collision_free = r.within_limits = r.continuous = true;
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  const pavise::Arm arm = pieces.front().motion.arm;
+  const pavise::JointVector vmax = pavise::moveit_max_velocity(arm);
   const double t0 = pieces.front().start;
   pavise::TrajectorySample before, after;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -211,7 +223,7 @@ VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPi
       }
     }
     const Sampler s = [&](double t, pavise::TrajectorySample* out) { return pavise::sample(m, t, out); };
-    if (!check_piece(world, s, span, offset, o, r, &before)) {
+    if (!check_piece(world, arm, s, span, offset, o, r, &before)) {
       r.collision_free = r.within_limits = false;
       return r;
     }

@@ -41,6 +41,14 @@ struct VerifyResult {
   std::string failure;         //!< the first failed check, readable ("" when ok)
 };
 
+//! Either arm (Plan::arm, Replan::arm, CurrentMotion::arm): the limits are that arm's own (soft limits, MoveIt
+//! velocity and acceleration limits), the block is checked with its shield. A left-arm configuration is checked with
+//! FCL as its mirror image in `world`, the right-arm world: for a table that serves both arms that world holds the
+//! left arm at the mirror image of the home, so the mirror image of a left motion in it is the left motion among
+//! the right arm at home, up to the model's four asymmetric boxes (each 1 mm from its mirror image, docs/collision.md
+//! "Mirror symmetry"), which the verification's 2.5 mm margin over the real geometry covers: a left motion verified
+//! here clears the mesh bounds (the real geometry) by at least 1.5 mm.
+//!
 //! The FCL world the verification uses (built once; constructing it parses the URDF).
 CollisionWorldOptions verification_world_options(const VerifyOptions& o = {});
 

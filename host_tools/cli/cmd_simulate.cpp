@@ -146,6 +146,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
       ->check(CLI::Range(1, 1000));
   c->add_flag("--no-baselines", o->no_baselines, "skip OMPL, first-candidate and KDL baselines");
   c->add_flag("--no-verify", o->no_verify, "skip the independent verification of the plans");
+  c->add_option_function<std::string>(
+       "--arc", [o](const std::string& a) { o->eval.full_arc = a == "full"; },
+       "right: the paper's right half [-alpha, 0] (default); full: [-alpha, alpha], both halves of the cap")
+      ->check(CLI::IsMember({"right", "full"}));
   c->add_option("--ompl-time-cap", o->eval.ompl_time_cap, "wall-clock cap per OMPL RRTConnect call [s]")
       ->check(CLI::PositiveNumber);
   c->add_option("--markdown", o->markdown_path, "also write the report tables to this file");

@@ -65,9 +65,11 @@ struct ThrowSetup {
 void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
   r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, pavise::PlanOptions{}, &plan); });
   r.status = plan.status;
+  r.arm = plan.arm;
+  r.left_half = plan.landing.has_landing && plan.landing.point(1) > 0.0;
   r.on_cap = plan.landing.has_landing && plan.landing.on_cap;
-  r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered &&
-              plan.status != pavise::Status::kLeftArmUnavailable;
+  r.covered =
+      r.on_cap && plan.status != pavise::Status::kNotCovered && plan.status != pavise::Status::kLeftArmUnavailable;
   r.planned = plan.has_plan;
   r.in_time = plan.status == pavise::Status::kOk;
   r.arrival_s = plan.landing.time;
@@ -134,7 +136,10 @@ void measure_ompl(const ThrowSetup& t, const CollisionWorld& planning_world, con
   PlannerOptions po;
   po.seed = static_cast<std::uint32_t>(r.index + 1);
   po.time_cap = t.o.ompl_time_cap;
-  const BaselineResult b = rrt_connect_baseline(planning_world, pavise::table_home(t.table), plan.goal_joints, po);
+  // A left plan's problem in the planning world is its mirror image (the right arm's).
+  pavise::JointVector goal = plan.goal_joints;
+  if (plan.arm == pavise::Arm::kLeft) pavise::mirror_joints(plan.goal_joints, &goal);
+  const BaselineResult b = rrt_connect_baseline(planning_world, pavise::table_home(t.table), goal, po);
   r.ompl_run = true;
   r.ompl_solved = b.status == HomePathStatus::kOk;
   r.ompl_first_us = b.first_solution_us;
@@ -229,6 +234,8 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   }
   if (o.first_candidate) measure_first_candidate(t, r);
   if (o.ompl) measure_ompl(t, planning_world, plan, r);
+  // The ceiling and the goal-IK baseline enumerate the right arm's candidates of the landing: right plans only.
+  if (plan.arm == pavise::Arm::kLeft) return;
   if (o.ceiling) measure_ceiling(t, planning_world, plan, r);
   if (kdl != nullptr) measure_goal_ik(t, *kdl, plan, r);
 }
@@ -383,7 +390,9 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
     te.table = t->name;
     te.home_x = t->home_shield[0];
     te.regions = t->region_count;
-    ThrowSampler sampler(o.seed);  // the same throws for every table
+    ThrowDistribution dist;
+    if (o.full_arc) dist.azimuth_max = -dist.azimuth_min;  // [-alpha, alpha]
+    ThrowSampler sampler(o.seed, dist);                    // the same throws for every table
     for (std::size_t i = 0; i < o.throws; ++i) {
       ThrowRecord r;
       r.th = sampler.next();
@@ -496,9 +505,39 @@ void markdown_bars(const std::vector<TableEvaluation>& ev, const EvaluationOptio
 
 }  // namespace
 
+// Both halves of the cap (the full arc): per table and half, the landings and what became of them.
+void markdown_halves(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
+  m << "\n### Both halves of the cap (full arc [-alpha, alpha])\n\n"
+       "| home | half | on cap | planned / on cap | in time / on cap | not covered / on cap | left arm unavailable / "
+       "on cap | planned by the left arm | verified / planned |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const TableEvaluation& t : ev) {
+    for (int half = 0; half < 3; ++half) {  // right, left, whole cap
+      std::size_t on_cap = 0, planned = 0, in_time = 0, not_covered = 0, unavailable = 0, left = 0, verified = 0;
+      for (const ThrowRecord& r : t.records) {
+        if (!r.on_cap || (half == 0 && r.left_half) || (half == 1 && !r.left_half)) continue;
+        ++on_cap;
+        planned += r.planned;
+        in_time += r.in_time;
+        not_covered += r.status == pavise::Status::kNotCovered;
+        unavailable += r.status == pavise::Status::kLeftArmUnavailable;
+        left += r.planned && r.arm == pavise::Arm::kLeft;
+        verified += r.planned && r.verified;
+      }
+      m << "| " << t.table << " | "
+        << (half == 0   ? "right"
+            : half == 1 ? "left"
+                        : "whole cap")
+        << " | " << on_cap << " | " << pct(planned, on_cap) << " | " << pct(in_time, on_cap) << " | "
+        << pct(not_covered, on_cap) << " | " << pct(unavailable, on_cap) << " | " << left << " | "
+        << (o.verify ? pct(verified, planned) : std::string("not run")) << " |\n";
+    }
+  }
+}
+
 std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
   std::ostringstream m;
   markdown_table2(ev, o, m);
+  if (o.full_arc) markdown_halves(ev, o, m);
   if (o.paper_method) markdown_paper_method(ev, o, m);
   markdown_paper_reference(m);
   markdown_baselines(ev, o, m);

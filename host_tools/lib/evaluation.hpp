@@ -29,6 +29,9 @@ struct EvaluationOptions {
   //! the 9 orientations x all 36 rolls x all free angles of the lattice (what a table holding every one could give).
   bool ceiling = true;
   bool progress = true;
+  //! The §IV protocol on the full arc [-alpha, alpha] (both halves of the cap; the left half is the left arm's on a
+  //! table that serves both arms) instead of the paper's right half [-alpha, 0].
+  bool full_arc = false;
 };
 
 //! Everything measured for one throw on one table. Times in microseconds [us] or seconds [s] as named.
@@ -39,6 +42,8 @@ struct ThrowRecord {
   bool on_cap = false;                                    //!< the object reaches the cap: something to block
   bool covered = false;  //!< on the cap and a candidate of its landing is covered by the table
   bool planned = false, in_time = false, direct = false;
+  pavise::Arm arm = pavise::Arm::kRight;  //!< the arm of the plan (when planned)
+  bool left_half = false;                 //!< the landing is on the cap's left half (y > 0)
   std::uint32_t greedy_steps = 0, candidate = 0;
   double plan_us = 0.0;    //!< plan_block, landing to timed trajectory (median of the repeats)
   double query_us = 0.0;   //!< landing prediction + goal candidates + their table lookups

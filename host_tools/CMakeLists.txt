@@ -70,15 +70,16 @@ target_link_libraries(pavise PRIVATE pavise_host pavise::tables CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
 # Rewrites host_tools/robot/allowed_collisions.json after a URDF change (docs/collision.md).
-add_custom_target(regen_acm COMMAND pavise derive-acm WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} VERBATIM)
+add_custom_target(regen_acm COMMAND pavise_generate derive-acm WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} VERBATIM)
 
 if(PAVISE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The generator alone: it does not link pavise::tables, so it builds even when the committed tables no longer
-# compile (after a schema change). `regen` rebuilds every table with it.
-add_executable(pavise_generate cli/main.cpp cli/commands.cpp cli/cmd_generate.cpp)
+# The generator alone (and the allowed-collision list's derivation): it does not link pavise::tables, so it builds
+# even when the committed tables no longer compile (after a schema or URDF change). `regen` rebuilds every table
+# with it.
+add_executable(pavise_generate cli/main.cpp cli/commands.cpp cli/cmd_generate.cpp cli/cmd_derive_acm.cpp)
 target_link_libraries(pavise_generate PRIVATE pavise_host CLI11::CLI11)
 pavise_target_warnings(pavise_generate)
 file(GLOB PAVISE_TABLE_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/host_tools/tables/home_*.json)

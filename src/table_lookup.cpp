@@ -48,6 +48,15 @@ Status validate_table(const Table& t) noexcept {
   if (t.schema_version != kTableSchemaVersion) return Status::kTableMismatch;
   if (t.urdf_hash != pr2::kUrdfHash || t.robot_config_hash != pr2::kConfigHash) return Status::kTableMismatch;
   if (validate_spec(t.spec) != Status::kOk) return Status::kTableMismatch;
+  if (t.other_arm != OtherArm::kTucked && t.other_arm != OtherArm::kMirroredHome) return Status::kTableMismatch;
+  for (double v : t.other_arm_joints) {  // bounded: kArmJoints
+    if (!std::isfinite(v)) return Status::kTableMismatch;
+  }
+  if (t.limit_profile == nullptr) return Status::kTableMismatch;
+  std::size_t name_length = 0;
+  while (name_length <= kMaxLimitProfileName && t.limit_profile[name_length] != '\0')
+    ++name_length;  // bounded: kMaxLimitProfileName
+  if (name_length == 0 || name_length > kMaxLimitProfileName) return Status::kTableMismatch;
   const TableGoalRegion& g = t.goal;
   const std::int64_t pitch = static_cast<std::int64_t>(g.pitch_max) - g.pitch_min + 1;
   const std::int64_t free = static_cast<std::int64_t>(g.free_max) - g.free_min + 1;

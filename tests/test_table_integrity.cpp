@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace {
@@ -192,6 +193,7 @@ TEST(TableIntegrity, OneFlippedByteInAHeaderScalarFails) {
       {"inputs_hash", &t.inputs_hash, sizeof t.inputs_hash},
       {"home_shield[2]", &t.home_shield[2], 8},
       {"home_joints[3]", &t.home_joints[3], 8},
+      {"other_arm_joints[2]", &t.other_arm_joints[2], 8},
       {"spec.axis[0].origin", &t.spec.axis[0].origin, 8},
       {"weights[5]", &t.weights[5], 4},
       {"tie_tolerance", &t.tie_tolerance, 8},
@@ -214,6 +216,35 @@ TEST(TableIntegrity, OneFlippedByteInAHeaderScalarFails) {
   // A header scalar validate_table does check: the shape check answers first, with a mismatch.
   t.goal.free_max += 1;
   EXPECT_EQ(integrity(t), Status::kTableMismatch);
+}
+
+TEST(TableIntegrity, OtherArmAndLimitProfileAreChecked) {
+  RamTable ram(pavise::default_table());
+  pavise::Table& t = ram.table();
+  ASSERT_EQ(pavise::validate_table(t), Status::kOk);
+  const pavise::OtherArm arm = t.other_arm;
+  t.other_arm = static_cast<pavise::OtherArm>(2);  // no such placement
+  EXPECT_EQ(pavise::validate_table(t), Status::kTableMismatch);
+  // The other valid placement is a different table: the CRC sees it.
+  t.other_arm = arm == pavise::OtherArm::kTucked ? pavise::OtherArm::kMirroredHome : pavise::OtherArm::kTucked;
+  EXPECT_EQ(pavise::validate_table(t), Status::kOk);
+  EXPECT_EQ(integrity(t), Status::kTableCorrupt);
+  t.other_arm = arm;
+  const double saved = t.other_arm_joints[4];
+  t.other_arm_joints[4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(pavise::validate_table(t), Status::kTableMismatch);
+  t.other_arm_joints[4] = saved;
+  const char* profile = t.limit_profile;
+  t.limit_profile = nullptr;
+  EXPECT_EQ(pavise::validate_table(t), Status::kTableMismatch);
+  t.limit_profile = "";
+  EXPECT_EQ(pavise::validate_table(t), Status::kTableMismatch);
+  t.limit_profile = "a_profile_name_of_exactly_32_chr";  // one more than kMaxLimitProfileName
+  EXPECT_EQ(pavise::validate_table(t), Status::kTableMismatch);
+  t.limit_profile = "a_profile_name_of_exactly_31_ch";
+  EXPECT_EQ(pavise::validate_table(t), Status::kOk);
+  t.limit_profile = profile;
+  EXPECT_EQ(integrity(t), Status::kOk);
 }
 
 TEST(TableIntegrity, MalformedTableIsAMismatchNotARead) {

@@ -292,7 +292,7 @@ std::vector<ClosedLoopThrow> run_closed_loop(const pavise::Table& table, const C
   static pavise::Planner planner;  // ~1 KiB
   if (planner.setup(table) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
   std::unique_ptr<CollisionWorld> world;
-  if (o.verify) world = std::make_unique<CollisionWorld>(verification_world_options());
+  if (o.verify) world = std::make_unique<CollisionWorld>(verification_world_options(table));
   ThrowSampler sampler(o.seed);
   std::vector<ClosedLoopThrow> out;
   ProgressBar bar("closed loop", o.throws, o.progress);

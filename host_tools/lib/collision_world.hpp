@@ -37,6 +37,8 @@ constexpr int kMaxCollisionGeoms = 96;
 extern const std::array<const char*, kArmJoints> kRightArmJointNames;
 //! The left arm's tucked configuration (pr2.md §2, [TUCK]), used for l_* joints the URDF leaves movable [rad].
 extern const std::array<double, kArmJoints> kLeftTucked;
+//! The left arm's shield link: in the world only when the left arm is not tucked.
+inline constexpr const char* kLeftShieldLink = "l_shield_link";
 
 //! Why a link pair is never checked.
 enum class AcmReason {
@@ -88,6 +90,12 @@ struct CollisionWorldOptions {
   //! joints the tucked pose, torso_lift_joint the robot parameters' "torso_lift", others 0 clamped into their limits.
   //! Fixed URDF joints are left as written.
   std::map<std::string, double> joint_positions;
+  //! The left arm: tucked (kLeftTucked, without the left shield: the paper's robot carries one shield) or, when
+  //! this holds a value, at these joint values (pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist
+  //! roll) [rad] with its shield. Values outside the URDF's hard limits are refused (std::runtime_error), not
+  //! clamped. Mirror images of right-arm configurations come from pavise::mirror_joints (or its host twin).
+  bool left_arm_at_joints = false;
+  std::array<double, kArmJoints> left_arm_joints{};
   //! Replacement origins (parent->child transform) for named joints, e.g. the shield mount.
   std::map<std::string, Eigen::Isometry3d> joint_origins;
   //! Inflation of every primitive [m] (radii and half extents), on top of the URDF's own padding.

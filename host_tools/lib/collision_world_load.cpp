@@ -7,6 +7,8 @@
 #include <urdf_parser/urdf_parser.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -134,12 +136,20 @@ void CollisionWorld::Impl::resolve_fixed_joints(const std::map<std::string, int>
       v = it->second;
     } else {
       if (jt.name == "torso_lift_joint") v = torso_default;
+      bool left_given = false;
       for (int k = 0; k < kArmJoints; ++k) {
         std::string left = kRightArmJointNames[k];
         left[0] = 'l';
-        if (jt.name == left) v = kLeftTucked[k];
+        if (jt.name != left) continue;
+        left_given = opt.left_arm_at_joints;
+        v = left_given ? opt.left_arm_joints[static_cast<std::size_t>(k)] : kLeftTucked[k];
       }
-      if (jt.limits && jt.type != urdf::Joint::CONTINUOUS) v = std::clamp(v, jt.limits->lower, jt.limits->upper);
+      const bool limited = jt.limits && jt.type != urdf::Joint::CONTINUOUS;
+      if (left_given && (!std::isfinite(v) || (limited && (v < jt.limits->lower || v > jt.limits->upper))))
+        throw std::runtime_error("collision world: left arm value of " + jt.name + " outside its hard limits");
+      // The tucked pose is 3.8 mrad outside the wrist's soft limit but inside the hard limits (pr2.md §2), so the
+      // clamp leaves every tucked value as it is; it only brings other defaults (0) into range.
+      if (limited) v = std::clamp(v, jt.limits->lower, jt.limits->upper);
     }
     fixed_values[jt.name] = v;
   }
@@ -217,8 +227,10 @@ void CollisionWorld::Impl::walk_tree(const std::map<std::string, int>& arm_index
     }
     const int me = static_cast<int>(links.size());
     link_index[L.name] = me;
+    // The left shield exists only while the left arm is out of its tucked pose (CollisionWorldOptions).
+    const bool dropped = L.name == kLeftShieldLink && !opt.left_arm_at_joints;
     for (const auto& col : lk->collision_array) {
-      if (!col || !col->geometry) continue;
+      if (!col || !col->geometry || dropped) continue;
       Geom g;
       g.name = L.name + "/" + (col->name.empty() ? "#" + std::to_string(&col - &lk->collision_array[0]) : col->name);
       g.link = me;
@@ -338,6 +350,7 @@ void CollisionWorld::Impl::compute_key() {
       for (int c = 0; c < 4; ++c) h = fnv1a64(h, "," + fmt17(kv.second.matrix()(r, c)));
   }
   h = fnv1a64(h, "|padding=" + fmt17(opt.padding));
+  if (opt.left_arm_at_joints) h = fnv1a64(h, "|left_shield");
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   key = buf;

@@ -367,8 +367,6 @@ std::vector<ThrowRecord> all_records(const std::vector<TableEvaluation>& ev) {
 std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& tables, const EvaluationOptions& o) {
   // The planning world is the one the tables were made in (1 cm padding); the verification world is the real
   // geometry with 2.5 mm to spare (plan_verify.hpp).
-  const CollisionWorld planning_world;
-  const CollisionWorld verify_world(verification_world_options());
   std::unique_ptr<KdlIk> kdl;
   if (o.kdl) kdl = std::make_unique<KdlIk>();
   std::vector<TableEvaluation> out;
@@ -378,6 +376,10 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
   std::size_t done = 0;
   for (const pavise::Table* t : tables) {
     if (t == nullptr) continue;
+    // The planning world is the one the table was made in (1 cm padding, its left arm); the verification world
+    // is the real geometry with 2.5 mm to spare (plan_verify.hpp).
+    const CollisionWorld planning_world(table_world_options(*t));
+    const CollisionWorld verify_world(verification_world_options(*t));
     TableEvaluation te;
     te.table = t->name;
     te.home_x = t->home_shield[0];

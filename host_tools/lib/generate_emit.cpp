@@ -113,6 +113,10 @@ std::string emit_table_source(const GeneratedTable& t, const std::string& config
     << "    " << hex64(v.robot_config_hash) << ",  // pr2::kConfigHash\n    {";
   for (int k = 0; k < 6; ++k) o << num(v.home_shield[k]) << (k < 5 ? ", " : "},\n    {");
   for (int k = 0; k < 7; ++k) o << num(v.home_joints[k]) << (k < 6 ? ", " : "},\n");
+  o << "    " << (v.other_arm == pavise::OtherArm::kMirroredHome ? "OtherArm::kMirroredHome" : "OtherArm::kTucked")
+    << ",\n    {";
+  for (int k = 0; k < 7; ++k) o << num(v.other_arm_joints[k]) << (k < 6 ? ", " : "},\n");
+  o << "    \"" << v.limit_profile << "\",\n";
   o << "    {{{\n";
   for (int a = 0; a < 7; ++a) {
     const pavise::LatticeAxis& ax = v.spec.axis[static_cast<std::size_t>(a)];

@@ -128,5 +128,41 @@ JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spe
   throw std::runtime_error("no collision-free IK solution for the home shield pose within 0.3 m ahead of it");
 }
 
+JointVector explicit_home(const GeneratorConfig& c, const CollisionWorld& world, double* clearance) {
+  JointVector q;
+  for (int k = 0; k < pavise::kArmJoints; ++k) q(k) = c.home_joints.at(static_cast<std::size_t>(k));
+  if (!q.allFinite() || !pavise::robot::within_soft_limits(q))
+    throw std::runtime_error("home_joints: not finite or outside the soft joint limits");
+  if (!world.is_valid(q)) throw std::runtime_error("home_joints: the home configuration is in collision");
+  *clearance = world.min_distance(q);
+  if (*clearance < kHomeMinClearance)
+    throw std::runtime_error("home_joints: clearance " + std::to_string(*clearance) + " m is below the required " +
+                             std::to_string(kHomeMinClearance) + " m");
+  return q;
+}
+
+std::array<double, 6> shield_pose_xyzrpy(const JointVector& q) {
+  pavise::Pose p;
+  if (pavise::shield_pose(q, &p) != Status::kOk) throw std::runtime_error("shield pose of the home failed");
+  const pavise::Mat3& r = p.rotation;
+  return {p.position(0),
+          p.position(1),
+          p.position(2),
+          std::atan2(r(2, 1), r(2, 2)),
+          std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0))),
+          std::atan2(r(1, 0), r(0, 0))};
+}
+
+std::array<double, 7> mirror_arm_joints(const JointVector& q) { return {-q(0), q(1), -q(2), q(3), -q(4), q(5), -q(6)}; }
+
+CollisionWorldOptions world_options(const GeneratorConfig& c, const JointVector& home) {
+  CollisionWorldOptions o;
+  if (c.other_arm == "mirrored_home") {
+    o.left_arm_at_joints = true;
+    o.left_arm_joints = mirror_arm_joints(home);
+  }
+  return o;
+}
+
 }  // namespace generate
 }  // namespace pavise_host

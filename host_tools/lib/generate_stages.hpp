@@ -120,6 +120,22 @@ class RobotOracle final : public CtmpOracle {
 pavise::JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spec, const CollisionWorld& world,
                                 double* clearance, double* used_x);
 
+//! The config's explicit home_joints, checked: finite, within the soft limits, collision free in `world` with at
+//! least the home clearance (std::runtime_error otherwise; nothing is clamped). `clearance` [m] is reported.
+pavise::JointVector explicit_home(const GeneratorConfig& c, const CollisionWorld& world, double* clearance);
+
+//! The shield pose of q as x, y, z [m], roll, pitch, yaw [rad] (rotation = Rz(yaw) Ry(pitch) Rx(roll), the
+//! lattice's convention).
+std::array<double, 6> shield_pose_xyzrpy(const pavise::JointVector& q);
+
+//! The mirror image of a right-arm configuration through the x-z plane as left-arm joint values: the pan, the
+//! upper-arm roll, the forearm roll and the wrist roll change sign (rotations about z and x axes flip; about y not).
+std::array<double, 7> mirror_arm_joints(const pavise::JointVector& q);
+
+//! The tables' collision world for a config and its home: the left arm tucked, or at the mirror of the home with
+//! its shield (config `other_arm`); in the latter case the home must keep its clearance against the left arm.
+CollisionWorldOptions world_options(const GeneratorConfig& c, const pavise::JointVector& home);
+
 // ---- goal set (generate_goal_set.cpp) ---------------------------------------------------------------------------
 
 //! The lattice, narrowed to the config's patch, and the cap window's parameters (out->spec, out->goal); the

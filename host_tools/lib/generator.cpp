@@ -6,7 +6,9 @@
 
 #include <pavise/robot.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -32,6 +34,9 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   GeneratorConfig c;
   const std::set<std::string> known = {"name",
                                        "home_shield",
+                                       "home_joints",
+                                       "other_arm",
+                                       "limit_profile",
                                        "metric",
                                        "weights",
                                        "r_max",
@@ -55,6 +60,16 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   }
   c.name = j.value("name", c.name);
   if (j.contains("home_shield")) c.home_shield = j.at("home_shield").get<std::array<double, 6>>();
+  if (j.contains("home_joints")) {
+    c.home_joints = j.at("home_joints").get<std::vector<double>>();
+    if (c.home_joints.size() != 7) throw std::runtime_error("generator config: home_joints needs 7 values [rad]");
+  }
+  c.other_arm = j.value("other_arm", c.other_arm);
+  if (c.other_arm != "tucked" && c.other_arm != "mirrored_home")
+    throw std::runtime_error("generator config: other_arm must be \"tucked\" or \"mirrored_home\", not " + c.other_arm);
+  c.limit_profile = j.value("limit_profile", c.limit_profile);
+  if (c.limit_profile.empty() || c.limit_profile.size() > pavise::kMaxLimitProfileName)
+    throw std::runtime_error("generator config: limit_profile needs 1 to 31 characters");
   c.metric = j.value("metric", c.metric);
   if (j.contains("weights")) c.weights = j.at("weights").get<std::array<std::uint32_t, 7>>();
   c.r_max = j.value("r_max", c.r_max);
@@ -89,6 +104,10 @@ nlohmann::json GeneratorConfig::to_json() const {
   nlohmann::json j;
   j["name"] = name;
   j["home_shield"] = home_shield;
+  // Written only when set, so the inputs hash of a table without them keeps its meaning.
+  if (!home_joints.empty()) j["home_joints"] = home_joints;
+  j["other_arm"] = other_arm;
+  j["limit_profile"] = limit_profile;
   j["metric"] = metric;
   j["weights"] = weights;
   j["r_max"] = r_max;
@@ -115,10 +134,11 @@ pavise::Table GeneratedTable::view() const {
   t.inputs_hash = inputs_hash;
   t.urdf_hash = pavise::pr2::kUrdfHash;
   t.robot_config_hash = pavise::pr2::kConfigHash;
-  for (int k = 0; k < 6; ++k)
-    t.home_shield[k] = config.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
-  t.home_shield[0] = home_x;
+  for (int k = 0; k < 6; ++k) t.home_shield[k] = home_shield[static_cast<std::size_t>(k)];
   for (int k = 0; k < pavise::kArmJoints; ++k) t.home_joints[k] = home_q(k);
+  t.other_arm = config.other_arm == "mirrored_home" ? pavise::OtherArm::kMirroredHome : pavise::OtherArm::kTucked;
+  for (int k = 0; k < pavise::kArmJoints; ++k) t.other_arm_joints[k] = other_arm_q[static_cast<std::size_t>(k)];
+  t.limit_profile = config.limit_profile.c_str();
   t.spec = spec;
   t.metric = config.metric == "joint" ? pavise::Metric::kJoint : pavise::Metric::kLattice;
   for (int k = 0; k < 7; ++k) t.weights[k] = config.weights[static_cast<std::size_t>(k)];
@@ -169,8 +189,29 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   // Goal set: the lattice and the cap window, the heuristic, the home, the window's validity.
   const pavise::CapGoalRegion region = make_goal_window(c, &out);
   const pavise::Heuristic h = make_heuristic(c, out.spec);
-  CollisionWorld world{CollisionWorldOptions{}};
-  out.home_q = choose_home(c, out.spec, world, &out.home_clearance, &out.home_x);
+  // The home is chosen in the world with the left arm tucked; with other_arm "mirrored_home" the world is then
+  // rebuilt with the left arm at the home's mirror image, and the home must keep its clearance there too.
+  CollisionWorld tucked{CollisionWorldOptions{}};
+  if (c.home_joints.empty()) {
+    out.home_q = choose_home(c, out.spec, tucked, &out.home_clearance, &out.home_x);
+    for (int k = 0; k < 6; ++k)
+      out.home_shield[static_cast<std::size_t>(k)] = c.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
+    out.home_shield[0] = out.home_x;
+  } else {
+    out.home_q = explicit_home(c, tucked, &out.home_clearance);
+    out.home_shield = shield_pose_xyzrpy(out.home_q);
+    out.home_x = out.home_shield[0];
+  }
+  const CollisionWorldOptions wo = world_options(c, out.home_q);
+  out.other_arm_q = wo.left_arm_at_joints ? wo.left_arm_joints : kLeftTucked;
+  std::optional<CollisionWorld> mirrored;
+  if (wo.left_arm_at_joints) mirrored.emplace(wo);
+  const CollisionWorld& world = mirrored ? *mirrored : tucked;
+  if (wo.left_arm_at_joints) {
+    if (!world.is_valid(out.home_q)) throw std::runtime_error("the home collides with the left arm at its mirror");
+    out.home_clearance = std::min(out.home_clearance, world.min_distance(out.home_q));
+    if (out.home_clearance < 0.01) throw std::runtime_error("the home is within 1 cm of the left arm at its mirror");
+  }
   RobotOracle oracle(out.spec, world, out.home_q, c.threads,
                      make_home_planner(c.planner_seed, c.planner_max_iterations));
   const WindowStates window = window_validity(region, oracle, c.name, show_progress);

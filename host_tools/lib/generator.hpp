@@ -21,6 +21,14 @@ namespace pavise_host {
 struct GeneratorConfig {
   std::string name = "home_050";  //!< C++ identifier part and file stem: gen/table_<name>.cpp
   std::array<double, 6> home_shield{{0.5, 0.0, 0.9, 0.0, 0.0, 0.0}};  //!< x, y, z [m], roll, pitch, yaw [deg]
+  //! The home configuration itself [rad], instead of the IK of home_shield (then home_shield is ignored and the
+  //! table records the shield pose of this configuration). It must be collision free with kHomeMinClearance.
+  std::vector<double> home_joints;  //!< empty, or 7 values
+  //! The left arm in the tables' world: "tucked" (the paper's one-arm robot) or "mirrored_home" (the mirror image
+  //! of the home, with its shield, so that either arm can be served by this table through the mirror).
+  std::string other_arm = "tucked";
+  //! Name of the limit profile the report's timings use ("moveit": the PR2 MoveIt limits).
+  std::string limit_profile = "moveit";
   // Heuristic (lattice.hpp). The shipped tables use the weighted lattice metric; "joint" is the paper's.
   std::string metric = "lattice";
   std::array<std::uint32_t, 7> weights{{1, 1, 1, 1, 1, 1, 1}};
@@ -74,6 +82,10 @@ struct GeneratedTable {
   pavise::JointVector home_q = pavise::JointVector::Zero();
   double home_clearance = 0.0;  //!< [m]
   double home_x = 0.0;          //!< [m] home shield x actually used (see choose_home)
+  //! The left arm's joints in the tables' world [rad] (tucked, or the mirror of home_q).
+  std::array<double, 7> other_arm_q{};
+  //! The home shield pose recorded in the table: x, y, z [m], roll, pitch, yaw [rad].
+  std::array<double, 6> home_shield{};
   std::vector<std::uint32_t> cell_begin;
   std::vector<std::uint16_t> position_code, state_region;
   std::vector<pavise::TableRegion> regions;

@@ -104,6 +104,21 @@ CollisionWorldOptions verification_world_options(const VerifyOptions& o) {
   return w;
 }
 
+CollisionWorldOptions table_world_options(const pavise::Table& table) {
+  CollisionWorldOptions w;
+  if (table.other_arm == pavise::OtherArm::kMirroredHome) {
+    w.left_arm_at_joints = true;
+    for (int k = 0; k < kArmJoints; ++k) w.left_arm_joints[static_cast<std::size_t>(k)] = table.other_arm_joints[k];
+  }
+  return w;
+}
+
+CollisionWorldOptions verification_world_options(const pavise::Table& table, const VerifyOptions& o) {
+  CollisionWorldOptions w = table_world_options(table);
+  w.padding = o.padding;
+  return w;
+}
+
 VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState& object, const pavise::Plan& plan,
                          const VerifyOptions& o) {
   VerifyResult r;

@@ -43,6 +43,11 @@ struct VerifyResult {
 
 //! The FCL world the verification uses (built once; constructing it parses the URDF).
 CollisionWorldOptions verification_world_options(const VerifyOptions& o = {});
+//! The same for the world a table was verified in (Table::other_arm: the left arm tucked, or at
+//! Table::other_arm_joints with its shield).
+CollisionWorldOptions verification_world_options(const pavise::Table& table, const VerifyOptions& o = {});
+//! The world a table was made in (1 cm padding, the table's left arm), e.g. for baselines planning in it.
+CollisionWorldOptions table_world_options(const pavise::Table& table);
 
 //! Verifies one plan for the object state it was made for. A plan without a trajectory fails with a reason.
 VerifyResult verify_plan(const CollisionWorld& world, const pavise::ObjectState& object, const pavise::Plan& plan,

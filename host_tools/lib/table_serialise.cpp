@@ -64,6 +64,8 @@ std::vector<std::uint8_t> serialise_table_data(const pavise::Table& t) {
   w.put(t.robot_config_hash);
   for (double v : t.home_shield) w.put_f64(v);
   for (double v : t.home_joints) w.put_f64(v);
+  w.put(t.other_arm);
+  for (double v : t.other_arm_joints) w.put_f64(v);
   for (const pavise::LatticeAxis& a : t.spec.axis) {
     w.put(a.kind);
     w.put_f64(a.origin);

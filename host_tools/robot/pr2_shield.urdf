@@ -21,9 +21,9 @@
       disc's back face (0.0375 m) clears them by 18 mm, and the padded finger box by 8.5 mm.
       The shield's <visual> is the true disc (radius 0.08, thickness 0.005); the emitter reads the radius from it.
   - head (pan 0, tilt 0), laser tilt mount (0), base bellow: fixed joints at those values.
-  - the left arm: FIXED joints at the tucked pose of pr2.md §2 (left tucked, [TUCK]); each rpy is the tucked joint
-    angle about that joint's axis (all origins have rpy 0 in the PR2, so the rotation is exactly one elementary one).
-    The left gripper is modelled closed.
+  - the left arm: 7 joints, the mirror image of the right arm (pr2.md §2), with its own shield (l_shield_link). Its
+    joint values come from the collision world (tucked, or the mirror of the table's home). The left gripper is
+    modelled closed.
 
   Collision geometry: primitives only (box, cylinder, sphere). Padding 0.01 m on every side, applied to the axis-aligned
   mesh bounds of pr2.md §3.1 (boxes), or to the mesh radius about the link x axis (r⊥x) and the x range (cylinders along x).
@@ -319,13 +319,21 @@
     </collision>
   </link>
 
-  <!-- ============================== left arm: fixed at the tucked pose ============================== -->
-  <!-- left tucked (pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist roll) =
-       0.06024, 1.248526, 1.789070, -1.683386, -1.7343417, -0.0962141, -0.0864407 [TUCK] -->
-  <joint name="l_shoulder_pan_joint" type="fixed">
+  <!-- ============================== left arm (7 joints) and its shield ============================== -->
+  <!-- The mirror image of the right arm through the x-z plane (pr2.md §2): the pan origin at y +0.188, the same
+       axes and origins, the pan and upper-arm roll limits negated, the rest equal. The collision primitives are the
+       right arm's as written (the PR2 uses the same meshes on both sides, not mirrored), so the few off-centre box
+       offsets (0.5 mm in y) are not mirrored: docs/robot.md, "The two arms". The joint values are not in this file:
+       the collision world holds the left arm at the tucked pose (pr2.md §2, [TUCK]) or at the mirror of the table's
+       home (generator config `other_arm`). -->
+  <joint name="l_shoulder_pan_joint" type="revolute">
     <parent link="torso_lift_link"/>
     <child link="l_shoulder_pan_link"/>
-    <origin xyz="0 0.188 0" rpy="0 0 0.06024"/>
+    <origin xyz="0 0.188 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <!-- the right arm's limits mirrored: hard [pi/4 - 1.5, pi/4 + 1.5], soft 0.15 inside -->
+    <limit lower="-0.71460183660255172" upper="2.2853981633974483" effort="30" velocity="2.088"/>
+    <safety_controller soft_lower_limit="-0.56460183660255170" soft_upper_limit="2.1353981633974482" k_position="100" k_velocity="10"/>
   </joint>
   <link name="l_shoulder_pan_link">
     <collision name="shoulder_sphere">
@@ -338,10 +346,13 @@
     </collision>
   </link>
 
-  <joint name="l_shoulder_lift_joint" type="fixed">
+  <joint name="l_shoulder_lift_joint" type="revolute">
     <parent link="l_shoulder_pan_link"/>
     <child link="l_shoulder_lift_link"/>
-    <origin xyz="0.1 0 0" rpy="0 1.248526 0"/>
+    <origin xyz="0.1 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.5236" upper="1.3963" effort="30" velocity="2.082"/>
+    <safety_controller soft_lower_limit="-0.3536" soft_upper_limit="1.2963" k_position="100" k_velocity="10"/>
   </joint>
   <link name="l_shoulder_lift_link">
     <collision name="shoulder_lift_box">
@@ -350,10 +361,14 @@
     </collision>
   </link>
 
-  <joint name="l_upper_arm_roll_joint" type="fixed">
+  <joint name="l_upper_arm_roll_joint" type="revolute">
     <parent link="l_shoulder_lift_link"/>
     <child link="l_upper_arm_roll_link"/>
-    <origin xyz="0 0 0" rpy="1.789070 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <!-- the right arm's limits mirrored: hard [1.55 - 2.35, 1.55 + 2.35], soft 0.15 inside -->
+    <limit lower="-0.8" upper="3.9" effort="30" velocity="3.27"/>
+    <safety_controller soft_lower_limit="-0.65" soft_upper_limit="3.75" k_position="100" k_velocity="2"/>
   </joint>
   <link name="l_upper_arm_roll_link">
     <collision name="upper_arm_roll_cylinder">
@@ -374,10 +389,13 @@
     </collision>
   </link>
 
-  <joint name="l_elbow_flex_joint" type="fixed">
+  <joint name="l_elbow_flex_joint" type="revolute">
     <parent link="l_upper_arm_link"/>
     <child link="l_elbow_flex_link"/>
-    <origin xyz="0.4 0 0" rpy="0 -1.683386 0"/>
+    <origin xyz="0.4 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.3213" upper="0.0" effort="30" velocity="3.3"/>
+    <safety_controller soft_lower_limit="-2.1213" soft_upper_limit="-0.15" k_position="100" k_velocity="3"/>
   </joint>
   <link name="l_elbow_flex_link">
     <collision name="elbow_flex_box">
@@ -386,10 +404,13 @@
     </collision>
   </link>
 
-  <joint name="l_forearm_roll_joint" type="fixed">
+  <joint name="l_forearm_roll_joint" type="continuous">
     <parent link="l_elbow_flex_link"/>
     <child link="l_forearm_roll_link"/>
-    <origin xyz="0 0 0" rpy="-1.7343417 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit effort="30" velocity="3.6"/>
+    <safety_controller k_velocity="1"/>
   </joint>
   <link name="l_forearm_roll_link">
     <collision name="forearm_roll_cylinder">
@@ -410,10 +431,13 @@
     </collision>
   </link>
 
-  <joint name="l_wrist_flex_joint" type="fixed">
+  <joint name="l_wrist_flex_joint" type="revolute">
     <parent link="l_forearm_link"/>
     <child link="l_wrist_flex_link"/>
-    <origin xyz="0.321 0 0" rpy="0 -0.0962141 0"/>
+    <origin xyz="0.321 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.18" upper="0.0" effort="10" velocity="3.078"/>
+    <safety_controller soft_lower_limit="-2.0" soft_upper_limit="-0.1" k_position="20" k_velocity="4"/>
   </joint>
   <link name="l_wrist_flex_link">
     <collision name="wrist_flex_box">
@@ -422,10 +446,13 @@
     </collision>
   </link>
 
-  <joint name="l_wrist_roll_joint" type="fixed">
+  <joint name="l_wrist_roll_joint" type="continuous">
     <parent link="l_wrist_flex_link"/>
     <child link="l_wrist_roll_link"/>
-    <origin xyz="0 0 0" rpy="-0.0864407 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit effort="10" velocity="3.6"/>
+    <safety_controller k_velocity="2"/>
   </joint>
   <link name="l_wrist_roll_link">
     <collision name="wrist_roll_cylinder">
@@ -456,5 +483,24 @@
     <origin xyz="0.18 0 0" rpy="0 0 0"/>
   </joint>
   <link name="l_gripper_tool_frame"/>
+
+  <!-- The left shield: the mirror of shield_joint (the default mount, 0.04 m ahead along tool x with rpy 0, is its
+       own mirror image; a different right mount needs its mirror here). Only in the world when the left arm is
+       not tucked (the paper's robot carries one shield). -->
+  <joint name="l_shield_joint" type="fixed">
+    <parent link="l_gripper_tool_frame"/>
+    <child link="l_shield_link"/>
+    <origin xyz="0.04 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="l_shield_link">
+    <visual name="shield_disc">
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.08" length="0.005"/></geometry>
+    </visual>
+    <collision name="shield_cylinder">
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.09" length="0.02"/></geometry>
+    </collision>
+  </link>
 
 </robot>

@@ -147,7 +147,9 @@ case "$mode" in
     stage native
     stage aarch64
     stage cortex-m7 --verbose  # verbose: the image check's size and stack report is the point of this stage
-    stage asan                 # runtime tests under ASan + UBSan (clang) and the libFuzzer smoke run
+    # Runtime tests under ASan + UBSan (clang) and the libFuzzer smoke run. The source checks (label lint: format,
+    # clang-tidy, heap-free) read the same files in every preset, so they run once, in the native stage.
+    stage asan -LE lint
     log "summary ($((SECONDS - start)) s)"
     printf '%s\n' "${SUMMARIES[@]}"
     echo "$TOTAL_PASSED passed, $TOTAL_FAILED failed"

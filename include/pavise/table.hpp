@@ -28,7 +28,7 @@
 namespace pavise {
 
 //! Version of the layout below. A generated table static_asserts it equals the one it was written for.
-inline constexpr std::uint32_t kTableSchemaVersion = 3;
+inline constexpr std::uint32_t kTableSchemaVersion = 4;
 //! Binary search steps that cover the largest possible cell (65536 position codes).
 inline constexpr int kTableMaxSearchSteps = 17;
 
@@ -85,6 +85,15 @@ struct TableGoalRegion {
 };
 
 //! One generated table. The struct itself is ~1 KiB; its arrays are what the report's "bytes" counts.
+//! Where the other (left) arm rests in the world a table was verified in.
+enum class OtherArm : std::uint8_t {
+  kTucked = 0,        //!< the PR2's tucked pose, no left shield: the paper's one-arm robot (right half only)
+  kMirroredHome = 1,  //!< the mirror image of home_joints, with its shield: either arm can be served by the table
+};
+
+//! Longest Table::limit_profile name the runtime accepts (validate_table), terminator excluded.
+inline constexpr std::size_t kMaxLimitProfileName = 31;
+
 struct Table {
   std::uint32_t schema_version;     //!< == kTableSchemaVersion
   const char* name;                 //!< e.g. "home_050"
@@ -93,6 +102,12 @@ struct Table {
   std::uint64_t robot_config_hash;  //!< pr2::kConfigHash the table was built for
   double home_shield[6];            //!< home shield pose x, y, z [m], roll, pitch, yaw [rad]
   double home_joints[kArmJoints];   //!< [rad] the start of every stored path
+  OtherArm other_arm;               //!< the left arm in the verified world
+  //! [rad] the left arm's joints in that world (l_* joints, same order as the right arm's)
+  double other_arm_joints[kArmJoints];
+  //! Name of the velocity/acceleration limit profile the generator timed motions with for its report ("moveit"
+  //! unless the config says otherwise); at most kMaxLimitProfileName characters.
+  const char* limit_profile;
   LatticeSpec spec;
   Metric metric;  //!< kLattice or kJoint (the joint map is the runtime IK rule)
   std::uint32_t weights[kLatticeDims];

@@ -3,6 +3,7 @@
 // resolution bound, and the committed allowed-collision list. See docs/collision.md.
 #include <gtest/gtest.h>
 
+#include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
 
 #include <algorithm>
@@ -120,6 +121,67 @@ TEST(CollisionWorld, TuckedLeftArmBlocksRightWorkspace) {
   const auto r = w.check(cfg({-0.4, 1.0, -1.7, -1.9, 0.9, -1.3, 1.2}));
   EXPECT_FALSE(r.valid);
   EXPECT_TRUE(has_pair(r, "l_forearm_link", "r_forearm_link"));
+}
+
+// The left arm at the mirror image M q of a right-arm configuration q (pan and the three rolls negated): every
+// left link must be the reflection through the x-z plane of its right twin, as the URDF's own left chain gives it.
+TEST(CollisionWorld, LeftArmAtTheMirrorIsTheReflectionOfTheRightArm) {
+  std::uint64_t st = pavise_test::seed() ^ 0x51;
+  const Eigen::Matrix3d s = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
+  const char* links[] = {"shoulder_pan_link", "shoulder_lift_link", "upper_arm_link",  "elbow_flex_link",
+                         "forearm_link",      "wrist_flex_link",    "wrist_roll_link", "gripper_tool_frame"};
+  for (int c = 0; c < 20; ++c) {
+    const ArmConfig q = pavise_host::sample_config(st, world().lower_limits(), world().upper_limits());
+    pavise_host::CollisionWorldOptions o;
+    o.left_arm_at_joints = true;
+    o.left_arm_joints = {-q(0), q(1), -q(2), q(3), -q(4), q(5), -q(6)};
+    o.acm_source = pavise_host::AcmSource::kNone;  // only poses are compared here
+    const CollisionWorld w(o);
+    for (const char* l : links) {
+      const Eigen::Isometry3d r = w.link_pose(q, std::string("r_") + l);
+      const Eigen::Isometry3d m = w.link_pose(q, std::string("l_") + l);
+      EXPECT_LT((m.translation() - s * r.translation()).norm(), 1e-12) << l;
+      EXPECT_LT((m.linear() - s * r.linear() * s).norm(), 1e-12) << l;
+    }
+    const Eigen::Isometry3d rs = w.link_pose(q, "shield_link"), ls = w.link_pose(q, "l_shield_link");
+    EXPECT_LT((ls.translation() - s * rs.translation()).norm(), 1e-12);
+    EXPECT_LT((ls.linear() - s * rs.linear() * s).norm(), 1e-12);
+  }
+}
+
+// A home with the shield on the mid-plane (the paper's homes: y = 0) cannot rest both arms at mirrored homes: the
+// two shields overlap. The tucked world has no left shield at all, so the same configuration is free there.
+TEST(CollisionWorld, ShieldsOfMirroredCentredHomesOverlap) {
+  pavise::JointVector home;
+  pavise::Pose target;
+  target.position = pavise::Vec3(0.7, 0.0, 0.9);
+  target.rotation = pavise::Mat3::Identity();
+  bool found = false;
+  for (int i = 0; i <= 100 && !found; ++i) {
+    if (pavise::ik_selected(target, -3.75 + 0.044 * i, &home) != pavise::Status::kOk) continue;
+    found = world().is_valid(home);
+  }
+  ASSERT_TRUE(found);
+  pavise_host::CollisionWorldOptions o;
+  o.left_arm_at_joints = true;
+  o.left_arm_joints = {-home(0), home(1), -home(2), home(3), -home(4), home(5), -home(6)};
+  const CollisionWorld w(o);
+  EXPECT_NE(w.acm().key, world().acm().key);
+  const auto r = w.check(home);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(has_pair(r, "l_shield_link", "shield_link"));
+}
+
+TEST(CollisionWorld, LeftArmOutsideItsLimitsIsRefused) {
+  pavise_host::CollisionWorldOptions o;
+  o.left_arm_at_joints = true;
+  o.left_arm_joints = {-1.0, 0.5, 0.0, -1.0, 0.0, -1.0, 0.0};  // pan -1.0: below the left pan's hard limit -0.7146
+  o.acm_source = pavise_host::AcmSource::kNone;
+  EXPECT_THROW(CollisionWorld{o}, std::runtime_error);
+  o.left_arm_joints[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(CollisionWorld{o}, std::runtime_error);
+  o.left_arm_joints[0] = 0.3;
+  EXPECT_NO_THROW(CollisionWorld{o});
 }
 
 TEST(CollisionWorld, DeterministicAndOrderIndependent) {

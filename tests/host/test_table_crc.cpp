@@ -14,10 +14,11 @@ namespace {
 
 using pavise::Status;
 
-// The header's length in the documented order: schema 4, three hashes 24, home_shield 48, home_joints 56, seven
+// The header's length in the documented order: schema 4, three hashes 24, home_shield 48, home_joints 56,
+// other_arm 1, other_arm_joints 56, seven
 // axes of 33 (kind 1, origin/res/last 24, min_index/count 8), metric 1, weights 28, tie_tolerance and r_max 16,
 // the goal region 116, nine counts and bounds 36.
-constexpr std::size_t kHeaderBytes = 4 + 24 + 48 + 56 + 7 * 33 + 1 + 28 + 16 + 116 + 36;
+constexpr std::size_t kHeaderBytes = 4 + 24 + 48 + 56 + 1 + 56 + 7 * 33 + 1 + 28 + 16 + 116 + 36;
 
 TEST(TableCrc, ZlibOverTheGeneratorsSerialisationEqualsTheRuntimesCrc) {
   ASSERT_GT(pavise::table_count(), 0u);

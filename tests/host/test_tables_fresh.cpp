@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -90,9 +91,36 @@ TEST(TablesFresh, TheHashSeesEveryConfigField) {
   c.r_max += 0.5;
   EXPECT_NE(pavise_host::table_inputs_hash(c), h);
   c = base;
+  c.other_arm = "mirrored_home";
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
+  c.home_joints = {0.0, 0.0, 0.0, -1.0, 0.0, -1.0, 0.0};
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
+  c.limit_profile = "urdf";
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
   c.threads += 1;  // not an input: the output is the same for any thread count
   EXPECT_EQ(pavise_host::table_inputs_hash(c), h);
   EXPECT_EQ(banner_hash("// Inputs hash 0x00000000000000ffull (FNV-1a 64 ...)\n"), 0xffu);
+}
+
+// The keys that place the arms are checked when the config is read: a bad value is an error, never a default.
+TEST(TablesFresh, ArmPlacementKeysAreChecked) {
+  nlohmann::json j = nlohmann::json::parse(pavise_host::read_file_text(kSource + "/host_tools/tables/home_070.json"));
+  EXPECT_EQ(pavise_host::GeneratorConfig::from_json(j).other_arm, "tucked");
+  j["other_arm"] = "mirrored_home";
+  EXPECT_EQ(pavise_host::GeneratorConfig::from_json(j).other_arm, "mirrored_home");
+  j["other_arm"] = "mirror";
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
+  j.erase("other_arm");
+  j["home_joints"] = {0.0, 0.0, 0.0};
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
+  j.erase("home_joints");
+  j["limit_profile"] = "";
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
+  j["limit_profile"] = std::string(32, 'x');
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
 }
 
 }  // namespace

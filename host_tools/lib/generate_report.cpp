@@ -79,15 +79,28 @@ void record_statistics(const RunFacts& f, GeneratedTable* out) {
 namespace {
 
 using generate::hex64;
+using generate::kDeg;
 using generate::num;
 
 void quantities(const GeneratedTable& t, std::ostringstream& o) {
   const nlohmann::json& s = t.stats;
-  o << "| quantity | value |\n|---|---|\n"
-    << "| home shield pose (x, y, z m; roll, pitch, yaw deg) | " << t.config.home_shield[0] << ", "
-    << t.config.home_shield[1] << ", " << t.config.home_shield[2] << "; " << t.config.home_shield[3] << ", "
-    << t.config.home_shield[4] << ", " << t.config.home_shield[5] << " |\n"
-    << "| home shield x actually used [m] | " << num(t.home_x)
+  o << "| quantity | value |\n|---|---|\n";
+  if (!t.config.home_joints.empty()) {
+    // An explicit home: its shield pose is an output (forward kinematics), not a request.
+    o << "| home configuration given (home_joints); its shield pose (x, y, z m; roll, pitch, yaw deg) | "
+      << num(t.home_shield[0]) << ", " << num(t.home_shield[1]) << ", " << num(t.home_shield[2]) << "; "
+      << num(t.home_shield[3] / kDeg) << ", " << num(t.home_shield[4] / kDeg) << ", " << num(t.home_shield[5] / kDeg)
+      << " |\n";
+  } else {
+    o << "| home shield pose (x, y, z m; roll, pitch, yaw deg) | " << t.config.home_shield[0] << ", "
+      << t.config.home_shield[1] << ", " << t.config.home_shield[2] << "; " << t.config.home_shield[3] << ", "
+      << t.config.home_shield[4] << ", " << t.config.home_shield[5] << " |\n";
+  }
+  if (t.config.other_arm == "mirrored_home") {
+    o << "| left arm in the tables' world | the mirror of the home, with its shield: ";
+    for (int j = 0; j < 7; ++j) o << num(t.other_arm_q[static_cast<std::size_t>(j)]) << (j < 6 ? ", " : " |\n");
+  }
+  o << "| home shield x actually used [m] | " << num(t.home_x)
     << (t.home_x != t.config.home_shield[0] ? " (the requested pose is out of reach: see docs/tables.md)" : "")
     << " |\n"
     << "| home joints [rad] | ";

@@ -350,10 +350,7 @@ JointVector Planner::home(Arm arm) const noexcept {
   return h;
 }
 
-bool table_serves_both_arms(const Table& table) noexcept {
-  (void)table;
-  return false;  // placeholder until the tables record the other arm's rest pose
-}
+bool table_serves_both_arms(const Table& table) noexcept { return table.other_arm == OtherArm::kMirroredHome; }
 
 Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;

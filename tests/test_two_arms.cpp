@@ -92,4 +92,205 @@ TEST(TwoArms, RightOnlyOptionNeverUsesTheLeftArm) {
   EXPECT_EQ(planner.home(Arm::kRight), planner.home());
 }
 
+// A copy of the default table that says its world holds the left arm at the mirror image of its home. The runtime
+// reads nothing else of the world, so this exercises the two-arm mechanics on real table data; whether such a table's
+// left motions are collision free is the generator's business (a mirrored-home table is verified in that world).
+pavise::Table two_arm_copy() {
+  pavise::Table t = pavise::default_table();
+  t.other_arm = pavise::OtherArm::kMirroredHome;
+  pavise::JointVector home = pavise::table_home(t), m;
+  EXPECT_EQ(pavise::mirror_joints(home, &m), Status::kOk);
+  for (int j = 0; j < 7; ++j) t.other_arm_joints[j] = m(j);
+  return t;
+}
+
+struct TwoArmFixture {
+  pavise::Table table = two_arm_copy();
+  pavise::Planner both, right_only;
+  Plan p, r1, q1;  // two-arm plan of a throw; right-only plans of the throw and of its mirror image
+};
+
+TEST(TwoArms, EarliestArrivalAcrossArmsAndLeftPlansMirrorRightOnes) {
+  static TwoArmFixture f;
+  ASSERT_TRUE(pavise::table_serves_both_arms(f.table));
+  // Equal limits for both arms: then the left arm's problem is exactly the right arm's on the mirrored throw.
+  pavise::PlanOptions same;
+  same.use_moveit_limits = false;
+  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
+  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  pavise::PlanOptions one = same;
+  one.both_arms = false;
+  ASSERT_EQ(f.both.setup(f.table, same), Status::kOk);
+  ASSERT_EQ(f.right_only.setup(f.table, one), Status::kOk);
+  ASSERT_TRUE(f.both.two_arms());
+  ASSERT_FALSE(f.right_only.two_arms());
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2b};
+  const std::size_t n = pavise_test::cases(3000);
+  std::size_t left_plans = 0, right_plans = 0, both_candidates = 0;
+  for (std::size_t c = 0; c < 2 * n; ++c) {
+    // Right-half throws and their mirror images (the left half), alternately.
+    const pavise::ObjectState base = rng.next_throw();
+    const pavise::ObjectState o = c % 2 ? mirrored(base) : base;
+    const pavise::ObjectState m = mirrored(o);
+    {
+      pavise_test::NoHeapScope no_heap;
+      f.both.plan(o, &f.p);
+      f.right_only.plan(o, &f.r1);
+      f.right_only.plan(m, &f.q1);  // the left arm's problem, in the table's frame
+    }
+    const Plan& p = f.p;
+    // Work: the sum of the two one-arm searches' enumeration, within twice the one-arm bound.
+    EXPECT_LE(p.work.lookups, pavise::kMaxArmCandidates);
+    EXPECT_LE(p.work.candidates, pavise::kMaxArmCandidates);
+    if (p.landing.status == Status::kOk) {
+      EXPECT_EQ(p.work.candidates, f.r1.work.candidates + f.q1.work.candidates);
+      EXPECT_EQ(p.work.covered, f.r1.work.covered + f.q1.work.covered);
+      both_candidates += f.r1.work.covered > 0 && f.q1.work.covered > 0;
+    }
+    if (!f.r1.has_plan && !f.q1.has_plan) {
+      EXPECT_FALSE(p.has_plan);
+      if (p.landing.status == Status::kOk) {
+        EXPECT_EQ(p.status, Status::kNotCovered);
+      }
+      continue;
+    }
+    ASSERT_TRUE(p.has_plan);
+    const bool left_wins =
+        !f.r1.has_plan || (f.q1.has_plan && f.q1.execution_time < f.r1.execution_time);  // ties: the right arm
+    EXPECT_EQ(p.arm, left_wins ? Arm::kLeft : Arm::kRight);
+    const Plan& ref = left_wins ? f.q1 : f.r1;
+    EXPECT_EQ(p.execution_time, ref.execution_time);
+    EXPECT_EQ(p.margin, p.arrival_time - p.execution_time);
+    EXPECT_EQ(p.goal_state.key(), ref.goal_state.key());
+    EXPECT_EQ(p.candidate, ref.candidate);
+    EXPECT_EQ(p.status, p.margin >= 0.0 ? Status::kOk : Status::kLate);
+    if (left_wins) {
+      ++left_plans;
+      pavise::Trajectory expect;
+      ASSERT_EQ(pavise::mirror_trajectory(ref.trajectory, &expect), Status::kOk);
+      ASSERT_EQ(p.trajectory.waypoints.size(), expect.waypoints.size());
+      for (std::size_t k = 0; k < expect.waypoints.size(); ++k)
+        EXPECT_EQ(p.trajectory.waypoints[k], expect.waypoints[k]);
+      EXPECT_EQ(p.trajectory.waypoints[0], f.both.home(Arm::kLeft));
+      pavise::JointVector g;
+      ASSERT_EQ(pavise::mirror_joints(ref.goal_joints, &g), Status::kOk);
+      EXPECT_EQ(p.goal_joints, g);
+      // The goal pose is the left arm's shield at the goal joints (up to the lattice's cell-centre rounding, as
+      // for the right arm), and the mirror image of the table state's pose.
+      pavise::Pose s;
+      ASSERT_EQ(pavise::shield_pose(Arm::kLeft, p.goal_joints, &s), Status::kOk);
+      EXPECT_LE((s.position - p.goal_pose.position).norm(), 1e-6);
+      pavise::Pose rp;
+      ASSERT_EQ(pavise::mirror_pose(ref.goal_pose, &rp), Status::kOk);
+      EXPECT_EQ(rp.position, p.goal_pose.position);
+    } else {
+      ++right_plans;
+      EXPECT_EQ(p.trajectory.duration, ref.trajectory.duration);
+      EXPECT_EQ(p.goal_joints, ref.goal_joints);
+    }
+  }
+  std::printf("%zu throws (half mirrored): %zu left-arm plans, %zu right-arm plans, %zu with candidates of both arms\n",
+              2 * n, left_plans, right_plans, both_candidates);
+  EXPECT_GT(left_plans, n / 2);
+  EXPECT_GT(right_plans, n / 2);
+}
+
+TEST(TwoArms, LeftPlansUseTheLeftArmsLimits) {
+  static TwoArmFixture f;
+  ASSERT_EQ(f.both.setup(f.table), Status::kOk);  // MoveIt limits: each arm its own
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2c};
+  const pavise::JointLimits& ll = f.both.limits(Arm::kLeft);
+  EXPECT_EQ(ll.max_acceleration, pavise::moveit_max_acceleration(Arm::kLeft));
+  std::size_t left = 0;
+  static pavise::Trajectory retimed;
+  for (std::size_t c = 0; c < pavise_test::cases(1000); ++c) {
+    const pavise::ObjectState o = mirrored(rng.next_throw());
+    {
+      pavise_test::NoHeapScope no_heap;
+      f.both.plan(o, &f.p);
+    }
+    if (!f.p.has_plan || f.p.arm != Arm::kLeft) continue;
+    ++left;
+    // Reference: the left waypoints timed directly with the left arm's limits.
+    const auto& w = f.p.trajectory.waypoints;
+    ASSERT_EQ(pavise::time_path(&w[0], w.size(), ll, pavise::TimingOptions{}, &retimed), Status::kOk);
+    EXPECT_EQ(retimed.duration, f.p.trajectory.duration);
+    for (double t = 0.0; t <= f.p.trajectory.duration; t += 0.01) {
+      pavise::TrajectorySample s;
+      ASSERT_EQ(pavise::sample(f.p.trajectory, t, &s), Status::kOk);
+      for (int j = 0; j < 7; ++j) {
+        EXPECT_LE(std::fabs(s.velocity(j)), ll.max_velocity(j) * (1 + 1e-9));
+        EXPECT_LE(std::fabs(s.acceleration(j)), ll.max_acceleration(j) * (1 + 1e-9));
+      }
+    }
+  }
+  std::printf("%zu left-arm plans timed with the left limits\n", left);
+  EXPECT_GT(left, pavise_test::cases(1000) / 2);
+}
+
+TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
+  static TwoArmFixture f;
+  pavise::PlanOptions same;
+  same.use_moveit_limits = false;
+  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
+  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  pavise::PlanOptions one = same;
+  one.both_arms = false;
+  ASSERT_EQ(f.both.setup(f.table, same), Status::kOk);
+  ASSERT_EQ(f.right_only.setup(f.table, one), Status::kOk);
+  static pavise::Replan left, right;
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2d};
+  std::size_t compared = 0, accepted = 0;
+  for (std::size_t c = 0; c < pavise_test::cases(300); ++c) {
+    const pavise::ObjectState o = mirrored(rng.next_throw());
+    f.both.plan(o, &f.p);
+    if (!f.p.has_plan || f.p.arm != Arm::kLeft) continue;
+    // Mid-motion, a new estimate: 5 cm off in y.
+    const double elapsed = 0.3 * f.p.execution_time;
+    pavise::ObjectState next = pavise_test::advance(o, elapsed);
+    next.velocity(1) += 0.05 / std::fmax(f.p.arrival_time - elapsed, 0.1);
+    const pavise::CurrentMotion cur{&f.p.trajectory, nullptr, Arm::kLeft};
+    pavise::Trajectory mirrored_path;
+    ASSERT_EQ(pavise::mirror_trajectory(f.p.trajectory, &mirrored_path), Status::kOk);
+    const pavise::CurrentMotion cur_r{&mirrored_path, nullptr, Arm::kRight};
+    Status sl, sr;
+    {
+      pavise_test::NoHeapScope no_heap;
+      sl = f.both.replan(next, cur, elapsed, pavise::ReplanOptions{}, &left);
+      sr = f.right_only.replan(mirrored(next), cur_r, elapsed, pavise::ReplanOptions{}, &right);
+    }
+    ++compared;
+    ASSERT_EQ(sl, sr);
+    EXPECT_EQ(left.work.retimes, right.work.retimes);
+    EXPECT_EQ(left.work.motion.samples, right.work.motion.samples);
+    EXPECT_LE(left.work.lookups, pavise::kMaxCandidates);
+    if (!left.has_plan) continue;
+    ++accepted;
+    EXPECT_EQ(left.arm, Arm::kLeft);
+    EXPECT_EQ(left.goal_state.key(), right.goal_state.key());
+    pavise::JointVector g;
+    ASSERT_EQ(pavise::mirror_joints(right.goal_joints, &g), Status::kOk);
+    EXPECT_EQ(left.goal_joints, g);
+    EXPECT_EQ(left.trajectory.duration, right.trajectory.duration);
+    for (int k = 0; k <= 10; ++k) {
+      const double t = left.trajectory.duration * k / 10.0;
+      pavise::TrajectorySample a, b;
+      ASSERT_EQ(pavise::sample(left.trajectory, t, &a), Status::kOk);
+      ASSERT_EQ(pavise::sample(right.trajectory, t, &b), Status::kOk);
+      pavise::JointVector mb;
+      ASSERT_EQ(pavise::mirror_joints(b.position, &mb), Status::kOk);
+      EXPECT_EQ(a.position, mb);
+    }
+  }
+  std::printf("%zu left replans compared with the mirrored right replans, %zu accepted\n", compared, accepted);
+  EXPECT_GT(compared, 20u);
+  // A one-arm planner refuses to move the left arm.
+  pavise::Planner one_arm;
+  ASSERT_EQ(one_arm.setup(pavise::default_table()), Status::kOk);
+  pavise::ArmState st;
+  st.position = one_arm.home(Arm::kLeft);
+  st.arm = Arm::kLeft;
+  EXPECT_EQ(one_arm.replan(rng.next_throw(), st, pavise::ReplanOptions{}, &left), Status::kLeftArmUnavailable);
+}
+
 }  // namespace

@@ -90,6 +90,12 @@ struct KdlLeftArm {
       l.parent_to_joint_origin_transform.rotation.setFromRPY(0.0, 0.0, 0.0);
       l.limits = r.limits;  // kinematics only: KDL ignores limits
     }
+    if (model->getLink("l_shield_link")) {  // the URDF's own left shield
+      KDL::Tree tree;
+      if (!kdl_parser::treeFromUrdfModel(*model, tree)) ADD_FAILURE() << "kdl_parser rejects the left-arm model";
+      if (!tree.getChain("base_footprint", "l_shield_link", chain)) ADD_FAILURE() << "no chain to l_shield_link";
+      return;
+    }
     // The shield on the left arm: the right mount mirrored (the default mount, 0.04 m along the tool x axis, is its
     // own mirror image; the check below makes the test refuse a mount it would have to mirror).
     auto mount = model->joints_.find("shield_joint");
@@ -176,6 +182,23 @@ TEST(MirrorKdl, LeftChainHasTheExpectedJoints) {
   }
 }
 
+TEST(MirrorKdl, LeftLimitsAreTheUrdfs) {
+  // A URDF with a movable left arm states its limits: the soft (safety controller) limits must be the mirror map's.
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(kUrdf);
+  ASSERT_TRUE(model);
+  const JointVector lo = pavise::soft_lower(Arm::kLeft), hi = pavise::soft_upper(Arm::kLeft);
+  int checked = 0;
+  for (std::size_t i = 0; i < kLeftJoints.size(); ++i) {
+    const urdf::JointConstSharedPtr j = model->getJoint(kLeftJoints[i]);
+    ASSERT_TRUE(j) << kLeftJoints[i];
+    if (j->type != urdf::Joint::REVOLUTE || !j->safety) continue;
+    EXPECT_NEAR(j->safety->soft_lower_limit, lo(static_cast<int>(i)), 1e-12) << kLeftJoints[i];
+    EXPECT_NEAR(j->safety->soft_upper_limit, hi(static_cast<int>(i)), 1e-12) << kLeftJoints[i];
+    ++checked;
+  }
+  std::printf("%d left soft limits checked against the URDF\n", checked);
+}
+
 TEST(MirrorKdl, LeftForwardKinematicsAgrees) {
   KdlLeftArm arm;
   KDL::ChainFkSolverPos_recursive fk(arm.chain);
@@ -220,33 +243,6 @@ TEST(MirrorKdl, LeftForwardKinematicsAgrees) {
   EXPECT_LE(worst_r, 1e-12);
   EXPECT_LE(worst_link_p, 1e-12);
   EXPECT_LE(worst_link_r, 1e-12);
-}
-
-TEST(MirrorKdl, LeftRestPoseAsTheUrdfWritesIt) {
-  // The unmodified file: its fixed l_* frames at the rest pose against the runtime's left FK at that pose.
-  KdlLeftArm arm;
-  if (!arm.was_fixed) GTEST_SKIP() << "the URDF's left arm is movable";
-  KDL::Tree tree;
-  ASSERT_TRUE(kdl_parser::treeFromFile(kUrdf, tree));
-  JointVector rest;
-  for (int i = 0; i < 7; ++i) rest(i) = arm.rest[static_cast<std::size_t>(i)];
-  pavise::ArmPoses poses;
-  ASSERT_EQ(pavise::arm_poses(Arm::kLeft, rest, &poses), Status::kOk);
-  double worst = 0.0;
-  for (int f = 0; f < static_cast<int>(pavise::ArmFrame::kShield); ++f) {
-    KDL::Chain c;
-    ASSERT_TRUE(tree.getChain("base_footprint", left_link(f), c)) << left_link(f);
-    KDL::ChainFkSolverPos_recursive fk(c);
-    KDL::JntArray j(c.getNrOfJoints());
-    ASSERT_EQ(c.getNrOfJoints(), 1u);  // the torso only
-    j(0) = pavise::pr2::kTorsoLift;
-    KDL::Frame frame;
-    ASSERT_GE(fk.JntToCart(j, frame), 0);
-    const Pose ref = to_pose(frame);
-    worst = std::max({worst, (poses.frames[f].position - ref.position).norm(),
-                      angle_between(poses.frames[f].rotation, ref.rotation)});
-  }
-  EXPECT_LE(worst, 1e-12);
 }
 
 TEST(MirrorKdl, LeftIkRoundTripAgainstKdlFk) {

@@ -92,15 +92,23 @@ TEST(MirrorSymmetry, LeftJointOriginsMirrorTheRightOnes) {
   ASSERT_TRUE(model);
   int twins = 0;
   for (const auto& [name, joint] : model->joints_) {
-    if (name.rfind("r_", 0) != 0) continue;
-    const auto it = model->joints_.find("l" + name.substr(1));
+    if (name.rfind("r_", 0) != 0 && name != "shield_joint") continue;
+    const auto it = model->joints_.find(name == "shield_joint" ? std::string("l_shield_joint") : "l" + name.substr(1));
+    if (name == "shield_joint" && it == model->joints_.end()) continue;  // a URDF without the left shield
     ASSERT_NE(it, model->joints_.end()) << "no left twin of " << name;
     ++twins;
     const Eigen::Vector3d pr = position(joint->parent_to_joint_origin_transform.position);
     const Eigen::Vector3d pl = position(it->second->parent_to_joint_origin_transform.position);
     EXPECT_EQ(pl, kS * pr) << name;
+    const Eigen::Matrix3d rr = rotation(joint->parent_to_joint_origin_transform.rotation);
+    const Eigen::Matrix3d rl = rotation(it->second->parent_to_joint_origin_transform.rotation);
+    if (joint->type != urdf::Joint::FIXED || it->second->type != urdf::Joint::FIXED || name == "shield_joint") {
+      EXPECT_LE((rl - kS * rr * kS).cwiseAbs().maxCoeff(), 1e-15) << name;  // movable: rpy 0 on both
+      EXPECT_EQ(position(it->second->axis), position(joint->axis)) << name;
+    }
   }
-  EXPECT_EQ(twins, 11);  // the 7 arm joints and the fixed upper_arm, forearm, gripper_palm, gripper_tool joints
+  // The 7 arm joints, the fixed upper_arm, forearm, gripper_palm and gripper_tool joints, and the shield mount.
+  EXPECT_EQ(twins, model->getLink("l_shield_link") ? 12 : 11);
 }
 
 TEST(MirrorSymmetry, CollisionPrimitivesAndTheirMirrorImages) {
@@ -114,7 +122,9 @@ TEST(MirrorSymmetry, CollisionPrimitivesAndTheirMirrorImages) {
     const bool left = name.rfind("l_", 0) == 0 && is_arm_link(name);
     if (left) continue;  // compared from the right twin
     urdf::LinkConstSharedPtr twin = link;
-    if (right) {
+    if (name == "shield_link" && model->getLink("l_shield_link")) {
+      twin = model->getLink("l_shield_link");  // the right shield's twin on the left arm
+    } else if (right) {
       twin = model->getLink("l" + name.substr(1));
       ASSERT_TRUE(twin) << "no left twin of " << name;
       ASSERT_EQ(twin->collision_array.size(), link->collision_array.size()) << name;

@@ -18,6 +18,12 @@
 #include <cmath>
 #include <cstdio>
 
+namespace pavise {
+namespace tables {
+extern const Table patch_mirror;  // gen/regression/table_patch_mirror.cpp (host_tools/tables/patch_mirror.json)
+}  // namespace tables
+}  // namespace pavise
+
 namespace {
 
 using pavise::Arm;
@@ -291,6 +297,65 @@ TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
   st.position = one_arm.home(Arm::kLeft);
   st.arm = Arm::kLeft;
   EXPECT_EQ(one_arm.replan(rng.next_throw(), st, pavise::ReplanOptions{}, &left), Status::kLeftArmUnavailable);
+}
+
+TEST(TwoArms, GeneratedMirroredHomeTableServesBothHalves) {
+  // A table generated with the left arm resting at the mirror image of an off-centre home (shield at y = -0.15),
+  // over a patch up to the middle of the cap: landings near y = 0 are served by the arm of their half, and the plan
+  // is the earliest arrival across both arms (the one-arm planner on the throw and on its mirror image is the
+  // reference).
+  const pavise::Table& t = pavise::tables::patch_mirror;
+  ASSERT_TRUE(pavise::table_serves_both_arms(t));
+  static pavise::Planner both, one;
+  pavise::PlanOptions same;
+  same.use_moveit_limits = false;
+  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
+  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  pavise::PlanOptions right_only = same;
+  right_only.both_arms = false;
+  ASSERT_EQ(both.setup(t, same), Status::kOk);
+  ASSERT_EQ(one.setup(t, right_only), Status::kOk);
+  ASSERT_TRUE(both.two_arms());
+  static Plan p, r1, q1;
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2e};
+  std::size_t compete = 0, left = 0, right = 0, n = 0;
+  for (std::size_t c = 0; c < pavise_test::cases(20000); ++c) {
+    // Throws aimed across the middle: a start 8 m out, azimuth in [-0.12, 0.12], the protocol's speeds and heights.
+    pavise::ObjectState o = rng.next_throw();
+    const double az = rng.u(-0.12, 0.12);
+    const double ca = std::cos(az), sa = std::sin(az);
+    const pavise::Vec3 p0 = o.position, v0 = o.velocity;
+    const double r0 = std::hypot(p0(0), p0(1)), rv = std::hypot(v0(0), v0(1));
+    o.position = pavise::Vec3(r0 * ca, r0 * sa, p0(2));
+    o.velocity = pavise::Vec3(-rv * ca, -rv * sa, v0(2));
+    {
+      pavise_test::NoHeapScope no_heap;
+      both.plan(o, &p);
+      one.plan(o, &r1);
+      one.plan(mirrored(o), &q1);
+    }
+    if (p.landing.status != Status::kOk) continue;
+    ++n;
+    EXPECT_LE(p.work.lookups, pavise::kMaxArmCandidates);
+    compete += r1.work.covered > 0 && q1.work.covered > 0;
+    if (!r1.has_plan && !q1.has_plan) {
+      EXPECT_FALSE(p.has_plan);
+      continue;
+    }
+    ASSERT_TRUE(p.has_plan);
+    const bool left_wins = !r1.has_plan || (q1.has_plan && q1.execution_time < r1.execution_time);
+    EXPECT_EQ(p.arm, left_wins ? Arm::kLeft : Arm::kRight);
+    EXPECT_EQ(p.execution_time, left_wins ? q1.execution_time : r1.execution_time);
+    (left_wins ? left : right) += 1;
+  }
+  std::printf(
+      "patch_mirror, %zu landings near the middle: %zu with candidates of both arms, %zu left, %zu right plans\n", n,
+      compete, left, right);
+  // The generated goal region keeps lattice cells with centre y < 0 only, so each landing cell belongs to one half
+  // and only one arm's candidates are covered: the arms split the cap at y = 0 (docs/planner.md, "Two arms").
+  EXPECT_EQ(compete, 0u);
+  EXPECT_GT(left, 0u);
+  EXPECT_GT(right, 0u);
 }
 
 }  // namespace

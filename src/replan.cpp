@@ -184,6 +184,8 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   r.landing = predict_landing(object, goal_.cap.params.surface);
   if (r.landing.status != Status::kOk) return r.status = r.landing.status;
   if (arm == Arm::kLeft && !two_arms_) return r.status = Status::kLeftArmUnavailable;
+  // The motion check's geometry is the tucked-arm world; a transition in any other world cannot be proven free.
+  if (table_->other_arm != OtherArm::kTucked) return r.status = Status::kMotionModelMismatch;
   r.arm = arm;
   r.arrival_time = r.landing.time;
   r.start = start;

@@ -74,11 +74,11 @@ void add_header(const Table& t, Crc& c) noexcept {
   c.u64(t.inputs_hash);
   c.u64(t.urdf_hash);
   c.u64(t.robot_config_hash);
-  for (double v : t.home_shield) c.f64(v);    // bounded: 6
-  for (double v : t.home_joints) c.f64(v);    // bounded: kArmJoints
+  for (double v : t.home_shield) c.f64(v);  // bounded: 6
+  for (double v : t.home_joints) c.f64(v);  // bounded: kArmJoints
   c.u8(static_cast<std::uint8_t>(t.other_arm));
   for (double v : t.other_arm_joints) c.f64(v);  // bounded: kArmJoints
-  for (const LatticeAxis& a : t.spec.axis) {  // bounded: kLatticeDims
+  for (const LatticeAxis& a : t.spec.axis) {     // bounded: kLatticeDims
     c.u8(static_cast<std::uint8_t>(a.kind));
     c.f64(a.origin);
     c.f64(a.res);

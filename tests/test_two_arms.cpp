@@ -267,6 +267,13 @@ TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
     }
     ++compared;
     ASSERT_EQ(sl, sr);
+    // The runtime motion check's model holds the other arm tucked; this table rests it at the home's mirror, so
+    // no replan can be proven free (both arms alike). The comparison below runs again once the model follows
+    // the table's world.
+    if (left.landing.status == Status::kOk) {
+      EXPECT_EQ(sl, Status::kMotionModelMismatch);
+    }
+    EXPECT_FALSE(left.has_plan);
     EXPECT_EQ(left.work.retimes, right.work.retimes);
     EXPECT_EQ(left.work.motion.samples, right.work.motion.samples);
     EXPECT_LE(left.work.lookups, pavise::kMaxCandidates);

@@ -31,19 +31,23 @@ enum class Status : std::uint8_t {
   kDegenerate = 32,          //!< A kinematic singularity leaves the solution undetermined (e.g. wrist on the pan axis).
 
   // --- planning --------------------------------------------------------------------------------------------------
-  kNotCovered = 40,          //!< No subregion of the table covers any goal candidate.
-  kInCollision = 41,         //!< A configuration or motion collides with the robot's body (runtime motion check).
-  kLate = 42,                //!< A plan was found, but the shield arrives after the object does.
-  kBudgetExhausted = 43,     //!< A named compile-time work bound was hit before the call finished.
-  kCapacityExceeded = 44,    //!< A fixed-capacity output could not hold the result.
-  kTableCorrupt = 45,        //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
-                             //!< walk that misses its attractor, an index out of range) or its CRC-32
-                             //!< (check_table_integrity): altered flash, not physics.
-  kNoSafeMotion = 46,        //!< Covered goals exist, but no transition to one stays within the joint limits and
-                             //!< passes the motion check: keep the current motion.
-  kLeftArmUnavailable = 47,  //!< The landing is on the left half, which only the left arm reaches, and the table
-                             //!< serves the right arm only (its world keeps the left arm tucked: the paper's
-                             //!< one-arm setting, docs/planner.md "Two arms"). Not a gap in the coverage.
+  kNotCovered = 40,           //!< No subregion of the table covers any goal candidate.
+  kInCollision = 41,          //!< A configuration or motion collides with the robot's body (runtime motion check).
+  kLate = 42,                 //!< A plan was found, but the shield arrives after the object does.
+  kBudgetExhausted = 43,      //!< A named compile-time work bound was hit before the call finished.
+  kCapacityExceeded = 44,     //!< A fixed-capacity output could not hold the result.
+  kTableCorrupt = 45,         //!< A table's data contradicts its own proofs (a stored state without IK, a greedy
+                              //!< walk that misses its attractor, an index out of range) or its CRC-32
+                              //!< (check_table_integrity): altered flash, not physics.
+  kNoSafeMotion = 46,         //!< Covered goals exist, but no transition to one stays within the joint limits and
+                              //!< passes the motion check: keep the current motion.
+  kLeftArmUnavailable = 47,   //!< The landing is on the left half, which only the left arm reaches, and the table
+                              //!< serves the right arm only (its world keeps the left arm tucked: the paper's
+                              //!< one-arm setting, docs/planner.md "Two arms"). Not a gap in the coverage.
+  kMotionModelMismatch = 48,  //!< Replanning needs the runtime motion check, whose compiled model
+                              //!< (gen/pr2_motion_model.hpp) holds the other arm tucked; this table's world rests
+                              //!< it at the home's mirror, so no transition can be checked: keep the current
+                              //!< motion. First plans from home are unaffected (their motions are the table's).
 
   // --- estimation ------------------------------------------------------------------------------------------------
   kRejectedByGate = 50,  //!< A measurement failed the filter's Mahalanobis gate: not used, the state is unchanged.

@@ -204,15 +204,66 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, JointVect
 
 }  // namespace
 
+const char* to_string(LimitProfile profile) noexcept {
+  switch (profile) {
+    case LimitProfile::kMoveIt:
+      return "moveit";
+    case LimitProfile::kUrdf:
+      return "urdf";
+    case LimitProfile::kCustom:
+      return "custom";
+  }
+  return "unknown";
+}
+
+Status limit_profile_from_name(const char* name, LimitProfile* out) noexcept {
+  if (name == nullptr || out == nullptr) return Status::kInvalidInput;
+  constexpr LimitProfile kAll[] = {LimitProfile::kMoveIt, LimitProfile::kUrdf, LimitProfile::kCustom};
+  for (const LimitProfile p : kAll) {  // bounded: the three enumerators
+    const char* s = to_string(p);
+    bool same = false;
+    for (std::size_t i = 0; i <= kMaxLimitProfileNameLength; ++i) {  // bounded: kMaxLimitProfileNameLength
+      if (name[i] != s[i]) break;
+      if (name[i] == '\0') {
+        same = true;
+        break;
+      }
+    }
+    if (same) {
+      *out = p;
+      return Status::kOk;
+    }
+  }
+  return Status::kInvalidInput;
+}
+
+Status limit_profile_limits(LimitProfile profile, JointLimits* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  switch (profile) {
+    case LimitProfile::kMoveIt:
+      out->max_velocity = robot::moveit_max_velocity();
+      out->max_acceleration = robot::moveit_max_acceleration();
+      return Status::kOk;
+    case LimitProfile::kUrdf:
+      // The URDF's <limit velocity> values; it has no acceleration limits, so the MoveIt ones stay.
+      out->max_velocity = robot::velocity_limit();
+      out->max_acceleration = robot::moveit_max_acceleration();
+      return Status::kOk;
+    case LimitProfile::kCustom:
+      break;
+  }
+  return Status::kInvalidInput;
+}
+
 Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   table_ = nullptr;
   if (validate_table(table) != Status::kOk) return Status::kTableMismatch;
   TableGoal goal;
   if (table_goal(table, &goal) != Status::kOk) return Status::kTableMismatch;
   JointLimits limits = options.limits;
-  if (options.use_moveit_limits) {
-    limits.max_velocity = robot::moveit_max_velocity();
-    limits.max_acceleration = robot::moveit_max_acceleration();
+  if (options.limit_profile != LimitProfile::kCustom &&
+      limit_profile_limits(options.limit_profile, &limits) != Status::kOk) {
+    return Status::kInvalidInput;  // a value outside the enum
   }
   if (!positive_finite(limits.max_velocity) || !positive_finite(limits.max_acceleration)) {
     return Status::kInvalidInput;

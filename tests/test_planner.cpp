@@ -338,4 +338,125 @@ TEST(Planner, EarliestArrivalIsNeverLaterThanFirstCandidate) {
               sum_a / m, sum_b / m);
 }
 
+// Limit profiles: the names, the numbers (restated from the PR2 MoveIt joint_limits.yaml and the URDF's velocity
+// limits, 0.6 x the alpha-tested values), and bad input refused with a status, nothing clamped.
+TEST(Planner, LimitProfilesParseAndRefuseBadInput) {
+  pavise_test::NoHeapScope no_heap;
+  for (const pavise::LimitProfile p :
+       {pavise::LimitProfile::kMoveIt, pavise::LimitProfile::kUrdf, pavise::LimitProfile::kCustom}) {
+    pavise::LimitProfile back = pavise::LimitProfile::kCustom;
+    if (p == back) back = pavise::LimitProfile::kMoveIt;
+    ASSERT_EQ(pavise::limit_profile_from_name(pavise::to_string(p), &back), Status::kOk);
+    EXPECT_EQ(back, p);
+  }
+  EXPECT_STREQ(pavise::to_string(pavise::LimitProfile::kMoveIt), "moveit");
+  EXPECT_STREQ(pavise::to_string(pavise::LimitProfile::kUrdf), "urdf");
+  EXPECT_STREQ(pavise::to_string(static_cast<pavise::LimitProfile>(9)), "unknown");
+  char long_name[200];
+  for (char& c : long_name) c = 'm';
+  long_name[199] = '\0';
+  for (const char* bad : {"MoveIt", "", "moveit ", "urd", "urdfx", "unknown", static_cast<const char*>(long_name)}) {
+    pavise::LimitProfile out = pavise::LimitProfile::kUrdf;
+    EXPECT_EQ(pavise::limit_profile_from_name(bad, &out), Status::kInvalidInput) << bad;
+    EXPECT_EQ(out, pavise::LimitProfile::kUrdf) << "untouched on failure";
+  }
+  pavise::LimitProfile out = pavise::LimitProfile::kMoveIt;
+  EXPECT_EQ(pavise::limit_profile_from_name(nullptr, &out), Status::kInvalidInput);
+  EXPECT_EQ(pavise::limit_profile_from_name("moveit", nullptr), Status::kInvalidInput);
+
+  const double moveit_v[7] = {1.0, 1.0, 1.5, 1.5, 1.5, 1.5, 1.123352};
+  const double moveit_a[7] = {1.0, 1.0, 2.0, 2.0, 5.0, 5.0, 5.0};
+  const double urdf_v[7] = {0.6 * 3.48, 0.6 * 3.47, 0.6 * 5.45, 0.6 * 5.5, 0.6 * 6.0, 0.6 * 5.13, 0.6 * 6.0};
+  pavise::JointLimits m{}, u{};
+  ASSERT_EQ(pavise::limit_profile_limits(pavise::LimitProfile::kMoveIt, &m), Status::kOk);
+  ASSERT_EQ(pavise::limit_profile_limits(pavise::LimitProfile::kUrdf, &u), Status::kOk);
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(m.max_velocity(j), moveit_v[j]) << j;
+    EXPECT_EQ(m.max_acceleration(j), moveit_a[j]) << j;
+    EXPECT_NEAR(u.max_velocity(j), urdf_v[j], 1e-12) << j;
+    EXPECT_EQ(u.max_acceleration(j), moveit_a[j]) << j;  // the URDF has no acceleration limits
+  }
+  pavise::JointLimits untouched = m;
+  EXPECT_EQ(pavise::limit_profile_limits(pavise::LimitProfile::kCustom, &untouched), Status::kInvalidInput);
+  EXPECT_EQ(untouched.max_velocity, m.max_velocity);
+  EXPECT_EQ(pavise::limit_profile_limits(static_cast<pavise::LimitProfile>(3), &untouched), Status::kInvalidInput);
+  EXPECT_EQ(pavise::limit_profile_limits(pavise::LimitProfile::kMoveIt, nullptr), Status::kInvalidInput);
+
+  // Setup refuses a profile outside the enum and bad custom limits (zero, negative, NaN, Inf): no clamping.
+  static pavise::Planner planner;
+  const pavise::Table& t = pavise::default_table();
+  pavise::PlanOptions o;
+  o.limit_profile = static_cast<pavise::LimitProfile>(7);
+  EXPECT_EQ(planner.setup(t, o), Status::kInvalidInput);
+  EXPECT_FALSE(planner.ready());
+  for (const double bad : {0.0, -1.0, static_cast<double>(NAN), static_cast<double>(INFINITY), 1e-320}) {
+    for (int which = 0; which < 2; ++which) {
+      o = pavise::PlanOptions{};
+      o.limit_profile = pavise::LimitProfile::kCustom;
+      o.limits = m;
+      (which == 0 ? o.limits.max_velocity : o.limits.max_acceleration)(3) = bad;
+      const Status st = planner.setup(t, o);
+      if (bad == 1e-320) {  // positive and finite: accepted as given, not raised to anything
+        ASSERT_EQ(st, Status::kOk);
+        EXPECT_EQ((which == 0 ? planner.limits().max_velocity : planner.limits().max_acceleration)(3), bad);
+      } else {
+        EXPECT_EQ(st, Status::kInvalidInput) << bad << " " << which;
+        EXPECT_FALSE(planner.ready());
+      }
+    }
+  }
+  // The named profile wins over whatever PlanOptions::limits holds.
+  o = pavise::PlanOptions{};
+  o.limit_profile = pavise::LimitProfile::kUrdf;
+  o.limits.max_velocity.setConstant(NAN);
+  o.limits.max_acceleration.setConstant(NAN);
+  ASSERT_EQ(planner.setup(t, o), Status::kOk);
+  EXPECT_EQ(planner.limits().max_velocity, u.max_velocity);
+}
+
+// Plans under each profile: a custom profile with the URDF numbers gives bit-identical plans to the named one, and
+// every plan's duration is the timing law's on its own waypoints with the profile's limits (an independent timing).
+TEST(Planner, LimitProfilesTimePlansWithTheirLimits) {
+  const pavise::Table& t = pavise::default_table();
+  static pavise::Planner moveit, urdf, custom;
+  pavise::PlanOptions o;
+  ASSERT_EQ(moveit.setup(t, o), Status::kOk);
+  o.limit_profile = pavise::LimitProfile::kUrdf;
+  ASSERT_EQ(urdf.setup(t, o), Status::kOk);
+  o.limit_profile = pavise::LimitProfile::kCustom;
+  o.limits = urdf.limits();
+  ASSERT_EQ(custom.setup(t, o), Status::kOk);
+  static pavise::Plan a, b, c;
+  static pavise::Trajectory ref;
+  ThrowGen gen{pavise_test::seed() + 11};
+  const std::size_t n = pavise_test::cases(500);
+  std::size_t planned = 0, faster = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const pavise::ObjectState obj = gen.next_throw();
+    {
+      pavise_test::NoHeapScope no_heap;
+      moveit.plan(obj, &a);
+      urdf.plan(obj, &b);
+      custom.plan(obj, &c);
+    }
+    ASSERT_EQ(b.status, c.status);
+    ASSERT_EQ(b.has_plan, a.has_plan);  // coverage does not depend on the limits
+    if (!b.has_plan) continue;
+    ++planned;
+    EXPECT_EQ(b.execution_time, c.execution_time);
+    EXPECT_EQ(b.goal_joints, c.goal_joints);
+    ASSERT_EQ(pavise::time_path(b.trajectory.waypoints.begin(), b.trajectory.waypoints.size(), urdf.limits(), {}, &ref),
+              Status::kOk);
+    EXPECT_EQ(ref.duration, b.execution_time);
+    ASSERT_EQ(
+        pavise::time_path(a.trajectory.waypoints.begin(), a.trajectory.waypoints.size(), moveit.limits(), {}, &ref),
+        Status::kOk);
+    EXPECT_EQ(ref.duration, a.execution_time);
+    faster += b.execution_time < a.execution_time;
+  }
+  ASSERT_GT(planned, n / 4);
+  EXPECT_GT(faster, 0u);  // the URDF velocities are higher: some plans must get faster
+  std::printf("%zu plans, %zu faster under the URDF velocities\n", planned, faster);
+}
+
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "limit_profile.hpp"
 #include "plan_json.hpp"
 
 namespace {
@@ -20,6 +21,7 @@ struct PlanCliOptions {
   std::string input;
   std::vector<double> state;
   bool first_candidate = false;
+  std::string limits = "moveit";
 };
 
 nlohmann::json plan_one(const pavise::Table& table, const pavise::ObjectState& s, const pavise::PlanOptions& opt) {
@@ -38,6 +40,12 @@ int run_plan(const PlanCliOptions& o) {
   }
   pavise::PlanOptions opt;
   if (o.first_candidate) opt.choice = pavise::Choice::kFirstCandidate;
+  const pavise_host::LimitSelection limits = pavise_host::parse_limit_profile(o.limits);
+  pavise_host::apply_limit_profile(limits, &opt);
+  // A plan timed with other limits than the table's is still valid (every segment was verified for collisions, not
+  // for timing), but its in-time answer is not the table's: warn, and plan.
+  const std::string mismatch = pavise_host::limit_profile_mismatch(limits, *table);
+  if (!mismatch.empty()) std::fprintf(stderr, "pavise plan: warning: %s\n", mismatch.c_str());
   if (!o.input.empty()) {
     std::ifstream in(o.input);
     if (!in) {
@@ -84,6 +92,9 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--table", o->table, "table name (default: the default table)");
   c->add_option("--input", o->input, "JSON lines, one object per line: {\"p\": [x,y,z], \"v\": [vx,vy,vz]}");
   c->add_flag("--first-candidate", o->first_candidate, "the paper's choice: the first candidate that plans");
+  c->add_option("--limits", o->limits,
+                "limit profile the plan is timed with: moveit (default), urdf (URDF velocities, MoveIt "
+                "accelerations), or a JSON file {name, max_velocity[7], max_acceleration[7]}");
   // Six positional numbers (negative values parse as numbers, not options).
   o->state.resize(6);
   auto given = std::make_shared<int>(0);

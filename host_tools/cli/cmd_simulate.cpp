@@ -14,8 +14,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "commands.hpp"
+
 #include "evaluation.hpp"
+#include "limit_profile.hpp"
 #include "replay_export.hpp"
 #include "simulate_stereo.hpp"
 #include "throws.hpp"
@@ -31,6 +34,10 @@ struct SimulateOptions {
   std::size_t export_throws = 3;
   //! "none": the paper's perfect object state; "stereo": the closed loop through the stereo sensor model
   std::string perception = "none";
+  std::string limits = "moveit";  //!< --limits
+  //! --ceiling-home: table configs whose home_joints give the "ceiling over homes" column
+  std::vector<std::string> ceiling_homes{std::string(PAVISE_SOURCE_DIR) + "/host_tools/tables/home_opt.json"};
+  bool allow_limit_mismatch = false;
   pavise_cli::StereoSimulateOptions stereo;
 };
 
@@ -46,6 +53,7 @@ bool write_file(const std::string& path, const std::string& text) {
 
 int run_simulate(SimulateOptions o) {
   if (o.perception == "stereo") {
+    if (o.limits != "moveit") throw std::runtime_error("--perception stereo runs with the moveit limit profile only");
     if (o.tables.size() > 1) throw std::runtime_error("--perception stereo takes one --table");
     pavise_cli::StereoSimulateOptions& s = o.stereo;
     s.loop.throws = o.eval.throws;
@@ -78,6 +86,29 @@ int run_simulate(SimulateOptions o) {
       tables.push_back(t);
     }
   }
+  // The in-time figures of a table are only its own under the profile it was made with: refuse another unless asked.
+  o.eval.limits = pavise_host::parse_limit_profile(o.limits);
+  for (const pavise::Table* t : tables) {
+    const std::string mismatch = pavise_host::limit_profile_mismatch(o.eval.limits, *t);
+    if (mismatch.empty()) continue;
+    if (!o.allow_limit_mismatch) {
+      std::fprintf(stderr, "pavise simulate: %s (--allow-limit-mismatch to run anyway)\n", mismatch.c_str());
+      return 2;
+    }
+    std::fprintf(stderr, "pavise simulate: warning: %s\n", mismatch.c_str());
+  }
+  for (const std::string& path : o.ceiling_homes) {
+    std::ifstream in(path);
+    if (!in) continue;  // no optimised home committed: no column
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.contains("home_joints")) throw std::runtime_error(path + ": no home_joints");
+    pavise_host::EvaluationOptions::CeilingHome h;
+    h.name = j.value("name", path);
+    for (int k = 0; k < pavise::kArmJoints; ++k)
+      h.home(k) = j.at("home_joints").at(static_cast<std::size_t>(k)).get<double>();
+    h.mirror = j.value("other_arm", std::string()) == "mirrored_home";
+    o.eval.ceiling_homes.push_back(h);
+  }
   if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = o.eval.paper_method = false;
   if (o.no_verify) o.eval.verify = false;
   o.eval.progress = !o.quiet;
@@ -108,7 +139,7 @@ int run_simulate(SimulateOptions o) {
         pavise_host::ReplayThrow rt;
         rt.table = tables[k];
         rt.th = r.th;
-        pavise::plan_block(*tables[k], r.th.start, pavise::PlanOptions{}, &rt.plan);
+        pavise::plan_block(*tables[k], r.th.start, o.eval.plan_options(), &rt.plan);
         rt.plan_us = r.plan_us;
         replay.push_back(rt);
         ++taken;
@@ -158,6 +189,14 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
                 "planned throws per table in the replay file (stereo: replanned throws)")
       ->check(CLI::Range(1, 1000));
   c->add_flag("--quiet", o->quiet, "no progress bar");
+  c->add_option("--limits", o->limits,
+                "limit profile every plan is timed and verified with: moveit (default), urdf (URDF velocities, MoveIt "
+                "accelerations), or a JSON file {name, max_velocity[7], max_acceleration[7]}");
+  c->add_option("--ceiling-home", o->ceiling_homes,
+                "table configs (JSON with home_joints) for the ceiling-over-homes column (default "
+                "host_tools/tables/home_opt.json when present)");
+  c->add_flag("--allow-limit-mismatch", o->allow_limit_mismatch,
+              "run although the profile differs from the one a table was made with (refused otherwise)");
   // The closed loop (docs/blocker.md, "Closed-loop evaluation").
   c->add_option("--perception", o->perception,
                 "none: plan from the true object state (the paper); stereo: the closed loop through the stereo sensor "

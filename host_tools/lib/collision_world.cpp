@@ -317,6 +317,122 @@ bool CollisionWorld::is_segment_valid(const ArmConfig& q0, const ArmConfig& q1) 
   return check_segment(q0, q1, true).valid;
 }
 
+namespace {
+
+// The mirror image y -> -y of a pose: S T S with S = diag(1, -1, 1) (a proper rotation again).
+Eigen::Isometry3d mirror_pose(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d s = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.linear() = s * t.linear() * s;
+  m.translation() = s * t.translation();
+  return m;
+}
+
+// The mirrored moving primitives of one configuration: poses and bounding capsules.
+struct MirrorSet {
+  std::vector<int> geoms;
+  std::vector<Eigen::Isometry3d> tf;
+  std::vector<collision_internal::Vec3> p0, p1, mid;
+};
+
+MirrorSet mirror_set(const CollisionWorld::Impl& w, const ArmConfig& mirrored) {
+  CollisionWorld::Impl::Scratch s;
+  w.compute(mirrored, s);
+  const collision_internal::Vec3 flip(1.0, -1.0, 1.0);
+  MirrorSet m;
+  for (std::size_t g = 0; g < w.geoms.size(); ++g) {
+    if (w.geoms[g].body < 0) continue;
+    m.geoms.push_back(static_cast<int>(g));
+    m.tf.push_back(mirror_pose(s.tf[g]));
+    m.p0.push_back(s.cap[g].p0.cwiseProduct(flip));
+    m.p1.push_back(s.cap[g].p1.cwiseProduct(flip));
+    m.mid.push_back(s.cap[g].mid.cwiseProduct(flip));
+  }
+  return m;
+}
+
+// Visits every (moving primitive at q, mirrored primitive) pair whose bounding capsules are closer than `within`;
+// f(exact signed distance) returns false to stop. Returns false if stopped.
+template <class F>
+bool for_mirror_pairs(const CollisionWorld::Impl& w, const CollisionWorld::Impl::Scratch& s, const MirrorSet& m,
+                      double within, F&& f) {
+  for (std::size_t g = 0; g < w.geoms.size(); ++g) {
+    const CollisionWorld::Impl::Geom& a = w.geoms[g];
+    if (a.body < 0) continue;
+    const auto& ca = s.cap[g];
+    for (std::size_t k = 0; k < m.geoms.size(); ++k) {
+      const CollisionWorld::Impl::Geom& b = w.geoms[static_cast<std::size_t>(m.geoms[k])];
+      const double bound_b = b.cap_half + b.cap_radius;
+      const double r = ca.bound + bound_b + within;
+      if ((ca.mid - m.mid[k]).squaredNorm() > r * r) continue;
+      const double lower =
+          std::sqrt(collision_internal::segment_distance_sq(ca.p0, ca.p1, m.p0[k], m.p1[k])) - ca.radius - b.cap_radius;
+      if (lower > within) continue;
+      // Overlapping pairs: FCL's signed distance can fail on the exactly symmetric overlaps a home at y = 0 gives,
+      // so a collision is reported as the bounding capsules' (negative) lower bound, which still says how deep.
+      fcl::CollisionRequest<double> creq;
+      fcl::CollisionResult<double> cres;
+      fcl::collide(a.shape.get(), s.tf[g], b.shape.get(), m.tf[k], creq, cres);
+      double d = 0.0;
+      if (cres.isCollision()) {
+        d = std::min(lower, -1e-6);
+      } else {
+        fcl::DistanceRequest<double> req;
+        req.enable_nearest_points = false;
+        fcl::DistanceResult<double> res;
+        fcl::distance(a.shape.get(), s.tf[g], b.shape.get(), m.tf[k], req, res);
+        d = res.min_distance;
+      }
+      if (!f(d)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CollisionWorld::is_mirror_clear(const ArmConfig& q, const ArmConfig& mirrored, double margin) const {
+  const MirrorSet m = mirror_set(*impl_, mirrored);
+  Impl::Scratch s;
+  impl_->compute(q, s);
+  return for_mirror_pairs(*impl_, s, m, margin, [margin](double d) { return d > margin; });
+}
+
+double CollisionWorld::mirror_distance(const ArmConfig& q, const ArmConfig& mirrored, double cap) const {
+  const MirrorSet m = mirror_set(*impl_, mirrored);
+  Impl::Scratch s;
+  impl_->compute(q, s);
+  double best = cap;
+  for_mirror_pairs(*impl_, s, m, cap, [&best](double d) {
+    best = std::min(best, d);
+    return true;
+  });
+  return best;
+}
+
+bool CollisionWorld::is_segment_mirror_clear(const ArmConfig& q0, const ArmConfig& q1, const ArmConfig& mirrored,
+                                             double margin) const {
+  const MirrorSet m = mirror_set(*impl_, mirrored);
+  const int n = segment_steps(q0, q1);
+  const ArmConfig dq = q1 - q0;
+  Impl::Scratch s;
+  auto clear = [&](int i) {
+    impl_->compute(i == n ? q1 : ArmConfig(q0 + dq * (static_cast<double>(i) / static_cast<double>(n))), s);
+    return for_mirror_pairs(*impl_, s, m, margin, [margin](double d) { return d > margin; });
+  };
+  if (!clear(0) || !clear(n)) return false;
+  std::vector<std::pair<int, int>> queue{{0, n}};  // bisection order, as check_segment
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto [a, b] = queue[head];
+    if (b - a < 2) continue;
+    const int mid = a + (b - a) / 2;
+    if (!clear(mid)) return false;
+    queue.push_back({a, mid});
+    queue.push_back({mid, b});
+  }
+  return true;
+}
+
 const ArmConfig& CollisionWorld::joint_reach() const { return impl_->reach; }
 const ArmConfig& CollisionWorld::lower_limits() const { return impl_->lo; }
 const ArmConfig& CollisionWorld::upper_limits() const { return impl_->hi; }

@@ -165,6 +165,23 @@ class CollisionWorld {
   //! R_j: the largest distance of any arm point distal of joint j from joint j's axis, over all configurations [m].
   const ArmConfig& joint_reach() const;
 
+  // ---- two arms through the mirror plane ------------------------------------------------------------------
+  // The left arm served from the right arm's table through the mirror y -> -y of the root frame (pr2.md §2: the
+  // left arm's joint origins are the right arm's with y negated, so the left arm at (pan, roll, forearm roll, wrist
+  // roll) negated is the mirror image of the right arm), each arm carrying a shield. These checks take the left
+  // arm + shield as exactly that mirror image of the right arm's primitives (boxes, cylinders and spheres are
+  // symmetric, so the image of each is the same shape at the mirrored pose); the rest of the world is not involved.
+  //! True iff every moving primitive of the right arm + shield at q is more than `margin` [m] (signed distance)
+  //! from every mirrored moving primitive at `mirrored`.
+  bool is_mirror_clear(const ArmConfig& q, const ArmConfig& mirrored, double margin) const;
+  //! The smallest signed distance between those two sets [m]; pairs whose bounding capsules are `cap` [m] or more
+  //! apart are not measured, so a result >= cap only says "at least cap".
+  double mirror_distance(const ArmConfig& q, const ArmConfig& mirrored, double cap = 0.2) const;
+  //! q0 -> q1 (straight in joint space) against the fixed mirror image at `mirrored`, at the states
+  //! check_segment() checks (the same N, so the same resolution bound), endpoints included.
+  bool is_segment_mirror_clear(const ArmConfig& q0, const ArmConfig& q1, const ArmConfig& mirrored,
+                               double margin) const;
+
   // ---- model -----------------------------------------------------------------------------------------------
   //! World (URDF root) pose of a link at q. Throws for an unknown link.
   Eigen::Isometry3d link_pose(const ArmConfig& q, const std::string& link) const;

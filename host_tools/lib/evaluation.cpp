@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "collision_world.hpp"
+#include "home_optimizer.hpp"
 #include "home_planner.hpp"
 #include "kdl_ik.hpp"
 #include "plan_verify.hpp"
@@ -46,11 +47,7 @@ double joint_path_length(const pavise::Trajectory& t) {
   return l;
 }
 
-pavise::JointLimits moveit_limits() {
-  return pavise::JointLimits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
-}
-
-// Everything a throw's measurements share: the table, its G_S and heuristic, the MoveIt limits.
+// Everything a throw's measurements share: the table, its G_S and heuristic, the limits of the chosen profile.
 struct ThrowSetup {
   const pavise::Table& table;
   const EvaluationOptions& o;
@@ -63,7 +60,8 @@ struct ThrowSetup {
 // pavise's plan (earliest arrival) and its query: what finds the subregions (landing prediction, candidates,
 // lookups), through the public API.
 void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
-  r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, pavise::PlanOptions{}, &plan); });
+  const pavise::PlanOptions po = t.o.plan_options();
+  r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &plan); });
   r.status = plan.status;
   r.on_cap = plan.landing.has_landing && plan.landing.on_cap;
   r.covered = r.on_cap && plan.status != pavise::Status::kNotCovered;
@@ -81,6 +79,13 @@ void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
     }
     g_sink = g_sink + acc;
   });
+}
+
+// Verification checks the limits of the profile the plans were timed with.
+VerifyOptions verify_options(const EvaluationOptions& o) {
+  VerifyOptions v;
+  v.limits = o.limits.limits;
+  return v;
 }
 
 // Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
@@ -103,7 +108,7 @@ double search_us(const ThrowSetup& t, const pavise::Plan& p) {
 // The paper's method: the first candidate that plans, always the greedy walk joined to the stored home path.
 void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_world, ThrowRecord& r) {
   static pavise::Plan pm;
-  pavise::PlanOptions po;
+  pavise::PlanOptions po = t.o.plan_options();
   po.choice = pavise::Choice::kFirstCandidate;
   po.direct_segments = false;
   r.pm_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &pm); });
@@ -115,12 +120,12 @@ void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_worl
   r.pm_execution_s = pm.execution_time;
   r.pm_path_length = joint_path_length(pm.trajectory);
   r.pm_extra_length = r.pm_path_length - (pm.goal_joints - pm.trajectory.waypoints[0]).norm();
-  if (t.o.verify) r.pm_verified = verify_plan(verify_world, t.obj, pm).ok;
+  if (t.o.verify) r.pm_verified = verify_plan(verify_world, t.obj, pm, verify_options(t.o)).ok;
 }
 
 void measure_first_candidate(const ThrowSetup& t, ThrowRecord& r) {
   static pavise::Plan fc;  // ~10 KiB: off the stack, as a controller would keep it
-  pavise::PlanOptions po;
+  pavise::PlanOptions po = t.o.plan_options();
   po.choice = pavise::Choice::kFirstCandidate;
   r.fc_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &fc); });
   r.fc_status = fc.status;
@@ -207,7 +212,7 @@ void measure_goal_ik(const ThrowSetup& t, const KdlIk& kdl, const pavise::Plan& 
 void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& planning_world,
                    const CollisionWorld& verify_world, const KdlIk* kdl, ThrowRecord& r) {
   static pavise::Plan plan;  // ~10 KiB: off the stack, as a controller would keep it
-  ThrowSetup t{table, o, r.th.start, pavise::TableGoal{}, pavise::table_heuristic(table), moveit_limits()};
+  ThrowSetup t{table, o, r.th.start, pavise::TableGoal{}, pavise::table_heuristic(table), o.limits.limits};
   if (pavise::table_goal(table, &t.region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
   measure_plan(t, r, plan);
   if (!plan.has_plan) return;
@@ -221,7 +226,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   r.search_us = search_us(t, plan);
   if (o.paper_method) measure_paper_method(t, verify_world, r);
   if (o.verify) {
-    const VerifyResult v = verify_plan(verify_world, t.obj, plan);
+    const VerifyResult v = verify_plan(verify_world, t.obj, plan, verify_options(t.o));
     r.verified = v.ok;
     r.verify_failure = v.failure;
     r.crossing_m = v.crossing;
@@ -362,6 +367,26 @@ std::vector<ThrowRecord> all_records(const std::vector<TableEvaluation>& ev) {
   return all;
 }
 
+// The in-time ceilings of one table on the run's throws: the optimiser's objective (home_optimizer.hpp) for the
+// table's own home (one arm, or mirrored as the table was made), then for each ceiling home.
+void measure_in_time_ceilings(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& world,
+                              TableEvaluation& te) {
+  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2);
+  HomeOptimizerOptions ho;
+  ho.limits = o.limits;
+  ho.threads = 2;
+  ho.home_margin = -1e9;  // the table's home is what it is: measure, do not judge
+  ho.mirror_margin = -1e9;
+  ho.mirror = table_other_arm_mirrored(table);
+  const HomeScore own = score_home(goals, world, pavise::table_home(table), ho);
+  te.ceiling_in_time = own.in_time;
+  te.ceiling_on_cap = own.on_cap;
+  for (const EvaluationOptions::CeilingHome& h : o.ceiling_homes) {
+    ho.mirror = h.mirror;
+    te.ceiling_homes_in_time.push_back(score_home(goals, world, h.home, ho).in_time);
+  }
+}
+
 }  // namespace
 
 std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& tables, const EvaluationOptions& o) {
@@ -391,6 +416,7 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
       te.records.push_back(std::move(r));
       bar.update(++done);
     }
+    if (o.in_time_ceiling) measure_in_time_ceilings(*t, o, planning_world, te);
     out.push_back(std::move(te));
   }
   bar.finish();
@@ -495,9 +521,34 @@ void markdown_bars(const std::vector<TableEvaluation>& ev, const EvaluationOptio
 
 }  // namespace
 
+// In time / on cap: the planner, the ceiling for the table's home and goal set, the ceiling over homes.
+static void markdown_ceilings(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o,
+                              std::ostringstream& m) {
+  m << "\n### In time / on cap: the planner and its ceilings (limit profile " << o.limits.name
+    << "; ceiling = the fastest collision-free direct segment from the home over the planner's goal candidates, "
+       "timed by the runtime's law, FCL world)\n\n| table | planner | ceiling, this home and goal set | planner / "
+       "ceiling |";
+  for (const EvaluationOptions::CeilingHome& h : o.ceiling_homes)
+    m << " ceiling over homes: " << h.name << (h.mirror ? " (other arm at its mirror image)" : "") << " |";
+  m << "\n|---|---|---|---|";
+  for (std::size_t k = 0; k < o.ceiling_homes.size(); ++k) m << "---|";
+  m << "\n";
+  for (const TableEvaluation& t : ev) {
+    const Summary s = summarise(t.records);
+    m << "| " << t.table << " | " << pct(s.in_time, s.on_cap) << " | " << pct(t.ceiling_in_time, t.ceiling_on_cap)
+      << " | "
+      << f1(t.ceiling_in_time ? 100.0 * static_cast<double>(s.in_time) / static_cast<double>(t.ceiling_in_time) : 0.0)
+      << " % |";
+    for (std::size_t k = 0; k < t.ceiling_homes_in_time.size(); ++k)
+      m << " " << pct(t.ceiling_homes_in_time[k], t.ceiling_on_cap) << " |";
+    m << "\n";
+  }
+}
+
 std::string evaluation_markdown(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o) {
   std::ostringstream m;
   markdown_table2(ev, o, m);
+  if (o.in_time_ceiling) markdown_ceilings(ev, o, m);
   if (o.paper_method) markdown_paper_method(ev, o, m);
   markdown_paper_reference(m);
   markdown_baselines(ev, o, m);
@@ -512,7 +563,12 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
   j["timing_repeats"] = o.timing_repeats;
   j["tables"] = nlohmann::json::array();
   for (const TableEvaluation& t : ev) {
-    nlohmann::json jt = {{"table", t.table}, {"home_x", t.home_x}, {"regions", t.regions}};
+    nlohmann::json jt = {{"table", t.table},
+                         {"home_x", t.home_x},
+                         {"regions", t.regions},
+                         {"ceiling_in_time", t.ceiling_in_time},
+                         {"ceiling_on_cap", t.ceiling_on_cap},
+                         {"ceiling_homes_in_time", t.ceiling_homes_in_time}};
     jt["throws"] = nlohmann::json::array();
     for (const ThrowRecord& r : t.records) {
       jt["throws"].push_back({{"index", r.index},

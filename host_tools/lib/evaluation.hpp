@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "limit_profile.hpp"
 #include "throws.hpp"
 
 namespace pavise_host {
@@ -28,7 +29,26 @@ struct EvaluationOptions {
   //! The ceiling of any goal choice: per planned throw, the fastest verified direct segment home -> goal over
   //! the 9 orientations x all 36 rolls x all free angles of the lattice (what a table holding every one could give).
   bool ceiling = true;
+  //! The in-time ceilings (docs/results.md, "Ceilings"): per table, the share of on-cap throws the fastest
+  //! collision-free direct segment from the table's home over the planner's goal candidates brings in time (what
+  //! the planner would give if the table held every such segment); and the same for `ceiling_homes`, the homes
+  //! of `pavise optimize-home` (the ceiling over homes).
+  bool in_time_ceiling = true;
+  struct CeilingHome {
+    std::string name;
+    pavise::JointVector home = pavise::JointVector::Zero();  //!< [rad]
+    bool mirror = false;  //!< the other arm rests at the mirror image of this home (checked)
+  };
+  std::vector<CeilingHome> ceiling_homes;
   bool progress = true;
+  //! The limits every plan, baseline and ceiling segment is timed with (`--limits`; default the MoveIt profile).
+  LimitSelection limits = named_limit_profile("moveit");
+  //! The plan options of pavise's own plans (earliest arrival, direct segments) with `limits` applied.
+  pavise::PlanOptions plan_options() const {
+    pavise::PlanOptions p;
+    apply_limit_profile(limits, &p);
+    return p;
+  }
 };
 
 //! Everything measured for one throw on one table. Times in microseconds [us] or seconds [s] as named.
@@ -72,6 +92,10 @@ struct TableEvaluation {
   std::string table;
   double home_x = 0.0;
   std::uint32_t regions = 0;
+  //! The in-time ceiling for this table's home and goal set (EvaluationOptions::in_time_ceiling) and, per
+  //! EvaluationOptions::ceiling_homes entry, the same goal set from that home: in-time throws (of the on-cap ones).
+  std::size_t ceiling_in_time = 0, ceiling_on_cap = 0;
+  std::vector<std::size_t> ceiling_homes_in_time;
   std::vector<ThrowRecord> records;
 };
 

@@ -36,8 +36,7 @@ using Sampler = std::function<pavise::Status(double, pavise::TrajectorySample*)>
 // are reported at offset + t. `last` gets the final sample. False if the piece cannot be sampled.
 bool check_piece(const CollisionWorld& world, const Sampler& sample, double duration, double offset,
                  const VerifyOptions& o, VerifyResult& r, pavise::TrajectorySample* last) {
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity(),
-                            amax = pavise::robot::moveit_max_acceleration();
+  const pavise::JointVector vmax = o.limits.max_velocity, amax = o.limits.max_acceleration;
   const pavise::JointVector lo = pavise::robot::soft_lower(), hi = pavise::robot::soft_upper();
   pavise::TrajectorySample prev, cur;
   const std::size_t steps = static_cast<std::size_t>(std::ceil(duration / o.sample_step));
@@ -148,7 +147,7 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
     fail(r, r.continuous, "the transition cannot be sampled at its start");
     return r;
   }
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  const pavise::JointVector vmax = o.limits.max_velocity;
   for (int j = 0; j < pavise::kArmJoints; ++j) {
     const double dq = std::fabs(after.position(j) - before.position(j));
     const double dv = std::fabs(after.velocity(j) - before.velocity(j));
@@ -184,7 +183,7 @@ VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPi
     }
   }
   r.collision_free = r.within_limits = r.continuous = true;
-  const pavise::JointVector vmax = pavise::robot::moveit_max_velocity();
+  const pavise::JointVector vmax = o.limits.max_velocity;
   const double t0 = pieces.front().start;
   pavise::TrajectorySample before, after;
   for (std::size_t k = 0; k < pieces.size(); ++k) {

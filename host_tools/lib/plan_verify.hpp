@@ -22,6 +22,8 @@ struct VerifyOptions {
   double padding = -0.0075;
   //! Relative slack on the velocity and acceleration limits (rounding only).
   double limit_slack = 1e-9;
+  //! The velocity and acceleration limits checked: those the plan was timed with (default the MoveIt profile).
+  pavise::JointLimits limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
   //! Splice continuity: the transition starts within this of the current motion's position [rad] (rounding only)
   //! and within limit_slack * max_velocity of its velocity.
   double splice_position_tolerance = 1e-12;

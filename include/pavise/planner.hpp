@@ -35,12 +35,32 @@ enum class Choice : std::uint8_t {
   kFirstCandidate = 1,   //!< the first candidate that plans, in candidate order (the paper's Algorithm 1)
 };
 
+//! Named sets of the velocity and acceleration limits a plan is timed with (docs/planner.md, "Limit profiles").
+enum class LimitProfile : std::uint8_t {
+  kMoveIt = 0,  //!< the PR2 MoveIt joint_limits.yaml velocities and accelerations (the default)
+  //! the PR2 URDF velocity limits (0.6 x the alpha-tested values) with the MoveIt accelerations: the URDF states no
+  //! acceleration limits
+  kUrdf = 1,
+  kCustom = 2,  //!< PlanOptions::limits as given (e.g. read from a user file by the host tools)
+};
+//! Longest limit-profile name limit_profile_from_name() compares, terminator excluded.
+inline constexpr std::size_t kMaxLimitProfileNameLength = 32;
+
+//! "moveit", "urdf", "custom"; "unknown" for a value outside the enum.
+const char* to_string(LimitProfile profile) noexcept;
+//! The profile named `name` ("moveit", "urdf" or "custom", exact and case-sensitive). kOk; kInvalidInput for a null
+//! name or out, or any other string (including one longer than kMaxLimitProfileNameLength); *out is then untouched.
+Status limit_profile_from_name(const char* name, LimitProfile* out) noexcept;
+//! The limits of a named profile. kOk; kInvalidInput for kCustom (its limits are the caller's), a value outside the
+//! enum or a null out (*out untouched).
+Status limit_profile_limits(LimitProfile profile, JointLimits* out) noexcept;
+
 struct PlanOptions {
   TimingOptions timing{};  //!< blend deviation bound
   Choice choice = Choice::kEarliestArrival;
   //! Velocity and acceleration limits the plan is timed with; default: the PR2 MoveIt limits (pr2.md §5).
-  bool use_moveit_limits = true;
-  JointLimits limits{};  //!< used when use_moveit_limits is false
+  LimitProfile limit_profile = LimitProfile::kMoveIt;
+  JointLimits limits{};  //!< used when limit_profile is kCustom [rad/s], [rad/s^2]
   //! Use the verified straight segment home -> goal where the table has one. false: always the paper's path, the
   //! greedy walk to the attractor joined to its stored home path (for comparisons with the paper).
   bool direct_segments = true;
@@ -83,8 +103,9 @@ struct Plan {
 class Planner {
  public:
   //! Sets the planner up for `table` and `options`. kOk; kTableMismatch (a table from another schema or robot
-  //! model, or one that exceeds the planner's capacities); kInvalidInput (non-positive or non-finite limits or
-  //! blend deviation). On failure the planner is not ready and plan() returns kNotReady.
+  //! model, or one that exceeds the planner's capacities); kInvalidInput (a limit profile outside the enum,
+  //! non-positive or non-finite custom limits, or a bad blend deviation: nothing is clamped). On failure the planner is
+  //! not ready and plan() returns kNotReady.
   Status setup(const Table& table, const PlanOptions& options = PlanOptions{}) noexcept;
 
   //! True after a successful setup.

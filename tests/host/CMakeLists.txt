@@ -29,6 +29,11 @@ pavise_add_test(HOST NAME test_tables_fresh SOURCES test_tables_fresh.cpp LIBS p
 pavise_add_test(HOST NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_table_crc SOURCES test_table_crc.cpp LIBS pavise_host LABELS host)
 
+# ---- optimize-home: mirror checks vs an independent FCL reference, determinism over threads, constraints; the host
+# tools' limit-profile files (docs/tables.md, "Optimising the home"; docs/planner.md, "Limit profiles")
+pavise_add_test(HOST NAME test_home_optimizer SOURCES test_home_optimizer.cpp LIBS pavise_host pavise::tables fcl
+                LABELS host)
+
 # ---- independent verification of plans: FCL along the timed trajectory, limits, continuity, the disc crosses the throw
 pavise_add_test(HOST NAME test_plan_verification SOURCES test_plan_verification.cpp LIBS pavise_host LABELS host)
 

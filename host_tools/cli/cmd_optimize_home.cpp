@@ -23,8 +23,9 @@ namespace {
 
 struct OptimizeHomeCli {
   pavise_host::HomeOptimizerOptions opt;
-  std::string reference;            //!< table whose goal region and lattice are used; default: the default table
-  std::vector<std::string> starts;  //!< tables whose homes start the search; default: every committed table
+  std::string reference;                   //!< table whose goal region and lattice are used; default: the default table
+  std::vector<std::string> starts;         //!< tables whose homes start the search; default: every committed table
+  std::vector<std::string> start_configs;  //!< table configs (JSON with home_joints) whose homes start it too
   std::string limits = "moveit";
   std::string name = "home_opt";
   std::string out;   //!< config path; default host_tools/tables/<name>.json
@@ -81,13 +82,23 @@ int run(OptimizeHomeCli c) {
   if (ref == nullptr) throw std::runtime_error("no table named '" + c.reference + "'");
   c.opt.limits = pavise_host::parse_limit_profile(c.limits);
   std::vector<std::string> start_names = c.starts;
-  if (start_names.empty()) {
+  if (start_names.empty() && c.start_configs.empty()) {
     for (std::size_t i = 0; i < pavise::table_count(); ++i) start_names.push_back(pavise::table_at(i)->name);
   }
   for (const std::string& s : start_names) {
     const pavise::Table* t = pavise::find_table(s.c_str());
     if (t == nullptr) throw std::runtime_error("--start: no table named '" + s + "'");
     c.opt.starts.push_back(pavise::table_home(*t));
+  }
+  for (const std::string& path : c.start_configs) {
+    const nlohmann::json j = nlohmann::json::parse(pavise_host::read_file_text(path));
+    if (!j.contains("home_joints") || !j.at("home_joints").is_array() || j.at("home_joints").size() != 7)
+      throw std::runtime_error(path + ": needs \"home_joints\" (7 numbers)");
+    pavise::JointVector h;
+    for (int k = 0; k < pavise::kArmJoints; ++k)
+      h(k) = j.at("home_joints").at(static_cast<std::size_t>(k)).get<double>();
+    c.opt.starts.push_back(h);
+    start_names.push_back(j.value("name", path));
   }
   const std::string out =
       c.out.empty() ? std::string(PAVISE_SOURCE_DIR) + "/host_tools/tables/" + c.name + ".json" : c.out;
@@ -194,6 +205,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--json", o->json, "also write the result (figures, trace) as JSON");
   c->add_option("--reference-table", o->reference, "table whose goal region is used (default: the default table)");
   c->add_option("--start", o->starts, "tables whose homes start the search (default: every committed table)");
+  c->add_option("--start-config", o->start_configs,
+                "table configs (JSON with home_joints, e.g. an earlier result) whose homes start the search too");
   c->add_option("--fit-seed", p.fit_seed, "seed of the throws searched over");
   c->add_option("--fit-throws", p.fit_throws, "throws searched over")->check(CLI::Range(1, 1000000));
   c->add_option("--test-seed", p.test_seed, "seed of the held-out throws");

@@ -34,7 +34,7 @@ struct SimulateOptions {
   std::size_t export_throws = 3;
   //! "none": the paper's perfect object state; "stereo": the closed loop through the stereo sensor model
   std::string perception = "none";
-  std::string limits = "moveit";  //!< --limits
+  std::string limits;  //!< --limits; empty: the profile the tables were made with
   //! --ceiling-home: table configs whose home_joints give the "ceiling over homes" column
   std::vector<std::string> ceiling_homes{std::string(PAVISE_SOURCE_DIR) + "/host_tools/tables/home_opt.json"};
   bool allow_limit_mismatch = false;
@@ -53,7 +53,8 @@ bool write_file(const std::string& path, const std::string& text) {
 
 int run_simulate(SimulateOptions o) {
   if (o.perception == "stereo") {
-    if (o.limits != "moveit") throw std::runtime_error("--perception stereo runs with the moveit limit profile only");
+    if (!o.limits.empty() && o.limits != "moveit")
+      throw std::runtime_error("--perception stereo runs with the moveit limit profile only");
     if (o.tables.size() > 1) throw std::runtime_error("--perception stereo takes one --table");
     pavise_cli::StereoSimulateOptions& s = o.stereo;
     s.loop.throws = o.eval.throws;
@@ -87,6 +88,17 @@ int run_simulate(SimulateOptions o) {
     }
   }
   // The in-time figures of a table are only its own under the profile it was made with: refuse another unless asked.
+  if (o.limits.empty()) {
+    // The profile the tables' in-time figures were made with; a user-file profile needs its file.
+    o.limits = pavise_host::table_limit_profile(*tables.front());
+    for (const pavise::Table* t : tables) {
+      if (pavise_host::table_limit_profile(*t) != o.limits)
+        throw std::runtime_error("the tables were made with different limit profiles: give --limits");
+    }
+    if (o.limits != "moveit" && o.limits != "urdf")
+      throw std::runtime_error("table " + std::string(tables.front()->name) + " was made with the limit profile '" +
+                               o.limits + "': give its file with --limits FILE");
+  }
   o.eval.limits = pavise_host::parse_limit_profile(o.limits);
   for (const pavise::Table* t : tables) {
     const std::string mismatch = pavise_host::limit_profile_mismatch(o.eval.limits, *t);
@@ -190,7 +202,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
       ->check(CLI::Range(1, 1000));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_option("--limits", o->limits,
-                "limit profile every plan is timed and verified with: moveit (default), urdf (URDF velocities, MoveIt "
+                "limit profile every plan is timed and verified with (default: the tables' own): moveit, urdf (URDF "
+                "velocities, MoveIt "
                 "accelerations), or a JSON file {name, max_velocity[7], max_acceleration[7]}");
   c->add_option("--ceiling-home", o->ceiling_homes,
                 "table configs (JSON with home_joints) for the ceiling-over-homes column (default "

@@ -377,7 +377,9 @@ void measure_in_time_ceilings(const pavise::Table& table, const EvaluationOption
   ho.threads = 2;
   ho.home_margin = -1e9;  // the table's home is what it is: measure, do not judge
   ho.mirror_margin = -1e9;
-  ho.mirror = table_other_arm_mirrored(table);
+  // The table's own world already holds the other arm where the table was verified with it (table_world_options):
+  // no separate mirror image for its own home.
+  ho.mirror = false;
   const HomeScore own = score_home(goals, world, pavise::table_home(table), ho);
   te.ceiling_in_time = own.in_time;
   te.ceiling_on_cap = own.on_cap;

@@ -107,10 +107,7 @@ class Normal {
 
 }  // namespace
 
-bool table_other_arm_mirrored(const pavise::Table& table) {
-  (void)table;
-  return false;
-}
+bool table_other_arm_mirrored(const pavise::Table& table) { return table.other_arm == pavise::OtherArm::kMirroredHome; }
 
 JointVector mirrored_joints(const JointVector& q) {
   JointVector m = q;

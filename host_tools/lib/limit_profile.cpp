@@ -42,7 +42,7 @@ pavise::JointVector read_limit_vector(const nlohmann::json& j, const char* key, 
 }
 
 bool identifier(const std::string& s) {
-  if (s.empty() || s.size() > pavise::kMaxLimitProfileNameLength) return false;
+  if (s.empty() || s.size() > pavise::kMaxLimitProfileName) return false;
   for (const char c : s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     if (!ok) return false;
@@ -76,7 +76,7 @@ LimitSelection parse_limit_profile(const std::string& arg) {
   if (!j.contains("name") || !j.at("name").is_string()) throw std::runtime_error(arg + ": missing \"name\" (a string)");
   s.name = j.at("name").get<std::string>();
   if (!identifier(s.name)) {
-    throw std::runtime_error(arg + ": \"name\" must be 1-32 characters of [A-Za-z0-9_-]");
+    throw std::runtime_error(arg + ": \"name\" must be 1-31 characters of [A-Za-z0-9_-]");
   }
   if (s.name == "moveit" || s.name == "urdf" || s.name == "custom") {
     throw std::runtime_error(arg + ": \"name\" must not be a built-in profile's (moveit, urdf, custom)");
@@ -87,8 +87,7 @@ LimitSelection parse_limit_profile(const std::string& arg) {
 }
 
 std::string table_limit_profile(const pavise::Table& table) {
-  (void)table;
-  return "moveit";  // tables made before the field existed were all made with the MoveIt profile
+  return table.limit_profile != nullptr ? std::string(table.limit_profile) : std::string("moveit");
 }
 
 std::string limit_profile_mismatch(const LimitSelection& s, const pavise::Table& table) {

@@ -18,9 +18,9 @@ struct LimitSelection {
 //! "moveit", "urdf", or the path of a JSON file
 //!   {"name": "my_limits", "max_velocity": [7 numbers], "max_acceleration": [7 numbers]}
 //! in the joint order pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist roll ([rad/s], [rad/s^2]).
-//! Every number must be finite and > 0, the name a non-empty identifier ([A-Za-z0-9_-]) other than "moveit" and
-//! "urdf", and no other key may appear: anything else throws std::runtime_error naming the file, key and index.
-//! Nothing is clamped.
+//! Every number must be finite and > 0, the name an identifier of 1..kMaxLimitProfileName characters
+//! ([A-Za-z0-9_-]) other than "moveit", "urdf" and "custom", and no other key may appear: anything else throws
+//! std::runtime_error naming the file, key and index. Nothing is clamped.
 LimitSelection parse_limit_profile(const std::string& arg);
 
 //! The selection for a named runtime profile ("moveit" or "urdf"); throws for any other name.

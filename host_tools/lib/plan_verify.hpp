@@ -22,8 +22,10 @@ struct VerifyOptions {
   double padding = -0.0075;
   //! Relative slack on the velocity and acceleration limits (rounding only).
   double limit_slack = 1e-9;
-  //! The velocity and acceleration limits checked: those the plan was timed with (default the MoveIt profile).
-  pavise::JointLimits limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
+  //! The velocity and acceleration limits checked: the profile the plan was timed with (default MoveIt), each arm's
+  //! own; custom_limits for LimitProfile::kCustom (both arms).
+  pavise::LimitProfile limit_profile = pavise::LimitProfile::kMoveIt;
+  pavise::JointLimits custom_limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
   //! Splice continuity: the transition starts within this of the current motion's position [rad] (rounding only)
   //! and within limit_slack * max_velocity of its velocity.
   double splice_position_tolerance = 1e-12;
@@ -42,6 +44,17 @@ struct VerifyResult {
   double crossing_time = 0.0;  //!< [s]
   std::string failure;         //!< the first failed check, readable ("" when ok)
 };
+
+//! Either arm (Plan::arm, Replan::arm, CurrentMotion::arm): the limits are that arm's own (soft limits, MoveIt
+//! velocity and acceleration limits), the block is checked with its shield. A left-arm configuration is checked with
+//! FCL as its mirror image in `world`, the right-arm world: for a table that serves both arms that world holds the
+//! left arm at the mirror image of the home, so the mirror image of a left motion in it is the left motion among
+//! the right arm at home, up to the model's four asymmetric boxes (each 1 mm from its mirror image, docs/collision.md
+//! "Mirror symmetry"), which the verification's 2.5 mm margin over the real geometry covers: a left motion verified
+//! here clears the mesh bounds (the real geometry) by at least 1.5 mm.
+//!
+//! The limits verification checks for `arm` (VerifyOptions::limit_profile, custom_limits).
+pavise::JointLimits verify_limits(const VerifyOptions& o, pavise::Arm arm);
 
 //! The FCL world the verification uses (built once; constructing it parses the URDF).
 CollisionWorldOptions verification_world_options(const VerifyOptions& o = {});

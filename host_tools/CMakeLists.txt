@@ -87,6 +87,17 @@ foreach(cfg ${PAVISE_TABLE_CONFIGS})
   file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${cfg})
   list(APPEND _regen_commands COMMAND pavise_generate generate --config ${_rel} --out gen)
 endforeach()
+# The host-side tables (docs/tables.md, "Table files"): the wrist reading of the paper's homes with pavise's and with
+# the paper's heuristic. Not part of `regen` (each takes minutes) and nothing compiles them.
+file(GLOB PAVISE_HOST_TABLE_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/host_tools/tables/wrist_*.json
+     ${PROJECT_SOURCE_DIR}/host_tools/tables/paper_*.json)
+set(_regen_host_commands)
+foreach(cfg ${PAVISE_HOST_TABLE_CONFIGS})
+  file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${cfg})
+  list(APPEND _regen_host_commands COMMAND pavise_generate generate --config ${_rel} --out gen)
+endforeach()
+add_custom_target(regen_host_tables ${_regen_host_commands} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL
+                  VERBATIM)
 add_custom_target(regen ${_regen_commands}
   COMMAND pavise_generate generate --config host_tools/tables/patch.json --out gen/regression
   COMMAND pavise_generate generate --config host_tools/tables/patch_joint.json --out gen/regression

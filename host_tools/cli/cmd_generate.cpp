@@ -3,10 +3,12 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "emit_constants.hpp"
 #include "generator.hpp"
+#include "table_file.hpp"
 
 namespace {
 
@@ -25,7 +27,13 @@ int run_generate(const GenerateOptions& o) {
     pavise_cli::require_directory(o.out, "--out");  // before minutes of generation, not after
     const pavise_host::GeneratedTable t = pavise_host::generate_table(cfg, !o.quiet);
     const std::string stem = o.out + "/table_" + cfg.name;
-    pavise_host::write_if_changed(stem + ".cpp", pavise_host::emit_table_source(t, o.config));
+    if (cfg.output == "table_file") {
+      // A host-side table (table_file.hpp): nothing compiled, host tools load it with --table-file.
+      const std::vector<std::uint8_t> bytes = pavise_host::table_file_bytes(t.view(), cfg.name);
+      pavise_host::write_if_changed(stem + ".pvtable", std::string(bytes.begin(), bytes.end()));
+    } else {
+      pavise_host::write_if_changed(stem + ".cpp", pavise_host::emit_table_source(t, o.config));
+    }
     pavise_host::write_if_changed(stem + ".report.md", pavise_host::emit_report(t, o.config));
     if (!t.coverage.empty()) pavise_host::write_if_changed(stem + ".coverage.svg", pavise_host::emit_coverage_svg(t));
     std::printf("%s\n", nlohmann::json{{"table", cfg.name}, {"seconds", t.seconds}, {"stats", t.stats}}.dump().c_str());

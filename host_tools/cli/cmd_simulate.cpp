@@ -18,13 +18,16 @@
 #include "evaluation.hpp"
 #include "replay_export.hpp"
 #include "simulate_stereo.hpp"
+#include "table_file.hpp"
 #include "throws.hpp"
 
 namespace {
 
 struct SimulateOptions {
   pavise_host::EvaluationOptions eval;
-  std::vector<std::string> tables;  //!< names; empty = every committed table
+  std::vector<std::string> tables;       //!< names; empty = every committed table (unless table_files are given)
+  std::vector<std::string> table_files;  //!< host-side table files (gen/table_*.pvtable)
+  std::string landings = "straight";     //!< the throw distribution: "straight" (§IV as written) or "cap"
   bool no_baselines = false, no_verify = false, quiet = false;
   std::string markdown_path, json_path, plots_dir;
   std::string export_path;  //!< replay file (JSON) of the first export_throws planned throws per table
@@ -66,7 +69,18 @@ int run_simulate(SimulateOptions o) {
   pavise_cli::require_output_folder(o.export_path, "--export");
   if (!o.plots_dir.empty()) pavise_cli::require_directory(o.plots_dir, "--plots");
   std::vector<const pavise::Table*> tables;
-  if (o.tables.empty()) {
+  std::vector<std::unique_ptr<pavise_host::LoadedTable>> loaded;  // outlive the evaluation
+  for (const std::string& path : o.table_files) {
+    pavise_host::TableFileResult r = pavise_host::load_table_file(path);
+    if (r.status != pavise::Status::kOk) {
+      std::fprintf(stderr, "pavise simulate: %s (%s)\n", r.message.c_str(), pavise::status_name(r.status));
+      return 2;
+    }
+    loaded.push_back(std::move(r.table));
+  }
+  o.eval.distribution.landing =
+      o.landings == "cap" ? pavise_host::LandingMode::kUniformCap : pavise_host::LandingMode::kStraightAtRobot;
+  if (o.tables.empty() && o.table_files.empty()) {
     for (std::size_t i = 0; i < pavise::table_count(); ++i) tables.push_back(pavise::table_at(i));
   } else {
     for (const std::string& name : o.tables) {
@@ -78,6 +92,7 @@ int run_simulate(SimulateOptions o) {
       tables.push_back(t);
     }
   }
+  for (const auto& l : loaded) tables.push_back(&l->table);
   if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = o.eval.paper_method = false;
   if (o.no_verify) o.eval.verify = false;
   o.eval.progress = !o.quiet;
@@ -142,6 +157,13 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--throws", o->eval.throws, "throws per table")->check(CLI::Range(1, 1000000));
   c->add_option("--seed", o->eval.seed, "seed of the throw sequence (the same throws for every table)");
   c->add_option("--table", o->tables, "table name(s), e.g. home_070 (default: every committed table)");
+  c->add_option("--table-file", o->table_files,
+                "host-side table file(s) (gen/table_*.pvtable), checked by validate_table and check_table_integrity "
+                "before use; with no --table only these are run");
+  c->add_option("--landings", o->landings,
+                "straight: §IV as written (the object flies at the robot); cap: landings uniform over the right half "
+                "of the cap (docs/protocol.md)")
+      ->check(CLI::IsMember({"straight", "cap"}));
   c->add_option("--repeats", o->eval.timing_repeats, "timed runtime calls are repeated; the median is kept")
       ->check(CLI::Range(1, 1000));
   c->add_flag("--no-baselines", o->no_baselines, "skip OMPL, first-candidate and KDL baselines");

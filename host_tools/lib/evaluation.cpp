@@ -20,6 +20,7 @@
 #include "plan_verify.hpp"
 #include "progress.hpp"
 #include "svg_plot.hpp"
+#include "table_serialise.hpp"
 
 namespace pavise_host {
 namespace {
@@ -44,6 +45,22 @@ double joint_path_length(const pavise::Trajectory& t) {
   double l = 0.0;
   for (std::size_t k = 1; k < t.waypoints.size(); ++k) l += (t.waypoints[k] - t.waypoints[k - 1]).norm();
   return l;
+}
+
+// The greedy part of a plan's path: its last `steps` segments (the chain attractor -> goal is appended last).
+double greedy_part_length(const pavise::Trajectory& t, std::size_t steps) {
+  const std::size_t n = t.waypoints.size();
+  double l = 0.0;
+  for (std::size_t k = n > steps ? n - steps : 1; k < n; ++k) l += (t.waypoints[k] - t.waypoints[k - 1]).norm();
+  return l;
+}
+
+// The path at the velocity limits with no blends and no acceleration limit (ThrowRecord::pm_velocity_s).
+double velocity_limited_s(const pavise::Trajectory& t, const pavise::JointLimits& limits) {
+  double s = 0.0;
+  for (std::size_t k = 1; k < t.waypoints.size(); ++k)
+    s += ((t.waypoints[k] - t.waypoints[k - 1]).cwiseAbs().cwiseQuotient(limits.max_velocity)).maxCoeff();
+  return s;
 }
 
 pavise::JointLimits moveit_limits() {
@@ -83,8 +100,8 @@ void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
   });
 }
 
-// Search: the greedy walk of the chosen goal to its attractor and the timing of the joined path.
-double search_us(const ThrowSetup& t, const pavise::Plan& p) {
+// The greedy walk of the chosen goal to its attractor and the timing of the joined path, on their own.
+double walk_timing_us(const ThrowSetup& t, const pavise::Plan& p) {
   const pavise::TableRegion& reg = t.table.regions[p.region];
   const pavise::GoalPredicate goal = t.region.predicate();
   return median_us(t.o.timing_repeats, [&] {
@@ -111,9 +128,12 @@ void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_worl
   if (!pm.has_plan) return;
   r.pm_in_time = pm.status == pavise::Status::kOk;
   r.pm_greedy_steps = static_cast<std::uint32_t>(pm.chain.size() - 1);
-  r.pm_search_us = search_us(t, pm);
+  r.pm_search_us = r.pm_plan_us - r.query_us;  // the same landing, candidates and lookups as pavise's plan
+  r.pm_walk_timing_us = walk_timing_us(t, pm);
   r.pm_execution_s = pm.execution_time;
+  r.pm_velocity_s = velocity_limited_s(pm.trajectory, t.limits);
   r.pm_path_length = joint_path_length(pm.trajectory);
+  r.pm_greedy_length = greedy_part_length(pm.trajectory, r.pm_greedy_steps);
   r.pm_extra_length = r.pm_path_length - (pm.goal_joints - pm.trajectory.waypoints[0]).norm();
   if (t.o.verify) r.pm_verified = verify_plan(verify_world, t.obj, pm).ok;
 }
@@ -210,6 +230,7 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   ThrowSetup t{table, o, r.th.start, pavise::TableGoal{}, pavise::table_heuristic(table), moveit_limits()};
   if (pavise::table_goal(table, &t.region) != pavise::Status::kOk) throw std::runtime_error("malformed table");
   measure_plan(t, r, plan);
+  r.search_us = r.plan_us - r.query_us;
   if (!plan.has_plan) return;
 
   r.direct = plan.direct;
@@ -218,7 +239,8 @@ void measure_throw(const pavise::Table& table, const EvaluationOptions& o, const
   r.execution_s = plan.execution_time;
   r.path_length = joint_path_length(plan.trajectory);
   r.extra_length = r.path_length - (plan.goal_joints - plan.trajectory.waypoints[0]).norm();
-  r.search_us = search_us(t, plan);
+  r.greedy_length = plan.direct ? 0.0 : greedy_part_length(plan.trajectory, r.greedy_steps);
+  r.walk_timing_us = walk_timing_us(t, plan);
   if (o.paper_method) measure_paper_method(t, verify_world, r);
   if (o.verify) {
     const VerifyResult v = verify_plan(verify_world, t.obj, plan);
@@ -265,7 +287,7 @@ Stat stat_of(const std::vector<ThrowRecord>& rs, const Measure& m) { return stat
 using R = const ThrowRecord&;
 const Measure kPlanUs{[](R r) { return r.on_cap; }, [](R r) { return r.plan_us; }};
 const Measure kQueryUs{[](R r) { return r.on_cap; }, [](R r) { return r.query_us; }};
-const Measure kSearchUs{[](R r) { return r.planned; }, [](R r) { return r.search_us; }};
+const Measure kSearchUs{[](R r) { return r.on_cap; }, [](R r) { return r.search_us; }};
 const Measure kExecMs{[](R r) { return r.planned; }, [](R r) { return r.execution_s * 1e3; }};
 const Measure kArrivalMs{[](R r) { return r.planned; }, [](R r) { return r.arrival_s * 1e3; }};
 // Execution times over the throws both choices planned, so the two means compare the same throws.
@@ -283,6 +305,7 @@ const Measure kKdlUs{[](R r) { return r.ik_candidates > 0; }, [](R r) { return r
 const Measure kPmPlanUs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_plan_us; }};
 const Measure kPmSearchUs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_search_us; }};
 const Measure kPmExecMs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_execution_s * 1e3; }};
+const Measure kPmVelocityMs{[](R r) { return r.pm_planned; }, [](R r) { return r.pm_velocity_s * 1e3; }};
 std::string pct(std::size_t a, std::size_t b) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f %%", b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0);
@@ -303,10 +326,11 @@ struct Summary {
   Stat both_exec_ms, both_fc_exec_ms;  // throws both choices planned
   Stat ceil_exec_ms, ceil_fc_exec_ms;  // throws with a ceiling and a first-candidate plan
   Stat ompl_setup_us;
-  std::size_t pm_planned = 0, pm_in_time = 0, pm_verified = 0, pm_walked = 0;
-  Stat pm_plan_us, pm_search_us, pm_exec_ms;
-  double pm_extra = 0.0, pm_length = 0.0;
-  double extra = 0.0, length = 0.0;
+  std::size_t pm_planned = 0, pm_in_time = 0, pm_verified = 0, pm_walked = 0, pm_in_time_velocity = 0;
+  Stat pm_plan_us, pm_search_us, pm_exec_ms, pm_velocity_ms;
+  double pm_extra = 0.0, pm_length = 0.0, pm_greedy = 0.0;
+  double extra = 0.0, length = 0.0, greedy = 0.0;
+  std::uint32_t pm_max_steps = 0;
 };
 
 Summary summarise(const std::vector<ThrowRecord>& rs) {
@@ -327,14 +351,18 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
     if (r.planned) {
       s.extra += r.extra_length;
       s.length += r.path_length;
+      s.greedy += r.greedy_length;
     }
     if (r.pm_planned) {
       ++s.pm_planned;
       s.pm_in_time += r.pm_in_time;
+      s.pm_in_time_velocity += r.pm_velocity_s <= r.arrival_s;
       s.pm_verified += r.pm_verified;
       s.pm_walked += r.pm_greedy_steps > 0;
       s.pm_extra += r.pm_extra_length;
       s.pm_length += r.pm_path_length;
+      s.pm_greedy += r.pm_greedy_length;
+      s.pm_max_steps = std::max(s.pm_max_steps, r.pm_greedy_steps);
     }
   }
   s.plan_us = stat_of(rs, kPlanUs);
@@ -353,6 +381,7 @@ Summary summarise(const std::vector<ThrowRecord>& rs) {
   s.pm_plan_us = stat_of(rs, kPmPlanUs);
   s.pm_search_us = stat_of(rs, kPmSearchUs);
   s.pm_exec_ms = stat_of(rs, kPmExecMs);
+  s.pm_velocity_ms = stat_of(rs, kPmVelocityMs);
   return s;
 }
 
@@ -382,7 +411,14 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
     te.table = t->name;
     te.home_x = t->home_shield[0];
     te.regions = t->region_count;
-    ThrowSampler sampler(o.seed);  // the same throws for every table
+    te.max_chain = t->max_chain;
+    te.bytes = serialise_table_data(*t).size();
+    char h[160];
+    std::snprintf(h, sizeof h, "%s w (%u,%u,%u,%u,%u,%u,%u), r_max %g",
+                  t->metric == pavise::Metric::kLattice ? "lattice" : "joint", t->weights[0], t->weights[1],
+                  t->weights[2], t->weights[3], t->weights[4], t->weights[5], t->weights[6], t->r_max);
+    te.heuristic = h;
+    ThrowSampler sampler(o.seed, o.distribution);  // the same throws for every table
     for (std::size_t i = 0; i < o.throws; ++i) {
       ThrowRecord r;
       r.th = sampler.next();
@@ -399,39 +435,63 @@ std::vector<TableEvaluation> evaluate(const std::vector<const pavise::Table*>& t
 
 namespace {
 
+std::string distribution_name(const EvaluationOptions& o) {
+  return o.distribution.landing == LandingMode::kUniformCap
+             ? "landings uniform over the right half of the cap (docs/protocol.md)"
+             : "the §IV protocol as written";
+}
+
 void markdown_table2(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
-  m << "### Table II, measured (" << o.throws << " throws of the §IV protocol per home, seed " << o.seed
+  m << "### Table II, measured (" << o.throws << " throws per table, " << distribution_name(o) << ", seed " << o.seed
     << "; times: median of " << o.timing_repeats << " repeats per throw, then mean (max) over throws)\n\n";
-  m << "| home (x m) | subregions | query time [us] | search time [us] | plan time [us] | execution time [ms] |"
-       " extra path / path | success: planned / covered | planned / on cap | in time / on cap | not covered / on cap |"
-       " verified / planned |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  m << "pavise's planner (earliest arrival, direct segments). Query: landing prediction, goal candidates and their "
+       "table lookups; search: the rest of plan_block (goal IK of the covered candidates, greedy walk, joining, "
+       "timing), so query + search = plan time.\n\n";
+  m << "| table (disc x m) | heuristic | subregions | query time [us] | search time [us] | plan time [us] |"
+       " execution time [ms] | extra path / path: greedy part | (path - straight) / path | success: planned / on cap |"
+       " planned / covered | in time / on cap | not covered / on cap | verified / planned |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TableEvaluation& t : ev) {
     const Summary s = summarise(t.records);
-    m << "| " << t.table << " (" << f1(t.home_x, 3) << ") | " << t.regions << " | " << mean_max(s.query_us) << " | "
-      << mean_max(s.search_us) << " | " << mean_max(s.plan_us) << " | " << mean_max(s.exec_ms, 0) << " | "
-      << f1(s.length > 0 ? s.extra / s.length : 0.0, 3) << " | " << pct(s.planned, s.covered) << " | "
-      << pct(s.planned, s.on_cap) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap) << " | "
-      << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
+    m << "| " << t.table << " (" << f1(t.home_x, 3) << ") | " << t.heuristic << " | " << t.regions << " | "
+      << mean_max(s.query_us) << " | " << mean_max(s.search_us) << " | " << mean_max(s.plan_us) << " | "
+      << mean_max(s.exec_ms, 0) << " | " << f1(s.length > 0 ? s.greedy / s.length : 0.0, 3) << " | "
+      << f1(s.length > 0 ? s.extra / s.length : 0.0, 3) << " | " << pct(s.planned, s.on_cap) << " | "
+      << pct(s.planned, s.covered) << " | " << pct(s.in_time, s.on_cap) << " | " << pct(s.not_covered, s.on_cap)
+      << " | " << (o.verify ? pct(s.verified, s.planned) : std::string("not run")) << " |\n";
   }
 }
 
 // The paper's method on the same tables and throws.
 void markdown_paper_method(const std::vector<TableEvaluation>& ev, const EvaluationOptions& o, std::ostringstream& m) {
-  m << "\nThe paper's method on the same tables and throws (the first candidate that plans; always the greedy walk "
-       "to its attractor joined to the stored home path, no direct segments):\n\n"
-       "| home | plan time [us] | search time [us] | execution time [ms] | extra path / path | planned / covered |"
-       " in time / on cap | with a greedy walk | verified / planned |\n|---|---|---|---|---|---|---|---|---|\n";
+  m << "\nThe paper's method on the same tables and throws: the first candidate that plans, always the greedy walk "
+       "to its attractor joined to the stored home path (no direct segments). Execution time twice: with pavise's "
+       "timing (parabolic blends within 5 mrad, a stop where a blend would deviate more) and without blends (every "
+       "segment at the MoveIt velocity limits, waypoints passed without slowing, acceleration unbounded: a lower "
+       "bound of any timing of that path). Search = plan - query as above.\n\n"
+       "| table | heuristic | subregions | longest chain: table bound / walked [steps] | table bytes | query time [us] "
+       "|"
+       " search time [us] | plan time [us] | execution [ms], pavise's timing | execution [ms], no blends |"
+       " extra path / path: greedy part | (path - straight) / path | success: planned / on cap | planned / covered |"
+       " in time / on cap: pavise's timing, no blends | verified / planned |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const TableEvaluation& t : ev) {
     const Summary s = summarise(t.records);
-    m << "| " << t.table << " | " << mean_max(s.pm_plan_us) << " | " << mean_max(s.pm_search_us) << " | "
-      << mean_max(s.pm_exec_ms, 0) << " | " << f1(s.pm_length > 0 ? s.pm_extra / s.pm_length : 0.0, 3) << " | "
-      << pct(s.pm_planned, s.covered) << " | " << pct(s.pm_in_time, s.on_cap) << " | " << pct(s.pm_walked, s.pm_planned)
-      << " | " << (o.verify ? pct(s.pm_verified, s.pm_planned) : std::string("not run")) << " |\n";
+    m << "| " << t.table << " | " << t.heuristic << " | " << t.regions << " | " << t.max_chain << " / "
+      << s.pm_max_steps << " | " << t.bytes << " | " << mean_max(s.query_us) << " | " << mean_max(s.pm_search_us)
+      << " | " << mean_max(s.pm_plan_us) << " | " << mean_max(s.pm_exec_ms, 0) << " | " << mean_max(s.pm_velocity_ms, 0)
+      << " | " << f1(s.pm_length > 0 ? s.pm_greedy / s.pm_length : 0.0, 3) << " | "
+      << f1(s.pm_length > 0 ? s.pm_extra / s.pm_length : 0.0, 3) << " | " << pct(s.pm_planned, s.on_cap) << " | "
+      << pct(s.pm_planned, s.covered) << " | " << pct(s.pm_in_time, s.on_cap) << ", "
+      << pct(s.pm_in_time_velocity, s.on_cap) << " | "
+      << (o.verify ? pct(s.pm_verified, s.pm_planned) : std::string("not run")) << " |\n";
   }
 }
 
 void markdown_paper_reference(std::ostringstream& m) {
-  m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there):\n\n"
+  m << "\nThe paper (Table II, i7-7700HQ, 200 throws per home; query and search time not defined there; its success "
+       "counts throws that land on its surface, as all of its throws do by construction, so it sits beside "
+       "planned / on cap):\n\n"
        "| home | subregions | query time [ms] | search time [ms] | execution time [ms] | extra path / path | success "
        "|\n"
        "|---|---|---|---|---|---|---|\n"
@@ -512,7 +572,8 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
   j["timing_repeats"] = o.timing_repeats;
   j["tables"] = nlohmann::json::array();
   for (const TableEvaluation& t : ev) {
-    nlohmann::json jt = {{"table", t.table}, {"home_x", t.home_x}, {"regions", t.regions}};
+    nlohmann::json jt = {{"table", t.table},         {"home_x", t.home_x}, {"regions", t.regions},
+                         {"max_chain", t.max_chain}, {"bytes", t.bytes},   {"heuristic", t.heuristic}};
     jt["throws"] = nlohmann::json::array();
     for (const ThrowRecord& r : t.records) {
       jt["throws"].push_back({{"index", r.index},
@@ -526,6 +587,8 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
                               {"plan_us", r.plan_us},
                               {"query_us", r.query_us},
                               {"search_us", r.search_us},
+                              {"walk_timing_us", r.walk_timing_us},
+                              {"greedy_length", r.greedy_length},
                               {"execution_s", r.execution_s},
                               {"arrival_s", r.arrival_s},
                               {"path_length", r.path_length},
@@ -546,6 +609,9 @@ nlohmann::json evaluation_json(const std::vector<TableEvaluation>& ev, const Eva
                               {"pm_greedy_steps", r.pm_greedy_steps},
                               {"pm_plan_us", r.pm_plan_us},
                               {"pm_search_us", r.pm_search_us},
+                              {"pm_walk_timing_us", r.pm_walk_timing_us},
+                              {"pm_greedy_length", r.pm_greedy_length},
+                              {"pm_velocity_s", r.pm_velocity_s},
                               {"pm_execution_s", r.pm_execution_s},
                               {"pm_extra_length", r.pm_extra_length},
                               {"pm_path_length", r.pm_path_length},

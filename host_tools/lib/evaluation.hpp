@@ -29,6 +29,7 @@ struct EvaluationOptions {
   //! the 9 orientations x all 36 rolls x all free angles of the lattice (what a table holding every one could give).
   bool ceiling = true;
   bool progress = true;
+  ThrowDistribution distribution{};  //!< the throws (default: §IV as written, docs/protocol.md)
 };
 
 //! Everything measured for one throw on one table. Times in microseconds [us] or seconds [s] as named.
@@ -40,9 +41,13 @@ struct ThrowRecord {
   bool covered = false;  //!< on the cap and a candidate of its landing is covered by the table
   bool planned = false, in_time = false, direct = false;
   std::uint32_t greedy_steps = 0, candidate = 0;
-  double plan_us = 0.0;    //!< plan_block, landing to timed trajectory (median of the repeats)
-  double query_us = 0.0;   //!< landing prediction + goal candidates + their table lookups
-  double search_us = 0.0;  //!< greedy walk of the chosen goal to its attractor + timing the joined path
+  double plan_us = 0.0;   //!< plan_block, landing to timed trajectory (median of the repeats)
+  double query_us = 0.0;  //!< landing prediction + goal candidates + their table lookups
+  //! plan_us - query_us: everything else plan_block does (goal IK of the covered candidates, greedy walks, joining
+  //! the stored path, timing), so that query + search is the whole plan time
+  double search_us = 0.0;
+  double walk_timing_us = 0.0;  //!< greedy walk of the chosen goal + timing its joined path, timed on their own
+  double greedy_length = 0.0;   //!< [rad] joint-space length of the greedy part (attractor -> goal) of the path
   double execution_s = 0.0, arrival_s = 0.0;
   double path_length = 0.0, extra_length = 0.0;  //!< joint-space [rad]; extra = path - straight home -> goal
   // verification
@@ -57,6 +62,12 @@ struct ThrowRecord {
   bool pm_planned = false, pm_in_time = false, pm_verified = false;
   std::uint32_t pm_greedy_steps = 0;
   double pm_plan_us = 0.0, pm_search_us = 0.0, pm_execution_s = 0.0, pm_path_length = 0.0, pm_extra_length = 0.0;
+  double pm_walk_timing_us = 0.0;
+  double pm_greedy_length = 0.0;  //!< [rad] the greedy part (attractor -> goal) of the paper's path
+  //! [s] the paper's path timed without pavise's blends: each segment at the MoveIt velocity limits (the slowest
+  //! joint at its limit), every waypoint passed without slowing, acceleration unbounded: sum_k max_j |dq_kj| / v_j,
+  //! a lower bound of any timing of that path under those limits (docs/protocol.md)
+  double pm_velocity_s = 0.0;
   // baseline 1: OMPL RRTConnect home -> the same goal configuration
   bool ompl_run = false, ompl_solved = false;
   double ompl_first_us = 0.0, ompl_shortcut_us = 0.0, ompl_length = 0.0, ompl_setup_us = 0.0;
@@ -72,6 +83,9 @@ struct TableEvaluation {
   std::string table;
   double home_x = 0.0;
   std::uint32_t regions = 0;
+  std::uint32_t max_chain = 0;  //!< the table's proven longest greedy chain [steps]
+  std::size_t bytes = 0;        //!< the table's data (the integrity serialisation, docs/tables.md) [bytes]
+  std::string heuristic;        //!< e.g. "lattice w (1,1,1,1,1,1,1), r_max 3"
   std::vector<ThrowRecord> records;
 };
 

@@ -84,11 +84,18 @@ using generate::num;
 void quantities(const GeneratedTable& t, std::ostringstream& o) {
   const nlohmann::json& s = t.stats;
   o << "| quantity | value |\n|---|---|\n"
-    << "| home shield pose (x, y, z m; roll, pitch, yaw deg) | " << t.config.home_shield[0] << ", "
-    << t.config.home_shield[1] << ", " << t.config.home_shield[2] << "; " << t.config.home_shield[3] << ", "
-    << t.config.home_shield[4] << ", " << t.config.home_shield[5] << " |\n"
-    << "| home shield x actually used [m] | " << num(t.home_x)
-    << (t.home_x != t.config.home_shield[0] ? " (the requested pose is out of reach: see docs/tables.md)" : "")
+    << "| home pose (x, y, z m; roll, pitch, yaw deg) | " << t.config.home_shield[0] << ", " << t.config.home_shield[1]
+    << ", " << t.config.home_shield[2] << "; " << t.config.home_shield[3] << ", " << t.config.home_shield[4] << ", "
+    << t.config.home_shield[5] << " |\n"
+    << "| home pose read as | "
+    << (t.config.home_point == "wrist"
+            ? "the wrist centre (r_gripper_palm_link) and wrist frame; the disc centre is 0.22 m ahead along its x axis"
+            : "the shield disc's centre and normal")
+    << " (docs/tables.md, \"Homes\") |\n"
+    << "| home shield (disc centre) x actually used [m] | " << num(t.home_x)
+    << (t.config.home_point == "disc" && t.home_x != t.config.home_shield[0]
+            ? " (the requested pose is out of reach: see docs/tables.md)"
+            : "")
     << " |\n"
     << "| home joints [rad] | ";
   for (int j = 0; j < 7; ++j) o << num(t.home_q(j)) << (j < 6 ? ", " : " |\n");

@@ -94,15 +94,40 @@ void RobotOracle::edge_batch(const std::vector<std::pair<LatticeState, LatticeSt
 // y, z kept) to the first pose that has one. The table and its report state the pose actually used.
 constexpr double kHomeMinClearance = 0.01;  // [m]
 
+pavise::Pose home_shield_pose(const GeneratorConfig& c) {
+  pavise::Pose pose;
+  const pavise::Mat3 r =
+      pavise::rotation_zyx(c.home_shield[3] * kDeg, c.home_shield[4] * kDeg, c.home_shield[5] * kDeg);
+  const pavise::Vec3 p(c.home_shield[0], c.home_shield[1], c.home_shield[2]);
+  if (c.home_point == "disc") {
+    pose.rotation = r;
+    pose.position = p;
+    return pose;
+  }
+  // The wrist reading: r is the wrist frame (r_wrist_roll_link = r_gripper_palm_link, whose origin is the wrist
+  // centre); the disc is the fixed chain wrist -> tool frame -> shield_link ahead of it.
+  const auto& mr = pavise::pr2::kShieldMountRotation;
+  pavise::Mat3 mount;
+  mount << mr[0], mr[1], mr[2], mr[3], mr[4], mr[5], mr[6], mr[7], mr[8];
+  const pavise::Vec3 tool(pavise::pr2::kWristToTool[0], pavise::pr2::kWristToTool[1], pavise::pr2::kWristToTool[2]);
+  const pavise::Vec3 m(pavise::pr2::kShieldMountPosition[0], pavise::pr2::kShieldMountPosition[1],
+                       pavise::pr2::kShieldMountPosition[2]);
+  pose.rotation = r * mount;
+  pose.position = p + r * (tool + m);
+  return pose;
+}
+
 JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spec, const CollisionWorld& world,
                         double* clearance, double* used_x) {
-  pavise::Pose pose;
-  pose.rotation = pavise::rotation_zyx(c.home_shield[3] * kDeg, c.home_shield[4] * kDeg, c.home_shield[5] * kDeg);
+  pavise::Pose pose = home_shield_pose(c);
+  const pavise::Vec3 requested = pose.position;
   const pavise::LatticeAxis& fa = spec.axis[pavise::kAxisFree];
   const double target = 0.5 * (pavise::axis_value(fa, c.free_min) + pavise::axis_value(fa, c.free_max));
-  for (int mm = 0; mm <= 300; ++mm) {
-    const double x = c.home_shield[0] + 0.001 * mm;
-    pose.position = pavise::Vec3(x, c.home_shield[1], c.home_shield[2]);
+  // The wrist reading takes the pose as given: no move forward.
+  const int max_mm = c.home_point == "wrist" ? 0 : 300;
+  for (int mm = 0; mm <= max_mm; ++mm) {
+    const double x = requested.x() + 0.001 * mm;
+    pose.position = pavise::Vec3(x, requested.y(), requested.z());
     bool found = false, found_clear = false;
     double best_clear = -1e300, best_gap = 1e300, best_any = -1e300;
     JointVector q_clear = JointVector::Zero(), q_any = JointVector::Zero();
@@ -125,7 +150,9 @@ JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spe
       return found_clear ? q_clear : q_any;
     }
   }
-  throw std::runtime_error("no collision-free IK solution for the home shield pose within 0.3 m ahead of it");
+  throw std::runtime_error(c.home_point == "wrist"
+                               ? "no collision-free IK solution for the home wrist pose"
+                               : "no collision-free IK solution for the home shield pose within 0.3 m ahead of it");
 }
 
 }  // namespace generate

@@ -117,6 +117,9 @@ class RobotOracle final : public CtmpOracle {
 
 //! The home configuration of the config's home shield pose (generate_robot_oracle.cpp says how it is chosen);
 //! `clearance` [m] and `used_x` [m] (the shield x actually used) are reported.
+//! The shield (disc) pose of the configured home: home_shield itself ("disc"), or the disc ahead of the wrist pose
+//! home_shield describes ("wrist"), in base_footprint.
+pavise::Pose home_shield_pose(const GeneratorConfig& c);
 pavise::JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spec, const CollisionWorld& world,
                                 double* clearance, double* used_x);
 

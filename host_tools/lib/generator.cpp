@@ -4,6 +4,7 @@
 // generate_*.cpp file named after it (generate_stages.hpp).
 #include "generator.hpp"
 
+#include <pavise/kinematics.hpp>
 #include <pavise/robot.hpp>
 
 #include <chrono>
@@ -32,6 +33,8 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   GeneratorConfig c;
   const std::set<std::string> known = {"name",
                                        "home_shield",
+                                       "home_point",
+                                       "output",
                                        "metric",
                                        "weights",
                                        "r_max",
@@ -55,6 +58,12 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   }
   c.name = j.value("name", c.name);
   if (j.contains("home_shield")) c.home_shield = j.at("home_shield").get<std::array<double, 6>>();
+  c.home_point = j.value("home_point", c.home_point);
+  if (c.home_point != "disc" && c.home_point != "wrist")
+    throw std::runtime_error("home_point must be \"disc\" or \"wrist\"");
+  c.output = j.value("output", c.output);
+  if (c.output != "source" && c.output != "table_file")
+    throw std::runtime_error("output must be \"source\" or \"table_file\"");
   c.metric = j.value("metric", c.metric);
   if (j.contains("weights")) c.weights = j.at("weights").get<std::array<std::uint32_t, 7>>();
   c.r_max = j.value("r_max", c.r_max);
@@ -89,6 +98,9 @@ nlohmann::json GeneratorConfig::to_json() const {
   nlohmann::json j;
   j["name"] = name;
   j["home_shield"] = home_shield;
+  // Written only when not the default, so the inputs hash of every table made before these keys stays the same.
+  if (home_point != "disc") j["home_point"] = home_point;
+  if (output != "source") j["output"] = output;
   j["metric"] = metric;
   j["weights"] = weights;
   j["r_max"] = r_max;
@@ -115,8 +127,15 @@ pavise::Table GeneratedTable::view() const {
   t.inputs_hash = inputs_hash;
   t.urdf_hash = pavise::pr2::kUrdfHash;
   t.robot_config_hash = pavise::pr2::kConfigHash;
+  // The disc's pose: the configured one (disc reading, x moved to home_x if it had to be) or the disc ahead of the
+  // configured wrist pose (wrist reading; the mount's rotation is the identity, so the disc's angles are the wrist's).
+  const pavise::Pose disc = generate::home_shield_pose(config);
+  if (!disc.rotation.isApprox(pavise::rotation_zyx(config.home_shield[3] * kDeg, config.home_shield[4] * kDeg,
+                                                   config.home_shield[5] * kDeg))) {
+    throw std::runtime_error("the wrist reading of the home assumes a shield mount without rotation");
+  }
   for (int k = 0; k < 6; ++k)
-    t.home_shield[k] = config.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
+    t.home_shield[k] = k < 3 ? disc.position(k) : config.home_shield[static_cast<std::size_t>(k)] * kDeg;
   t.home_shield[0] = home_x;
   for (int k = 0; k < pavise::kArmJoints; ++k) t.home_joints[k] = home_q(k);
   t.spec = spec;

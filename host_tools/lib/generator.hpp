@@ -21,6 +21,14 @@ namespace pavise_host {
 struct GeneratorConfig {
   std::string name = "home_050";  //!< C++ identifier part and file stem: gen/table_<name>.cpp
   std::array<double, 6> home_shield{{0.5, 0.0, 0.9, 0.0, 0.0, 0.0}};  //!< x, y, z [m], roll, pitch, yaw [deg]
+  //! What home_shield places (docs/tables.md, "Homes"): "disc", the shield disc's centre and normal (the shipped
+  //! tables; an unreachable pose moves forward along +x until reachable), or "wrist", the wrist centre
+  //! (r_gripper_palm_link = r_wrist_roll_link origin) and the wrist frame's orientation, as SMPL's PR2 planner reads
+  //! a pose; the disc then sits 0.22 m ahead along the wrist x axis, and an unreachable pose is an error.
+  std::string home_point = "disc";
+  //! "source": gen/table_<name>.cpp, compiled into pavise::tables; "table_file": gen/table_<name>.pvtable, a
+  //! host-side table file (table_file.hpp) that host tools load with --table-file, nothing compiled.
+  std::string output = "source";
   // Heuristic (lattice.hpp). The shipped tables use the weighted lattice metric; "joint" is the paper's.
   std::string metric = "lattice";
   std::array<std::uint32_t, 7> weights{{1, 1, 1, 1, 1, 1, 1}};

@@ -2,11 +2,16 @@
 
 #include <pavise/landing.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "hash.hpp"
 
 namespace pavise_host {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 ThrowSampler::ThrowSampler(std::uint64_t seed, ThrowDistribution dist) : state_(seed), dist_(dist) {}
 
@@ -15,9 +20,63 @@ double ThrowSampler::uniform(double lo, double hi) {
   return lo + (hi - lo) * splitmix64_unit(state_);
 }
 
+// Redraws of one kUniformCap throw before giving up (host code; the rate is ~1e-3, docs/protocol.md).
+constexpr int kMaxRedraws = 1000;
+
 Throw ThrowSampler::next() {
+  if (dist_.landing == LandingMode::kStraightAtRobot) {
+    Throw t = straight_at_robot();
+    t.index = index_++;
+    return t;
+  }
   Throw t;
-  t.index = index_++;
+  for (int k = 0; k < kMaxRedraws; ++k) {
+    if (uniform_cap(&t)) {
+      t.index = index_++;
+      return t;
+    }
+    ++redraws_;
+  }
+  throw std::runtime_error("ThrowSampler: no valid uniform-cap throw in 1000 draws (check the distribution)");
+}
+
+bool ThrowSampler::uniform_cap(Throw* out) {
+  Throw& t = *out;
+  t = Throw{};
+  t.azimuth = uniform(dist_.azimuth_min, dist_.azimuth_max);
+  t.speed = uniform(dist_.speed_min, dist_.speed_max);
+  // Uniform over the cap's area: cos(angle from the axis) uniform in [cos a, 1]; the angle about the axis uniform
+  // over the half with y < 0 (axis +x: y = R sin(theta) cos(psi) < 0 for psi in (pi/2, 3 pi/2)).
+  const double cos_theta = uniform(std::cos(dist_.cap_half_angle), 1.0);
+  const double psi = uniform(0.5 * kPi, 1.5 * kPi);
+  t.pitch = uniform(dist_.pitch_min, dist_.pitch_max);
+  const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+  t.aimed_point =
+      dist_.centre + dist_.radius * pavise::Vec3(cos_theta, sin_theta * std::cos(psi), sin_theta * std::sin(psi));
+  t.height = t.aimed_point.z();
+  const pavise::Vec3 start_xy(dist_.arc_radius * std::cos(t.azimuth), dist_.arc_radius * std::sin(t.azimuth), 0.0);
+  pavise::Vec3 d = pavise::Vec3(t.aimed_point.x(), t.aimed_point.y(), 0.0) - start_xy;
+  const double distance = d.norm();
+  d /= distance;
+  t.aimed_time = distance / t.speed;
+  const double vz_arrival = t.speed * std::tan(t.pitch);
+  const double vz0 = vz_arrival + dist_.gravity * t.aimed_time;
+  const double z0 = t.height - vz0 * t.aimed_time + 0.5 * dist_.gravity * t.aimed_time * t.aimed_time;
+  t.start.position = start_xy + pavise::Vec3(0.0, 0.0, z0);
+  t.start.velocity = t.speed * d + pavise::Vec3(0.0, 0.0, vz0);
+  t.aimed_velocity = t.speed * d + pavise::Vec3(0.0, 0.0, vz_arrival);
+  // The chosen point must be where the object first enters the sphere (a steep parabola can cut the sphere
+  // earlier, or come from inside it); the runtime's prediction is the judge, to 1 um.
+  pavise::SphericalCap sphere = pavise::default_surface();
+  sphere.centre = dist_.centre;
+  sphere.radius = dist_.radius;
+  sphere.half_angle = dist_.cap_half_angle;
+  const pavise::LandingPrediction l = pavise::predict_landing(t.start, sphere);
+  return l.has_landing && (l.point - t.aimed_point).norm() < 1e-6;
+}
+
+Throw ThrowSampler::straight_at_robot() {
+  Throw t;
   t.azimuth = uniform(dist_.azimuth_min, dist_.azimuth_max);
   t.speed = uniform(dist_.speed_min, dist_.speed_max);
   t.height = uniform(dist_.height_min, dist_.height_max);
@@ -41,6 +100,7 @@ Throw ThrowSampler::next() {
   const double z0 = t.height - vz0 * t.aimed_time + 0.5 * dist_.gravity * t.aimed_time * t.aimed_time;
   t.start.position = dist_.arc_radius * u + pavise::Vec3(0.0, 0.0, z0);
   t.start.velocity = -t.speed * u + pavise::Vec3(0.0, 0.0, vz0);
+  t.aimed_velocity = -t.speed * u + pavise::Vec3(0.0, 0.0, vz_arrival);
   return t;
 }
 

@@ -1,7 +1,8 @@
 // Every committed table was made from the inputs now in the repository, proven cheaply: the inputs hash of each
 // host_tools/tables/*.json (table_inputs_hash, the generator's own function: the config, the URDF, the
 // allowed-collision list, the robot parameters and the generator's version) equals the committed table's, both in
-// its banner and, for the tables linked into the library, in Table::inputs_hash. The full regeneration, which also
+// its banner and, for the tables linked into the library, in Table::inputs_hash (host-side table files: in the
+// loaded file's Table::inputs_hash). The full regeneration, which also
 // catches a changed generator, is test_table_regen (the regression patches) and the `regen` target (all tables).
 #include <gtest/gtest.h>
 #include <pavise/tables.hpp>
@@ -15,6 +16,7 @@
 
 #include "emit_constants.hpp"
 #include "generator.hpp"
+#include "table_file.hpp"
 
 namespace {
 
@@ -60,6 +62,14 @@ TEST(TablesFresh, EveryConfigMatchesItsCommittedTable) {
   for (const std::string& path : configs) {
     const pavise_host::GeneratorConfig cfg = config_of(path);
     const std::uint64_t h = pavise_host::table_inputs_hash(cfg);
+    if (cfg.output == "table_file") {
+      // A host-side table: the committed file, loaded and checked like every table file, carries the hash.
+      const std::string file = kSource + "/gen/table_" + cfg.name + ".pvtable";
+      const pavise_host::TableFileResult r = pavise_host::load_table_file(file);
+      ASSERT_EQ(r.status, pavise::Status::kOk) << r.message;
+      EXPECT_EQ(r.table->table.inputs_hash, h) << file << " is stale (its inputs changed): run `regen_host_tables`";
+      continue;
+    }
     const std::string source = committed_source(cfg.name);
     ASSERT_FALSE(source.empty()) << path << ": no committed gen/table_" << cfg.name << ".cpp";
     EXPECT_EQ(banner_hash(source), h) << "gen/table_" << cfg.name << ".cpp is stale (its inputs changed): run the "
@@ -88,6 +98,9 @@ TEST(TablesFresh, TheHashSeesEveryConfigField) {
   EXPECT_NE(pavise_host::table_inputs_hash(c), h);
   c = base;
   c.r_max += 0.5;
+  EXPECT_NE(pavise_host::table_inputs_hash(c), h);
+  c = base;
+  c.home_point = "wrist";
   EXPECT_NE(pavise_host::table_inputs_hash(c), h);
   c = base;
   c.threads += 1;  // not an input: the output is the same for any thread count

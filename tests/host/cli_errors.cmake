@@ -55,6 +55,10 @@ expect_failure("pavise emit-constants: .*cannot read '/nonexistent.urdf'" emit-c
 
 # Bad arguments.
 expect_failure("no table named 'nosuch'" simulate --table nosuch)
+# A host-side table file that is missing, or is not a table file (the README), is refused before anything runs.
+expect_failure("cannot open gen/nosuch.pvtable \\(invalid_input\\)" simulate --table-file gen/nosuch.pvtable)
+expect_failure("README.md: not a pavise table file" simulate --table-file README.md)
+expect_failure("--landings: nowhere not in" simulate --landings nowhere)
 expect_failure("no table named 'nosuch'" demo --table nosuch)
 expect_failure("no table named 'nosuch'" plan --table nosuch 1 2 3 4 5 6)
 expect_failure("give X Y Z VX VY VZ" plan 1 2 3)

@@ -96,7 +96,8 @@ int run_simulate(SimulateOptions o) {
   if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = o.eval.paper_method = false;
   if (o.no_verify) o.eval.verify = false;
   o.eval.progress = !o.quiet;
-  std::printf("pavise simulate: %zu throws of the §IV protocol on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,
+  std::printf("pavise simulate: %zu throws (%s) on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,
+              o.landings == "cap" ? "landings uniform over the right half of the cap" : "the §IV protocol",
               tables.size(), static_cast<unsigned long long>(o.eval.seed),
               o.eval.verify ? ", every plan verified (FCL every 2 ms, limits, continuity, block)" : "",
               o.no_baselines ? "" : ", baselines side by side");

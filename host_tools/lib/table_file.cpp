@@ -81,6 +81,8 @@ void read_header(Reader& in, pavise::Table& t) {
   in.get(&t.robot_config_hash);
   for (double& v : t.home_shield) in.get_f64(&v);
   for (double& v : t.home_joints) in.get_f64(&v);
+  in.get(&t.other_arm);
+  for (double& v : t.other_arm_joints) in.get_f64(&v);
   for (pavise::LatticeAxis& a : t.spec.axis) {
     in.get(&a.kind);
     in.get_f64(&a.origin);
@@ -120,6 +122,10 @@ std::vector<std::uint8_t> table_file_bytes(const pavise::Table& table, const std
   std::vector<std::uint8_t> out(kTableFileMagic, kTableFileMagic + 8);
   put_le(out, name.size(), 4);
   out.insert(out.end(), name.begin(), name.end());
+  // limit_profile, like the name, is a label outside the CRC's serialisation.
+  const std::string profile = table.limit_profile != nullptr ? table.limit_profile : "";
+  put_le(out, profile.size(), 4);
+  out.insert(out.end(), profile.begin(), profile.end());
   put_le(out, data.size(), 8);
   out.insert(out.end(), data.begin(), data.end());
   put_le(out, table_data_crc32(table), 4);
@@ -137,6 +143,13 @@ TableFileResult parse_table_file(const std::vector<std::uint8_t>& bytes) {
   if (!in.ok() || name_length == 0 || name_length > kTableFileMaxName)
     return fail(Status::kInvalidInput, "table name length missing or outside 1.." + std::to_string(kTableFileMaxName));
   const std::uint8_t* name = in.bytes(name_length);
+  std::uint32_t profile_length = 0;
+  in.get(&profile_length);
+  if (!in.ok() || profile_length == 0 || profile_length > pavise::kMaxLimitProfileName) {
+    return fail(Status::kInvalidInput,
+                "limit profile length missing or outside 1.." + std::to_string(pavise::kMaxLimitProfileName));
+  }
+  const std::uint8_t* profile = in.bytes(profile_length);
   std::uint64_t data_length = 0;
   in.get(&data_length);
   if (!in.ok()) return fail(Status::kInvalidInput, "truncated before the table data");
@@ -147,6 +160,7 @@ TableFileResult parse_table_file(const std::vector<std::uint8_t>& bytes) {
   }
   auto owned = std::make_unique<LoadedTable>();
   owned->name.assign(reinterpret_cast<const char*>(name), name_length);
+  owned->limit_profile.assign(reinterpret_cast<const char*>(profile), profile_length);
   pavise::Table& t = owned->table;
   read_header(in, t);
   if (!in.ok()) return fail(Status::kInvalidInput, "truncated inside the table header");
@@ -186,6 +200,7 @@ TableFileResult parse_table_file(const std::vector<std::uint8_t>& bytes) {
   in.get(&t.data_crc32);
   if (!in.ok() || in.remaining() != 0) return fail(Status::kInvalidInput, "truncated inside the table arrays");
   t.name = o.name.c_str();
+  t.limit_profile = o.limit_profile.c_str();
   t.cell_begin = o.cell_begin.data();
   t.position_code = o.position_code.data();
   t.state_region = o.state_region.data();

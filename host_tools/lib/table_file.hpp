@@ -25,6 +25,7 @@ inline constexpr std::uint32_t kTableFileMaxName = 64;
 //! moved: it lives behind a unique_ptr).
 struct LoadedTable {
   std::string name;
+  std::string limit_profile;
   std::vector<std::uint32_t> cell_begin;
   std::vector<std::uint16_t> position_code, state_region;
   std::vector<pavise::TableRegion> regions;
@@ -38,7 +39,8 @@ struct LoadedTable {
   LoadedTable& operator=(const LoadedTable&) = delete;
 };
 
-//! The bytes of a table file: magic, u32 name length, the name, u64 length of the serialisation, the serialisation
+//! The bytes of a table file: magic, u32 name length, the name, u32 limit-profile length, the limit profile
+//! (Table::limit_profile), u64 length of the serialisation, the serialisation
 //! (serialise_table_data), u32 data_crc32; every integer little-endian. data_crc32 is recomputed here (zlib), not
 //! taken from the table.
 std::vector<std::uint8_t> table_file_bytes(const pavise::Table& table, const std::string& name);

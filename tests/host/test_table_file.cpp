@@ -24,8 +24,15 @@ using pavise::Status;
 using pavise_host::parse_table_file;
 using pavise_host::table_file_bytes;
 
-// Offset of the serialisation inside a file: magic 8, name length 4, the name, data length 8.
-std::size_t data_offset(const std::string& name) { return 8 + 4 + name.size() + 8; }
+// Offset of the serialisation inside a file: magic 8, name length 4, the name, profile length 4, the profile, data
+// length 8.
+std::size_t data_offset(const std::string& name) {
+  return 8 + 4 + name.size() + 4 + std::string(pavise::default_table().limit_profile).size() + 8;
+}
+// The serialisation's header (test_table_crc): schema 4, three hashes 24, home_shield 48, home_joints 56, other_arm
+// 1 and its joints 56, seven axes of 33, metric 1, weights 28, tie_tolerance and r_max 16, goal region 116, nine
+// counts 36.
+constexpr std::size_t kHeaderBytes = 4 + 24 + 48 + 56 + 1 + 56 + 7 * 33 + 1 + 28 + 16 + 116 + 36;
 
 TEST(TableFile, RoundTripGivesTheSameTableAndTheSamePlans) {
   const pavise::Table& t = pavise::default_table();
@@ -34,6 +41,7 @@ TEST(TableFile, RoundTripGivesTheSameTableAndTheSamePlans) {
   ASSERT_EQ(r.status, Status::kOk) << r.message;
   const pavise::Table& l = r.table->table;
   EXPECT_STREQ(l.name, t.name);
+  EXPECT_STREQ(l.limit_profile, t.limit_profile);
   EXPECT_EQ(l.data_crc32, t.data_crc32);
   // The reader mirrors the writer: re-serialising the loaded table gives the file back.
   EXPECT_EQ(table_file_bytes(l, l.name), bytes);
@@ -89,8 +97,8 @@ TEST(TableFile, RefusesTruncatedFilesAndTrailingBytesAtEveryLength) {
   const std::vector<std::uint8_t> good = table_file_bytes(pavise::default_table(), "x");
   // Every cut inside the magic, the name and the header, then a spread of cuts through the arrays.
   std::vector<std::size_t> cuts;
-  for (std::size_t n = 0; n < data_offset("x") + 600; ++n) cuts.push_back(n);
-  for (std::size_t n = 600; n < good.size(); n += good.size() / 97) cuts.push_back(n);
+  for (std::size_t n = 0; n < data_offset("x") + kHeaderBytes + 40; ++n) cuts.push_back(n);
+  for (std::size_t n = kHeaderBytes + 40; n < good.size(); n += good.size() / 97) cuts.push_back(n);
   cuts.push_back(good.size() - 1);
   for (std::size_t n : cuts) {
     const std::vector<std::uint8_t> cut(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(n));
@@ -117,8 +125,7 @@ TEST(TableFile, RefusesAnotherSchemaAndCountsBeyondTheCaps) {
   {
     // state_count (the second of the nine counts at the header's end) set to 2^31: refused before any allocation.
     std::vector<std::uint8_t> b = table_file_bytes(t, "x");
-    const std::size_t header = 4 + 24 + 48 + 56 + 7 * 33 + 1 + 28 + 16 + 116 + 36;
-    const std::size_t state_count = at + header - 36 + 4;
+    const std::size_t state_count = at + kHeaderBytes - 36 + 4;
     for (int k = 0; k < 4; ++k) b[state_count + static_cast<std::size_t>(k)] = k == 3 ? 0x80 : 0x00;
     const pavise_host::TableFileResult r = parse_table_file(b);
     EXPECT_EQ(r.status, Status::kInvalidInput) << r.message;
@@ -129,7 +136,7 @@ TEST(TableFile, RefusesAnotherSchemaAndCountsBeyondTheCaps) {
 TEST(TableFile, EveryFlippedDataByteIsCaughtByTheIntegrityCheck) {
   const pavise::Table& t = pavise::default_table();
   const std::vector<std::uint8_t> good = table_file_bytes(t, "x");
-  const std::size_t first = data_offset("x") + 560;  // past the header: array bytes only
+  const std::size_t first = data_offset("x") + kHeaderBytes;  // past the header: array bytes only
   int refused = 0, tried = 0;
   for (std::size_t at = first; at + 4 < good.size(); at += (good.size() - first) / 53) {
     std::vector<std::uint8_t> b = good;

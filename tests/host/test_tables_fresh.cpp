@@ -118,6 +118,26 @@ TEST(TablesFresh, TheHashSeesEveryConfigField) {
   EXPECT_EQ(banner_hash("// Inputs hash 0x00000000000000ffull (FNV-1a 64 ...)\n"), 0xffu);
 }
 
+// The home's reading and the output kind are checked when the config is read, and only non-defaults enter the
+// hash (so every table made before these keys keeps its inputs hash).
+TEST(TablesFresh, HomePointAndOutputKeysAreChecked) {
+  nlohmann::json j = nlohmann::json::parse(pavise_host::read_file_text(kSource + "/host_tools/tables/wrist_040.json"));
+  const pavise_host::GeneratorConfig c = pavise_host::GeneratorConfig::from_json(j);
+  EXPECT_EQ(c.home_point, "wrist");
+  EXPECT_EQ(c.output, "table_file");
+  EXPECT_EQ(c.to_json().at("home_point"), "wrist");
+  pavise_host::GeneratorConfig d = c;
+  d.home_point = "disc";
+  d.output = "source";
+  EXPECT_FALSE(d.to_json().contains("home_point"));
+  EXPECT_FALSE(d.to_json().contains("output"));
+  j["home_point"] = "palm";
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
+  j["home_point"] = "wrist";
+  j["output"] = "binary";
+  EXPECT_THROW(pavise_host::GeneratorConfig::from_json(j), std::runtime_error);
+}
+
 // The keys that place the arms are checked when the config is read: a bad value is an error, never a default.
 TEST(TablesFresh, ArmPlacementKeysAreChecked) {
   nlohmann::json j = nlohmann::json::parse(pavise_host::read_file_text(kSource + "/host_tools/tables/home_070.json"));

@@ -136,8 +136,12 @@ TableFileResult parse_table_file(const std::vector<std::uint8_t>& bytes) {
   using pavise::Status;
   Reader in(bytes.data(), bytes.size());
   const std::uint8_t* magic = in.bytes(8);
+  if (magic != nullptr && std::memcmp(magic, "PVTABLE1", 8) == 0) {
+    return fail(Status::kTableMismatch,
+                "a table file of the older format (table schema 3): regenerate it (the regen_host_tables target)");
+  }
   if (magic == nullptr || std::memcmp(magic, kTableFileMagic, 8) != 0)
-    return fail(Status::kInvalidInput, "not a pavise table file (the first 8 bytes are not \"PVTABLE1\")");
+    return fail(Status::kInvalidInput, "not a pavise table file (the first 8 bytes are not \"PVTABLE2\")");
   std::uint32_t name_length = 0;
   in.get(&name_length);
   if (!in.ok() || name_length == 0 || name_length > kTableFileMaxName)

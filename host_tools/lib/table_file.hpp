@@ -16,8 +16,8 @@
 
 namespace pavise_host {
 
-//! The file's first 8 bytes.
-inline constexpr char kTableFileMagic[9] = "PVTABLE1";
+//! The file's first 8 bytes ("PVTABLE1" was the format before limit_profile, table schema 3: refused by name).
+inline constexpr char kTableFileMagic[9] = "PVTABLE2";
 //! Longest table name a file may carry [bytes].
 inline constexpr std::uint32_t kTableFileMaxName = 64;
 

@@ -91,6 +91,12 @@ TEST(TableFile, RefusesWhatIsNotATableFile) {
   const pavise_host::TableFileResult r = parse_table_file(b);
   EXPECT_EQ(r.status, Status::kInvalidInput);
   EXPECT_NE(r.message.find("not a pavise table file"), std::string::npos) << r.message;
+  // The older format (schema 3, no limit_profile) is named as such.
+  std::vector<std::uint8_t> old = table_file_bytes(pavise::default_table(), "x");
+  old[7] = '1';
+  const pavise_host::TableFileResult o = parse_table_file(old);
+  EXPECT_EQ(o.status, Status::kTableMismatch);
+  EXPECT_NE(o.message.find("older format"), std::string::npos) << o.message;
 }
 
 TEST(TableFile, RefusesTruncatedFilesAndTrailingBytesAtEveryLength) {

@@ -218,6 +218,62 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, JointVect
 
 }  // namespace
 
+const char* to_string(LimitProfile profile) noexcept {
+  switch (profile) {
+    case LimitProfile::kMoveIt:
+      return "moveit";
+    case LimitProfile::kUrdf:
+      return "urdf";
+    case LimitProfile::kCustom:
+      return "custom";
+  }
+  return "unknown";
+}
+
+Status limit_profile_from_name(const char* name, LimitProfile* out) noexcept {
+  if (name == nullptr || out == nullptr) return Status::kInvalidInput;
+  constexpr LimitProfile kAll[] = {LimitProfile::kMoveIt, LimitProfile::kUrdf, LimitProfile::kCustom};
+  for (const LimitProfile p : kAll) {  // bounded: the three enumerators
+    const char* s = to_string(p);
+    bool same = false;
+    for (std::size_t i = 0; i <= kMaxLimitProfileNameLength; ++i) {  // bounded: kMaxLimitProfileNameLength
+      if (name[i] != s[i]) break;
+      if (name[i] == '\0') {
+        same = true;
+        break;
+      }
+    }
+    if (same) {
+      *out = p;
+      return Status::kOk;
+    }
+  }
+  return Status::kInvalidInput;
+}
+
+Status limit_profile_limits(LimitProfile profile, JointLimits* out) noexcept {
+  return limit_profile_limits(profile, Arm::kRight, out);
+}
+
+Status limit_profile_limits(LimitProfile profile, Arm arm, JointLimits* out) noexcept {
+  if (out == nullptr || (arm != Arm::kRight && arm != Arm::kLeft)) return Status::kInvalidInput;
+  switch (profile) {
+    case LimitProfile::kMoveIt:
+      out->max_velocity = moveit_max_velocity(arm);
+      out->max_acceleration = moveit_max_acceleration(arm);
+      return Status::kOk;
+    case LimitProfile::kUrdf:
+      // The URDF's <limit velocity> values (the same for both arms); it has no acceleration limits, so the arm's
+      // MoveIt ones stay.
+      out->max_velocity = robot::velocity_limit();
+      out->max_acceleration = moveit_max_acceleration(arm);
+      return Status::kOk;
+    case LimitProfile::kCustom:
+      break;
+  }
+  return Status::kInvalidInput;
+}
+
 Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   table_ = nullptr;
   if (validate_table(table) != Status::kOk) return Status::kTableMismatch;
@@ -225,11 +281,10 @@ Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   if (table_goal(table, &goal) != Status::kOk) return Status::kTableMismatch;
   JointLimits limits = options.limits;
   JointLimits limits_left = options.limits;  // user limits: the same numbers for both arms
-  if (options.use_moveit_limits) {
-    limits.max_velocity = moveit_max_velocity(Arm::kRight);
-    limits.max_acceleration = moveit_max_acceleration(Arm::kRight);
-    limits_left.max_velocity = moveit_max_velocity(Arm::kLeft);
-    limits_left.max_acceleration = moveit_max_acceleration(Arm::kLeft);
+  if (options.limit_profile != LimitProfile::kCustom &&
+      (limit_profile_limits(options.limit_profile, Arm::kRight, &limits) != Status::kOk ||
+       limit_profile_limits(options.limit_profile, Arm::kLeft, &limits_left) != Status::kOk)) {
+    return Status::kInvalidInput;  // a value outside the enum
   }
   if (!positive_finite(limits.max_velocity) || !positive_finite(limits.max_acceleration) ||
       !positive_finite(limits_left.max_velocity) || !positive_finite(limits_left.max_acceleration)) {
@@ -350,10 +405,7 @@ JointVector Planner::home(Arm arm) const noexcept {
   return h;
 }
 
-bool table_serves_both_arms(const Table& table) noexcept {
-  (void)table;
-  return false;  // placeholder until the tables record the other arm's rest pose
-}
+bool table_serves_both_arms(const Table& table) noexcept { return table.other_arm == OtherArm::kMirroredHome; }
 
 Status plan_block(const Table& table, const ObjectState& object, const PlanOptions& options, Plan* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;

@@ -11,6 +11,12 @@
 #include "throws.hpp"
 
 namespace pavise_host {
+
+pavise::JointLimits verify_limits(const VerifyOptions& o, pavise::Arm arm) {
+  pavise::JointLimits l = o.custom_limits;
+  if (o.limit_profile != pavise::LimitProfile::kCustom) pavise::limit_profile_limits(o.limit_profile, arm, &l);
+  return l;
+}
 namespace {
 
 std::string at_time(const char* what, double t) {
@@ -39,7 +45,8 @@ using Sampler = std::function<pavise::Status(double, pavise::TrajectorySample*)>
 // its mirror image in `world` (see plan_verify.hpp).
 bool check_piece(const CollisionWorld& world, pavise::Arm arm, const Sampler& sample, double duration, double offset,
                  const VerifyOptions& o, VerifyResult& r, pavise::TrajectorySample* last) {
-  const pavise::JointVector vmax = pavise::moveit_max_velocity(arm), amax = pavise::moveit_max_acceleration(arm);
+  const pavise::JointLimits lim = verify_limits(o, arm);
+  const pavise::JointVector vmax = lim.max_velocity, amax = lim.max_acceleration;
   const pavise::JointVector lo = pavise::soft_lower(arm), hi = pavise::soft_upper(arm);
   pavise::TrajectorySample prev, cur;
   const std::size_t steps = static_cast<std::size_t>(std::ceil(duration / o.sample_step));
@@ -173,7 +180,7 @@ VerifyResult verify_replan(const CollisionWorld& world, const pavise::ObjectStat
     fail(r, r.continuous, "the transition cannot be sampled at its start");
     return r;
   }
-  const pavise::JointVector vmax = pavise::moveit_max_velocity(replan.arm);
+  const pavise::JointVector vmax = verify_limits(o, replan.arm).max_velocity;
   for (int j = 0; j < pavise::kArmJoints; ++j) {
     const double dq = std::fabs(after.position(j) - before.position(j));
     const double dv = std::fabs(after.velocity(j) - before.velocity(j));
@@ -211,7 +218,7 @@ VerifyResult verify_chain(const CollisionWorld& world, const std::vector<ChainPi
   }
   r.collision_free = r.within_limits = r.continuous = true;
   const pavise::Arm arm = pieces.front().motion.arm;
-  const pavise::JointVector vmax = pavise::moveit_max_velocity(arm);
+  const pavise::JointVector vmax = verify_limits(o, arm).max_velocity;
   const double t0 = pieces.front().start;
   pavise::TrajectorySample before, after;
   for (std::size_t k = 0; k < pieces.size(); ++k) {

@@ -22,6 +22,10 @@ struct VerifyOptions {
   double padding = -0.0075;
   //! Relative slack on the velocity and acceleration limits (rounding only).
   double limit_slack = 1e-9;
+  //! The velocity and acceleration limits checked: the profile the plan was timed with (default MoveIt), each arm's
+  //! own; custom_limits for LimitProfile::kCustom (both arms).
+  pavise::LimitProfile limit_profile = pavise::LimitProfile::kMoveIt;
+  pavise::JointLimits custom_limits{pavise::robot::moveit_max_velocity(), pavise::robot::moveit_max_acceleration()};
   //! Splice continuity: the transition starts within this of the current motion's position [rad] (rounding only)
   //! and within limit_slack * max_velocity of its velocity.
   double splice_position_tolerance = 1e-12;
@@ -49,6 +53,9 @@ struct VerifyResult {
 //! "Mirror symmetry"), which the verification's 2.5 mm margin over the real geometry covers: a left motion verified
 //! here clears the mesh bounds (the real geometry) by at least 1.5 mm.
 //!
+//! The limits verification checks for `arm` (VerifyOptions::limit_profile, custom_limits).
+pavise::JointLimits verify_limits(const VerifyOptions& o, pavise::Arm arm);
+
 //! The FCL world the verification uses (built once; constructing it parses the URDF).
 CollisionWorldOptions verification_world_options(const VerifyOptions& o = {});
 //! The same for the world a table was verified in (Table::other_arm: the left arm tucked, or at

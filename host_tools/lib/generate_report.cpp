@@ -96,12 +96,18 @@ void quantities(const GeneratedTable& t, std::ostringstream& o) {
       << t.config.home_shield[1] << ", " << t.config.home_shield[2] << "; " << t.config.home_shield[3] << ", "
       << t.config.home_shield[4] << ", " << t.config.home_shield[5] << " |\n";
   }
+  if (t.config.home_point == "wrist") {
+    o << "| home pose read as | the wrist centre (r_gripper_palm_link) and the wrist frame; the disc centre is 0.22 m "
+         "ahead along its x axis (docs/tables.md, \"Homes\") |\n";
+  }
   if (t.config.other_arm == "mirrored_home") {
     o << "| left arm in the tables' world | the mirror of the home, with its shield: ";
     for (int j = 0; j < 7; ++j) o << num(t.other_arm_q[static_cast<std::size_t>(j)]) << (j < 6 ? ", " : " |\n");
   }
   o << "| home shield x actually used [m] | " << num(t.home_x)
-    << (t.home_x != t.config.home_shield[0] ? " (the requested pose is out of reach: see docs/tables.md)" : "")
+    << (t.config.home_point == "wrist"
+            ? " (the disc ahead of the wrist pose)"
+            : (t.home_x != t.config.home_shield[0] ? " (the requested pose is out of reach: see docs/tables.md)" : ""))
     << " |\n"
     << "| home joints [rad] | ";
   for (int j = 0; j < 7; ++j) o << num(t.home_q(j)) << (j < 6 ? ", " : " |\n");

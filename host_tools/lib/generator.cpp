@@ -4,6 +4,7 @@
 // generate_*.cpp file named after it (generate_stages.hpp).
 #include "generator.hpp"
 
+#include <pavise/kinematics.hpp>
 #include <pavise/robot.hpp>
 
 #include <algorithm>
@@ -34,6 +35,8 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   GeneratorConfig c;
   const std::set<std::string> known = {"name",
                                        "home_shield",
+                                       "home_point",
+                                       "output",
                                        "home_joints",
                                        "other_arm",
                                        "limit_profile",
@@ -60,6 +63,12 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   }
   c.name = j.value("name", c.name);
   if (j.contains("home_shield")) c.home_shield = j.at("home_shield").get<std::array<double, 6>>();
+  c.home_point = j.value("home_point", c.home_point);
+  if (c.home_point != "disc" && c.home_point != "wrist")
+    throw std::runtime_error("home_point must be \"disc\" or \"wrist\"");
+  c.output = j.value("output", c.output);
+  if (c.output != "source" && c.output != "table_file")
+    throw std::runtime_error("output must be \"source\" or \"table_file\"");
   if (j.contains("home_joints")) {
     c.home_joints = j.at("home_joints").get<std::vector<double>>();
     if (c.home_joints.size() != 7) throw std::runtime_error("generator config: home_joints needs 7 values [rad]");
@@ -104,6 +113,9 @@ nlohmann::json GeneratorConfig::to_json() const {
   nlohmann::json j;
   j["name"] = name;
   j["home_shield"] = home_shield;
+  // Written only when not the default, so the inputs hash of every table made before these keys stays the same.
+  if (home_point != "disc") j["home_point"] = home_point;
+  if (output != "source") j["output"] = output;
   // Written only when set, so the inputs hash of a table without them keeps its meaning.
   if (!home_joints.empty()) j["home_joints"] = home_joints;
   j["other_arm"] = other_arm;
@@ -194,8 +206,17 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   CollisionWorld tucked{CollisionWorldOptions{}};
   if (c.home_joints.empty()) {
     out.home_q = choose_home(c, out.spec, tucked, &out.home_clearance, &out.home_x);
-    for (int k = 0; k < 6; ++k)
-      out.home_shield[static_cast<std::size_t>(k)] = c.home_shield[static_cast<std::size_t>(k)] * (k >= 3 ? kDeg : 1.0);
+    // The disc's pose: the configured one (disc reading, x moved to home_x if it had to be) or the disc ahead of
+    // the configured wrist pose (wrist reading; the mount has no rotation, so the disc's angles are the wrist's).
+    const pavise::Pose disc = home_shield_pose(c);
+    if (!disc.rotation.isApprox(
+            pavise::rotation_zyx(c.home_shield[3] * kDeg, c.home_shield[4] * kDeg, c.home_shield[5] * kDeg))) {
+      throw std::runtime_error("the wrist reading of the home assumes a shield mount without rotation");
+    }
+    for (int k = 0; k < 6; ++k) {
+      const std::size_t u = static_cast<std::size_t>(k);
+      out.home_shield[u] = k < 3 ? disc.position(k) : c.home_shield[u] * kDeg;
+    }
     out.home_shield[0] = out.home_x;
   } else {
     out.home_q = explicit_home(c, tucked, &out.home_clearance);

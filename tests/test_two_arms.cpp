@@ -121,7 +121,7 @@ TEST(TwoArms, EarliestArrivalAcrossArmsAndLeftPlansMirrorRightOnes) {
   ASSERT_TRUE(pavise::table_serves_both_arms(f.table));
   // Equal limits for both arms: then the left arm's problem is exactly the right arm's on the mirrored throw.
   pavise::PlanOptions same;
-  same.use_moveit_limits = false;
+  same.limit_profile = pavise::LimitProfile::kCustom;
   same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
   same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
   pavise::PlanOptions one = same;
@@ -237,7 +237,7 @@ TEST(TwoArms, LeftPlansUseTheLeftArmsLimits) {
 TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
   static TwoArmFixture f;
   pavise::PlanOptions same;
-  same.use_moveit_limits = false;
+  same.limit_profile = pavise::LimitProfile::kCustom;
   same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
   same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
   pavise::PlanOptions one = same;
@@ -315,7 +315,7 @@ TEST(TwoArms, GeneratedMirroredHomeTableServesBothHalves) {
   ASSERT_TRUE(pavise::table_serves_both_arms(t));
   static pavise::Planner both, one;
   pavise::PlanOptions same;
-  same.use_moveit_limits = false;
+  same.limit_profile = pavise::LimitProfile::kCustom;
   same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
   same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
   pavise::PlanOptions right_only = same;

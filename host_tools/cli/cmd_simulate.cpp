@@ -89,6 +89,11 @@ int run_simulate(SimulateOptions o) {
   }
   o.eval.distribution.landing =
       o.landings == "cap" ? pavise_host::LandingMode::kUniformCap : pavise_host::LandingMode::kStraightAtRobot;
+  if (o.landings == "cap" && o.eval.full_arc) {
+    // cap draws its headings, not an arc of starts: --arc would be ignored, so it is refused.
+    std::fprintf(stderr, "pavise simulate: --arc full does not apply to --landings cap (its headings span +-50 deg)\n");
+    return 2;
+  }
   if (o.tables.empty() && o.table_files.empty()) {
     for (std::size_t i = 0; i < pavise::table_count(); ++i) tables.push_back(pavise::table_at(i));
   } else {
@@ -206,7 +211,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
                 "before use; with no --table only these are run");
   c->add_option("--landings", o->landings,
                 "straight: §IV as written (the object flies at the robot); cap: landings uniform over the right half "
-                "of the cap (docs/protocol.md)")
+                "of the cap, horizontal headings and arrival elevations uniform in +-50 deg (docs/protocol.md)")
       ->check(CLI::IsMember({"straight", "cap"}));
   c->add_option("--repeats", o->eval.timing_repeats, "timed runtime calls are repeated; the median is kept")
       ->check(CLI::Range(1, 1000));

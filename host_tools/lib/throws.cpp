@@ -43,7 +43,7 @@ Throw ThrowSampler::next() {
 bool ThrowSampler::uniform_cap(Throw* out) {
   Throw& t = *out;
   t = Throw{};
-  t.azimuth = uniform(dist_.azimuth_min, dist_.azimuth_max);
+  t.heading = uniform(dist_.heading_min, dist_.heading_max);
   t.speed = uniform(dist_.speed_min, dist_.speed_max);
   // Uniform over the cap's area: cos(angle from the axis) uniform in [cos a, 1]; the angle about the axis uniform
   // over the half with y < 0 (axis +x: y = R sin(theta) cos(psi) < 0 for psi in (pi/2, 3 pi/2)).
@@ -54,17 +54,25 @@ bool ThrowSampler::uniform_cap(Throw* out) {
   t.aimed_point =
       dist_.centre + dist_.radius * pavise::Vec3(cos_theta, sin_theta * std::cos(psi), sin_theta * std::sin(psi));
   t.height = t.aimed_point.z();
-  const pavise::Vec3 start_xy(dist_.arc_radius * std::cos(t.azimuth), dist_.arc_radius * std::sin(t.azimuth), 0.0);
-  pavise::Vec3 d = pavise::Vec3(t.aimed_point.x(), t.aimed_point.y(), 0.0) - start_xy;
-  const double distance = d.norm();
-  d /= distance;
+  // The object flies horizontally along -u (u = (cos heading, sin heading): heading 0 is along -x, toward the
+  // robot), so the start lies back along +u from the landing point, at the arc's distance from the base_footprint
+  // origin: |p_xy + s u| = R, s > 0. The landing point is inside the arc (|p_xy| < R), so exactly one root is
+  // positive: s = -p.u + sqrt((p.u)^2 + R^2 - |p_xy|^2).
+  const pavise::Vec3 u(std::cos(t.heading), std::sin(t.heading), 0.0);
+  const pavise::Vec3 p_xy(t.aimed_point.x(), t.aimed_point.y(), 0.0);
+  const double pu = p_xy.dot(u);
+  const double r2 = dist_.arc_radius * dist_.arc_radius;
+  if (p_xy.squaredNorm() >= r2) return false;  // a surface outside the arc: no start behind it (counted as a redraw)
+  const double distance = -pu + std::sqrt(pu * pu + r2 - p_xy.squaredNorm());
+  const pavise::Vec3 start_xy = p_xy + distance * u;
+  t.azimuth = std::atan2(start_xy.y(), start_xy.x());
   t.aimed_time = distance / t.speed;
   const double vz_arrival = t.speed * std::tan(t.pitch);
   const double vz0 = vz_arrival + dist_.gravity * t.aimed_time;
   const double z0 = t.height - vz0 * t.aimed_time + 0.5 * dist_.gravity * t.aimed_time * t.aimed_time;
   t.start.position = start_xy + pavise::Vec3(0.0, 0.0, z0);
-  t.start.velocity = t.speed * d + pavise::Vec3(0.0, 0.0, vz0);
-  t.aimed_velocity = t.speed * d + pavise::Vec3(0.0, 0.0, vz_arrival);
+  t.start.velocity = -t.speed * u + pavise::Vec3(0.0, 0.0, vz0);
+  t.aimed_velocity = -t.speed * u + pavise::Vec3(0.0, 0.0, vz_arrival);
   // The chosen point must be where the object first enters the sphere (a steep parabola can cut the sphere
   // earlier, or come from inside it); the runtime's prediction is the judge, to 1 um.
   pavise::SphericalCap sphere = pavise::default_surface();
@@ -78,6 +86,7 @@ bool ThrowSampler::uniform_cap(Throw* out) {
 Throw ThrowSampler::straight_at_robot() {
   Throw t;
   t.azimuth = uniform(dist_.azimuth_min, dist_.azimuth_max);
+  t.heading = t.azimuth;  // straight at the robot: the flight is along -u, u toward the start
   t.speed = uniform(dist_.speed_min, dist_.speed_max);
   t.height = uniform(dist_.height_min, dist_.height_max);
   t.pitch = uniform(dist_.pitch_min, dist_.pitch_max);

@@ -11,10 +11,12 @@ enum class LandingMode : std::uint8_t {
   //! §IV as written: the object flies straight at the robot (horizontally toward the base_footprint origin) and
   //! arrives on the sphere at a height uniform in [height_min, height_max]: landings reach |y| <= ~0.35 m only.
   kStraightAtRobot = 0,
-  //! The paper's stated intent, "landing poses cover the whole predefined surface": the landing point uniform over
-  //! the area of the right half of the cap (y < 0), the start uniform on the same arc, the horizontal flight from the
-  //! start to the landing point, the elevation at arrival uniform in [pitch_min, pitch_max]. A draw whose parabola
-  //! enters the sphere anywhere but the chosen point is drawn again (counted in ThrowSampler::redraws()).
+  //! The paper's stated intent, "landing poses cover the whole predefined surface", from every incoming direction
+  //! within +-50 deg: the landing point uniform over the area of the right half of the cap (y < 0), the horizontal
+  //! heading of the flight uniform in [heading_min, heading_max] about -x (toward the robot), the elevation at arrival
+  //! uniform in [pitch_min, pitch_max], the start arc_radius from the base_footprint origin horizontally, back along
+  //! the heading from the landing point. A draw whose parabola enters the sphere anywhere but the chosen point is
+  //! drawn again (counted in ThrowSampler::redraws()).
   kUniformCap = 1,
 };
 
@@ -25,13 +27,17 @@ struct ThrowDistribution {
   double arc_radius = 8.0;      //!< [m] start distance from the robot (base_footprint origin), horizontally
   double azimuth_min = -0.4;    //!< [rad] right half of the arc of "radian alpha" (alpha = 0.4)
   double azimuth_max = 0.0;     //!< [rad]
-  double speed_min = 3.0;       //!< [m/s] horizontal speed
-  double speed_max = 8.0;       //!< [m/s]
-  double height_min = 0.4;      //!< [m] height at which the object reaches the surface
-  double height_max = 1.6;      //!< [m]
-  double pitch_min = -50.0 * 3.14159265358979323846 / 180.0;  //!< [rad] elevation of the velocity at arrival
-  double pitch_max = 50.0 * 3.14159265358979323846 / 180.0;   //!< [rad]
-  double gravity = 9.81;                                      //!< [m/s^2]
+  //! [rad] kUniformCap: horizontal heading of the flight, measured from -x (0 = flying along -x, toward the robot;
+  //! the horizontal velocity is -speed (cos heading, sin heading))
+  double heading_min = -50.0 * 3.14159265358979323846 / 180.0;
+  double heading_max = 50.0 * 3.14159265358979323846 / 180.0;  //!< [rad]
+  double speed_min = 3.0;                                      //!< [m/s] horizontal speed
+  double speed_max = 8.0;                                      //!< [m/s]
+  double height_min = 0.4;                                     //!< [m] height at which the object reaches the surface
+  double height_max = 1.6;                                     //!< [m]
+  double pitch_min = -50.0 * 3.14159265358979323846 / 180.0;   //!< [rad] elevation of the velocity at arrival
+  double pitch_max = 50.0 * 3.14159265358979323846 / 180.0;    //!< [rad]
+  double gravity = 9.81;                                       //!< [m/s^2]
   // The sphere the object is aimed at (the default protective surface).
   pavise::Vec3 centre{-0.7, 0.0, 0.9};  //!< [m]
   double radius = 1.56;                 //!< [m]
@@ -39,9 +45,12 @@ struct ThrowDistribution {
 
 //! One sampled throw: the start state and the arrival the sampler aimed for.
 struct Throw {
-  std::uint64_t index = 0;                             //!< position in the seeded sequence
-  pavise::ObjectState start;                           //!< the object state handed to the planner
-  double azimuth = 0.0;                                //!< [rad]
+  std::uint64_t index = 0;    //!< position in the seeded sequence
+  pavise::ObjectState start;  //!< the object state handed to the planner
+  double azimuth = 0.0;       //!< [rad] bearing of the start from the base_footprint origin
+  //! [rad] horizontal heading of the flight from -x: the horizontal velocity is -speed (cos heading, sin heading)
+  //! (equal to azimuth for kStraightAtRobot)
+  double heading = 0.0;
   double speed = 0.0;                                  //!< [m/s] horizontal
   double height = 0.0;                                 //!< [m] aimed arrival height
   double pitch = 0.0;                                  //!< [rad] aimed arrival elevation
@@ -61,7 +70,8 @@ class ThrowSampler {
   explicit ThrowSampler(std::uint64_t seed, ThrowDistribution dist = {});
   Throw next();
   std::vector<Throw> take(std::size_t n);
-  //! kUniformCap: draws rejected so far because the parabola entered the sphere elsewhere first.
+  //! kUniformCap: draws rejected so far because the parabola entered the sphere elsewhere first (or, for a surface
+  //! reaching outside the arc, no start lay behind the landing point).
   std::uint64_t redraws() const { return redraws_; }
 
  private:

@@ -1,6 +1,7 @@
 // The throw distributions (host_tools/lib/throws.hpp, docs/protocol.md). §IV as written keeps its landings within
 // |y| <= ~0.35 m; the uniform-cap option must cover the whole right half of the cap, uniformly by area, with the
-// elevation at arrival uniform in +-50 deg and the start on the 8 m arc. Checked against independent computations:
+// horizontal heading uniform within +-50 deg of -x, the elevation at arrival uniform in +-50 deg, and the start 8 m
+// from the robot horizontally, back along the heading from the landing point. Checked against independent computations:
 // the free-flight position at the aimed time (object_position), the runtime's landing prediction, and
 // Kolmogorov-Smirnov statistics of the draws against their uniform laws (seeded: the same verdict every run).
 #include <gtest/gtest.h>
@@ -48,19 +49,26 @@ TEST(Throws, StraightAtTheRobotReachesOnlyThe035mMiddleOfTheCap) {
   EXPECT_LT(max_abs_y, 0.36);  // the limitation the uniform-cap option removes
 }
 
-TEST(Throws, UniformCapLandsWhereItAimsFromTheArc) {
+TEST(Throws, UniformCapLandsWhereItAimsFrom8mBackAlongItsHeading) {
   const pavise_host::ThrowDistribution d = cap_distribution();
   pavise_host::ThrowSampler s(3, d);
   const pavise::SphericalCap cap = pavise::default_surface();
   for (std::size_t k = 0; k < kN; ++k) {
     const pavise_host::Throw t = s.next();
     EXPECT_EQ(t.index, k);
-    // Start on the arc: 8 m away horizontally, azimuth in [-0.4, 0].
+    // Start 8 m away horizontally ...
     const double rho = std::hypot(t.start.position.x(), t.start.position.y());
     ASSERT_NEAR(rho, 8.0, 1e-9) << k;
-    const double az = std::atan2(t.start.position.y(), t.start.position.x());
-    ASSERT_GE(az, -0.4 - 1e-12);
-    ASSERT_LE(az, 1e-12);
+    // ... heading within +-50 deg of -x ...
+    const pavise::Vec3 vh(t.start.velocity.x(), t.start.velocity.y(), 0.0);
+    const double heading = std::atan2(-vh.y(), -vh.x());
+    ASSERT_GE(heading, -50.0 * kPi / 180.0 - 1e-12) << k;
+    ASSERT_LE(heading, 50.0 * kPi / 180.0 + 1e-12) << k;
+    ASSERT_NEAR(heading, t.heading, 1e-12) << k;
+    // ... and behind the landing point along it: the horizontal offset from the landing point is along -v.
+    const pavise::Vec3 back = pavise::Vec3(t.start.position.x(), t.start.position.y(), 0.0) -
+                              pavise::Vec3(t.aimed_point.x(), t.aimed_point.y(), 0.0);
+    ASSERT_LT((back.normalized() + vh.normalized()).norm(), 1e-9) << k;
     // Free flight reaches the aimed point at the aimed time (independent of the sampler's algebra) ...
     const pavise::Vec3 p = pavise_host::object_position(t.start, t.aimed_time);
     ASSERT_LT((p - t.aimed_point).norm(), 1e-9) << k;
@@ -75,9 +83,9 @@ TEST(Throws, UniformCapLandsWhereItAimsFromTheArc) {
   EXPECT_LT(static_cast<double>(s.redraws()), 0.01 * kN);
 }
 
-TEST(Throws, UniformCapIsUniformOverTheAreaAndTheElevation) {
+TEST(Throws, UniformCapIsUniformOverTheAreaTheHeadingAndTheElevation) {
   pavise_host::ThrowSampler s(11, cap_distribution());
-  std::vector<double> cos_theta, psi, elevation, speed;
+  std::vector<double> cos_theta, psi, heading, elevation, speed;
   double max_abs_y = 0.0;
   for (std::size_t k = 0; k < kN; ++k) {
     const pavise_host::Throw t = s.next();
@@ -90,10 +98,12 @@ TEST(Throws, UniformCapIsUniformOverTheAreaAndTheElevation) {
     const pavise::Vec3 v = t.start.velocity - pavise::Vec3(0.0, 0.0, pavise::kGravity * t.aimed_time);
     elevation.push_back(std::atan2(v.z(), std::hypot(v.x(), v.y())));
     speed.push_back(std::hypot(v.x(), v.y()));
+    heading.push_back(std::atan2(-v.y(), -v.x()));  // from -x: 0 = flying straight along -x toward the robot
     max_abs_y = std::max(max_abs_y, -t.aimed_point.y());
   }
   EXPECT_LT(ks_uniform(cos_theta, std::cos(0.4), 1.0), kKsLimit);
   EXPECT_LT(ks_uniform(psi, 0.5 * kPi, 1.5 * kPi), kKsLimit);
+  EXPECT_LT(ks_uniform(heading, -50.0 * kPi / 180.0, 50.0 * kPi / 180.0), kKsLimit);
   EXPECT_LT(ks_uniform(elevation, -50.0 * kPi / 180.0, 50.0 * kPi / 180.0), kKsLimit);
   EXPECT_LT(ks_uniform(speed, 3.0, 8.0), kKsLimit);
   // The whole right half: out to the cap's edge, 1.56 sin 0.4 = 0.607 m.

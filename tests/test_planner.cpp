@@ -37,12 +37,14 @@ pavise::LatticeState from_extra_key(std::uint64_t e) {
   return s;
 }
 
-// The worst case of one plan_block call, from the table's proven bounds and the compile-time capacities.
+// The worst case of one plan_block call, from the table's proven bounds and the compile-time capacities (a two-arm
+// table: the candidates of both arms).
 struct Bound {
   std::uint32_t lookups, ik_calls, greedy_steps, timings, heuristic_evals;
 };
 Bound bound_of(const pavise::Table& t) {
-  const std::uint32_t c = static_cast<std::uint32_t>(pavise::kMaxCandidates);
+  const std::uint32_t c = static_cast<std::uint32_t>(pavise::table_serves_both_arms(t) ? pavise::kMaxArmCandidates
+                                                                                       : pavise::kMaxCandidates);
   const std::uint32_t chain = t.max_chain;
   Bound b{};
   b.lookups = c;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/tables.hpp>
 
@@ -25,9 +26,12 @@ bool valid_input(const pavise::ObjectState& s) {
          s.velocity.norm() <= pavise::kMaxSpeed;
 }
 
-// The worst case of one call (tests/test_planner.cpp, docs/planner.md).
+// The worst case of one call (tests/test_planner.cpp, docs/planner.md): a two-arm table examines the candidates of
+// both arms.
 void require_within_bound(const pavise::Table& t, const pavise::PlanWork& w) {
-  const std::uint32_t c = static_cast<std::uint32_t>(pavise::kMaxCandidates), chain = t.max_chain;
+  const std::uint32_t c = static_cast<std::uint32_t>(pavise::table_serves_both_arms(t) ? pavise::kMaxArmCandidates
+                                                                                       : pavise::kMaxCandidates);
+  const std::uint32_t chain = t.max_chain;
   require(w.candidates <= c && w.lookups <= c && w.timings <= c);
   require(w.greedy_steps <= c * chain);
   require(w.ik_calls <= c * (2 + chain));
@@ -73,7 +77,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const pavise::Trajectory& tr = g_plan.trajectory;
   require(tr.waypoints.size() >= 2);
   for (const pavise::JointVector& q : tr.waypoints) require(q.allFinite());
-  const pavise::JointVector home = pavise::table_home(t);
+  // A left-arm plan (two-arm tables) starts at the left arm's home, the mirror image of the table's.
+  pavise::JointVector home = pavise::table_home(t);
+  if (g_plan.arm == pavise::Arm::kLeft) require(pavise::mirror_joints(pavise::table_home(t), &home) == Status::kOk);
   require(tr.waypoints[0] == home);
   require(tr.waypoints[tr.waypoints.size() - 1] == g_plan.goal_joints);
   require(std::isfinite(g_plan.execution_time) && g_plan.execution_time > 0.0);
@@ -83,7 +89,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   require((st == Status::kLate) == (g_plan.margin < 0.0));
   // Independent check of the goal: its forward kinematics is the goal pose, which lies in the landing's cell.
   pavise::Pose fk;
-  require(pavise::shield_pose(g_plan.goal_joints, &fk) == Status::kOk);
+  require(pavise::shield_pose(g_plan.arm, g_plan.goal_joints, &fk) == Status::kOk);
   require((fk.position - g_plan.goal_pose.position).norm() < 1e-9);
   require((fk.rotation - g_plan.goal_pose.rotation).cwiseAbs().maxCoeff() < 1e-9);
   require((g_plan.goal_pose.position - l.point).norm() < 0.0174);  // half a cell diagonal (docs/tables.md)

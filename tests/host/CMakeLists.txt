@@ -57,7 +57,7 @@ set_tests_properties(test_replay_page PROPERTIES LABELS host TIMEOUT 300)
 add_test(NAME cli_simulate_short
          COMMAND pavise simulate --throws 12 --table home_070 --quiet --markdown ${CMAKE_CURRENT_BINARY_DIR}/simulate.md
                  --json ${CMAKE_CURRENT_BINARY_DIR}/simulate.json --plots ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(cli_simulate_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\| home_070 \\(0\\.700\\) \\| [0-9]+ \\|")
+set_tests_properties(cli_simulate_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\| home_070 \\(0\\.700\\) \\| lattice [^|]*\\| [0-9]+ \\|")
 
 # ---- every subcommand fails cleanly: bad arguments, missing inputs, unwritable outputs -> a message and a non-zero
 # exit code, never an abort (cli_errors.cmake lists the cases).

@@ -92,6 +92,6 @@ add_test(NAME cli_simulate_stereo_short
          COMMAND pavise simulate --perception stereo --throws 10 --detection-range 30 --quiet)
 set_tests_properties(cli_simulate_stereo_short PROPERTIES LABELS host PASS_REGULAR_EXPRESSION "\\(d\\) pavise Blocker")
 
-# ---- host-side table files (load, round trip, damaged files) and the throw distributions' statistics --------------
+# ---- host-side table files (load, round trip, damaged files) and the sampled flights' statistics ----------------
 pavise_add_test(HOST NAME test_table_file SOURCES test_table_file.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_throws SOURCES test_throws.cpp LIBS pavise_host LABELS host)

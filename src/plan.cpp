@@ -236,7 +236,7 @@ Status limit_profile_from_name(const char* name, LimitProfile* out) noexcept {
   for (const LimitProfile p : kAll) {  // bounded: the three enumerators
     const char* s = to_string(p);
     bool same = false;
-    for (std::size_t i = 0; i <= kMaxLimitProfileNameLength; ++i) {  // bounded: kMaxLimitProfileNameLength
+    for (std::size_t i = 0; i <= kMaxLimitProfileName; ++i) {  // bounded: kMaxLimitProfileName
       if (name[i] != s[i]) break;
       if (name[i] == '\0') {
         same = true;

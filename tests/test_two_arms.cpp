@@ -30,6 +30,16 @@ using pavise::Arm;
 using pavise::Plan;
 using pavise::Status;
 
+// Equal limits for both arms (the right arm's MoveIt limits as custom limits): then the left arm's problem is exactly
+// the right arm's on the mirrored throw.
+pavise::PlanOptions equal_limits() {
+  pavise::PlanOptions o;
+  o.limit_profile = pavise::LimitProfile::kCustom;
+  o.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
+  o.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  return o;
+}
+
 pavise::ObjectState mirrored(const pavise::ObjectState& o) {
   pavise::ObjectState m;
   EXPECT_EQ(pavise::mirror_object(o, &m), Status::kOk);
@@ -119,11 +129,7 @@ struct TwoArmFixture {
 TEST(TwoArms, EarliestArrivalAcrossArmsAndLeftPlansMirrorRightOnes) {
   static TwoArmFixture f;
   ASSERT_TRUE(pavise::table_serves_both_arms(f.table));
-  // Equal limits for both arms: then the left arm's problem is exactly the right arm's on the mirrored throw.
-  pavise::PlanOptions same;
-  same.limit_profile = pavise::LimitProfile::kCustom;
-  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
-  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  const pavise::PlanOptions same = equal_limits();
   pavise::PlanOptions one = same;
   one.both_arms = false;
   ASSERT_EQ(f.both.setup(f.table, same), Status::kOk);
@@ -236,10 +242,7 @@ TEST(TwoArms, LeftPlansUseTheLeftArmsLimits) {
 
 TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
   static TwoArmFixture f;
-  pavise::PlanOptions same;
-  same.limit_profile = pavise::LimitProfile::kCustom;
-  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
-  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  const pavise::PlanOptions same = equal_limits();
   pavise::PlanOptions one = same;
   one.both_arms = false;
   ASSERT_EQ(f.both.setup(f.table, same), Status::kOk);
@@ -314,10 +317,7 @@ TEST(TwoArms, GeneratedMirroredHomeTableServesBothHalves) {
   const pavise::Table& t = pavise::tables::patch_mirror;
   ASSERT_TRUE(pavise::table_serves_both_arms(t));
   static pavise::Planner both, one;
-  pavise::PlanOptions same;
-  same.limit_profile = pavise::LimitProfile::kCustom;
-  same.limits.max_velocity = pavise::moveit_max_velocity(Arm::kRight);
-  same.limits.max_acceleration = pavise::moveit_max_acceleration(Arm::kRight);
+  const pavise::PlanOptions same = equal_limits();
   pavise::PlanOptions right_only = same;
   right_only.both_arms = false;
   ASSERT_EQ(both.setup(t, same), Status::kOk);

@@ -46,13 +46,12 @@ enum class LimitProfile : std::uint8_t {
   kUrdf = 1,
   kCustom = 2,  //!< PlanOptions::limits as given (e.g. read from a user file by the host tools)
 };
-//! Longest limit-profile name limit_profile_from_name() compares, terminator excluded.
-inline constexpr std::size_t kMaxLimitProfileNameLength = 32;
 
 //! "moveit", "urdf", "custom"; "unknown" for a value outside the enum.
 const char* to_string(LimitProfile profile) noexcept;
 //! The profile named `name` ("moveit", "urdf" or "custom", exact and case-sensitive). kOk; kInvalidInput for a null
-//! name or out, or any other string (including one longer than kMaxLimitProfileNameLength); *out is then untouched.
+//! name or out, or any other string (including one longer than kMaxLimitProfileName (table.hpp)); *out is then
+//! untouched.
 Status limit_profile_from_name(const char* name, LimitProfile* out) noexcept;
 //! The limits of a named profile for the right arm. kOk; kInvalidInput for kCustom (its limits are the caller's), a
 //! value outside the enum or a null out (*out untouched).

@@ -409,7 +409,8 @@ std::vector<ThrowRecord> all_records(const std::vector<TableEvaluation>& ev) {
 // table's own home (one arm, or mirrored as the table was made), then for each ceiling home.
 void measure_in_time_ceilings(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& world,
                               TableEvaluation& te) {
-  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2);
+  // The run's own throws (its distribution, e.g. --landings cap), not the default §IV draw.
+  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2, o.distribution);
   HomeOptimizerOptions ho;
   ho.limits = o.limits;
   ho.threads = 2;

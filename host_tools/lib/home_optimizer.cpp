@@ -116,10 +116,10 @@ JointVector mirrored_joints(const JointVector& q) {
 }
 
 ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
-                                  std::size_t throws, int threads) {
+                                  std::size_t throws, int threads, const ThrowDistribution& dist) {
   pavise::TableGoal goal;
   if (pavise::table_goal(reference, &goal) != pavise::Status::kOk) throw std::runtime_error("malformed table");
-  ThrowSampler sampler(seed);
+  ThrowSampler sampler(seed, dist);
   ThrowGoals out;
   out.throws = throws;
   std::vector<std::vector<pavise::LatticeState>> states;

@@ -24,6 +24,7 @@
 
 #include "collision_world.hpp"
 #include "limit_profile.hpp"
+#include "throws.hpp"
 
 namespace pavise_host {
 
@@ -73,10 +74,10 @@ struct ThrowGoals {
   std::size_t throws = 0;  //!< throws drawn (on cap or not)
 };
 
-//! Draws `throws` throws of `seed` and keeps what the objective needs. `reference` supplies the goal region and
-//! lattice (its home is not used).
+//! Draws `throws` throws of `seed` from `dist` (default: the §IV protocol as written) and keeps what the objective
+//! needs. `reference` supplies the goal region and lattice (its home is not used).
 ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
-                                  std::size_t throws, int threads);
+                                  std::size_t throws, int threads, const ThrowDistribution& dist = {});
 
 //! The objective of `home` (see above).
 HomeScore score_home(const ThrowGoals& goals, const CollisionWorld& world, const pavise::JointVector& home,

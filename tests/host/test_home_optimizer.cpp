@@ -219,6 +219,28 @@ TEST(HomeOptimizer, AHomeWithItsShieldAtTheMirrorPlaneIsRefused) {
   EXPECT_NEAR(so.violation, 0.25, 1e-12);
 }
 
+TEST(HomeOptimizer, ThrowGoalsComeFromTheGivenDistribution) {
+  // `pavise simulate --landings cap` scores its ceilings on its own throws: every cap draw lands on the cap, at the
+  // time the sampler aimed it (an independent reference: the sampler's backward simulation, not the landing
+  // prediction the objective uses).
+  pavise_host::ThrowDistribution cap;
+  cap.landing = pavise_host::LandingMode::kUniformCap;
+  const std::size_t n = 50;
+  const pavise_host::ThrowGoals g = pavise_host::precompute_throw_goals(pavise::default_table(), world(), 3, n, 1, cap);
+  pavise_host::ThrowSampler sampler(3, cap);
+  const std::vector<pavise_host::Throw> draws = sampler.take(n);
+  ASSERT_EQ(g.throws, n);
+  ASSERT_EQ(g.items.size(), n);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(g.items[i].arrival, draws[i].aimed_time, 1e-6) << i;
+  // The default is the §IV draw, which reaches the sphere outside the cap now and then: another set of throws.
+  const pavise_host::ThrowGoals d = pavise_host::precompute_throw_goals(pavise::default_table(), world(), 3, n, 1);
+  pavise_host::ThrowSampler straight(3);
+  const std::vector<pavise_host::Throw> sd = straight.take(n);
+  ASSERT_FALSE(d.items.empty());
+  EXPECT_NEAR(d.items[0].arrival, sd[0].aimed_time, 1e-6);  // throw 0 of seed 3 reaches the cap
+  EXPECT_GT(std::fabs(d.items[0].arrival - g.items[0].arrival), 1e-3);
+}
+
 TEST(HomeOptimizer, MirroredJointsNegateTheFourRollAndPanJoints) {
   pavise::JointVector q;
   q << 0.1, 0.2, 0.3, -0.4, 0.5, -0.6, 0.7;

@@ -30,6 +30,9 @@ namespace pavise_host {
 const std::array<const char*, kArmJoints> kRightArmJointNames = {
     "r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
     "r_forearm_roll_joint", "r_wrist_flex_joint",    "r_wrist_roll_joint"};
+const std::array<const char*, kArmJoints> kLeftArmJointNames = {
+    "l_shoulder_pan_joint", "l_shoulder_lift_joint", "l_upper_arm_roll_joint", "l_elbow_flex_joint",
+    "l_forearm_roll_joint", "l_wrist_flex_joint",    "l_wrist_roll_joint"};
 const std::array<double, kArmJoints> kLeftTucked = {0.06024,    1.248526,   1.789070,  -1.683386,
                                                     -1.7343417, -0.0962141, -0.0864407};
 

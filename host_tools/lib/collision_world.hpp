@@ -25,7 +25,7 @@ class CollisionGeometry;
 
 namespace pavise_host {
 
-//! Number of right-arm joints the world is parameterised by.
+//! Number of arm joints the world is parameterised by (the right arm's, or the left arm's: left_arm_moves).
 constexpr int kArmJoints = 7;
 //! A right-arm configuration in URDF order (pan, lift, upper-arm roll, elbow, forearm roll, wrist flex, wrist roll)
 //! [rad].
@@ -35,10 +35,14 @@ constexpr int kMaxCollisionGeoms = 96;
 
 //! The right-arm joint names, in the order of ArmConfig.
 extern const std::array<const char*, kArmJoints> kRightArmJointNames;
+//! The left-arm joint names, same order (the moving arm of a world with left_arm_moves).
+extern const std::array<const char*, kArmJoints> kLeftArmJointNames;
 //! The left arm's tucked configuration (pr2.md §2, [TUCK]), used for l_* joints the URDF leaves movable [rad].
 extern const std::array<double, kArmJoints> kLeftTucked;
 //! The left arm's shield link: in the world only when the left arm is not tucked.
 inline constexpr const char* kLeftShieldLink = "l_shield_link";
+//! The right arm's shield link.
+inline constexpr const char* kRightShieldLink = "shield_link";
 
 //! Why a link pair is never checked.
 enum class AcmReason {
@@ -96,6 +100,15 @@ struct CollisionWorldOptions {
   //! clamped. Mirror images of right-arm configurations come from pavise::mirror_joints (or its host twin).
   bool left_arm_at_joints = false;
   std::array<double, kArmJoints> left_arm_joints{};
+  //! The arm the world's configurations move: false, the right arm (every table); true, the LEFT arm (l_* joints,
+  //! its own URDF chain and primitives, with its shield), the right arm then resting at right_arm_joints with its
+  //! shield (the generator's direct left-arm patch, which proves the mirror: docs/tables.md, "The left patch"). The
+  //! left_arm_* fields are then unused; right_arm_joints outside the URDF's hard limits are refused.
+  bool left_arm_moves = false;
+  std::array<double, kArmJoints> right_arm_joints{};
+  //! With left_arm_moves: false leaves the resting right arm's shield out, as a tucked left arm's is (the mirror
+  //! image of the tucked world the right tables choose their home in).
+  bool right_arm_shield = true;
   //! Replacement origins (parent->child transform) for named joints, e.g. the shield mount.
   std::map<std::string, Eigen::Isometry3d> joint_origins;
   //! Inflation of every primitive [m] (radii and half extents), on top of the URDF's own padding.

@@ -84,7 +84,8 @@ void CollisionWorld::Impl::load() {
   if (opt.robot_params_path.empty()) opt.robot_params_path = default_robot_params_path();
   const double torso_default = read_model();
   std::map<std::string, int> arm_index;
-  for (int k = 0; k < kArmJoints; ++k) arm_index[kRightArmJointNames[k]] = k;
+  const auto& moving = opt.left_arm_moves ? kLeftArmJointNames : kRightArmJointNames;
+  for (int k = 0; k < kArmJoints; ++k) arm_index[moving[k]] = k;
   resolve_fixed_joints(arm_index, torso_default);
   read_arm_joints();
   walk_tree(arm_index);
@@ -138,15 +139,21 @@ void CollisionWorld::Impl::resolve_fixed_joints(const std::map<std::string, int>
       if (jt.name == "torso_lift_joint") v = torso_default;
       bool left_given = false;
       for (int k = 0; k < kArmJoints; ++k) {
-        std::string left = kRightArmJointNames[k];
-        left[0] = 'l';
-        if (jt.name != left) continue;
+        const std::size_t u = static_cast<std::size_t>(k);
+        if (opt.left_arm_moves) {
+          // The resting arm is the right one (the left arm's joints are the arm joints, skipped above).
+          if (jt.name != kRightArmJointNames[u]) continue;
+          left_given = true;
+          v = opt.right_arm_joints[u];
+          continue;
+        }
+        if (jt.name != kLeftArmJointNames[u]) continue;
         left_given = opt.left_arm_at_joints;
-        v = left_given ? opt.left_arm_joints[static_cast<std::size_t>(k)] : kLeftTucked[k];
+        v = left_given ? opt.left_arm_joints[u] : kLeftTucked[u];
       }
       const bool limited = jt.limits && jt.type != urdf::Joint::CONTINUOUS;
       if (left_given && (!std::isfinite(v) || (limited && (v < jt.limits->lower || v > jt.limits->upper))))
-        throw std::runtime_error("collision world: left arm value of " + jt.name + " outside its hard limits");
+        throw std::runtime_error("collision world: resting arm value of " + jt.name + " outside its hard limits");
       // The tucked pose is 3.8 mrad outside the wrist's soft limit but inside the hard limits (pr2.md §2), so the
       // clamp leaves every tucked value as it is; it only brings other defaults (0) into range.
       if (limited) v = std::clamp(v, jt.limits->lower, jt.limits->upper);
@@ -165,9 +172,10 @@ void CollisionWorld::Impl::resolve_fixed_joints(const std::map<std::string, int>
 
 // Arm joints: types, axes and soft limits.
 void CollisionWorld::Impl::read_arm_joints() {
+  const auto& names = opt.left_arm_moves ? kLeftArmJointNames : kRightArmJointNames;
   for (int k = 0; k < kArmJoints; ++k) {
-    urdf::JointConstSharedPtr jt = model->getJoint(kRightArmJointNames[k]);
-    if (!jt) throw std::runtime_error(std::string("collision world: URDF lacks ") + kRightArmJointNames[k]);
+    urdf::JointConstSharedPtr jt = model->getJoint(names[k]);
+    if (!jt) throw std::runtime_error(std::string("collision world: URDF lacks ") + names[k]);
     if (jt->type != urdf::Joint::REVOLUTE && jt->type != urdf::Joint::CONTINUOUS)
       throw std::runtime_error(std::string("collision world: arm joint is not revolute: ") + jt->name);
     arm[k].axis = Vec3(jt->axis.x, jt->axis.y, jt->axis.z).normalized();
@@ -227,8 +235,10 @@ void CollisionWorld::Impl::walk_tree(const std::map<std::string, int>& arm_index
     }
     const int me = static_cast<int>(links.size());
     link_index[L.name] = me;
-    // The left shield exists only while the left arm is out of its tucked pose (CollisionWorldOptions).
-    const bool dropped = L.name == kLeftShieldLink && !opt.left_arm_at_joints;
+    // The left shield exists only while the left arm is out of its tucked pose, the right one unless a moving left
+    // arm's world leaves it out (CollisionWorldOptions).
+    const bool dropped = (L.name == kLeftShieldLink && !opt.left_arm_at_joints && !opt.left_arm_moves) ||
+                         (L.name == kRightShieldLink && opt.left_arm_moves && !opt.right_arm_shield);
     for (const auto& col : lk->collision_array) {
       if (!col || !col->geometry || dropped) continue;
       Geom g;
@@ -351,6 +361,7 @@ void CollisionWorld::Impl::compute_key() {
   }
   h = fnv1a64(h, "|padding=" + fmt17(opt.padding));
   if (opt.left_arm_at_joints) h = fnv1a64(h, "|left_shield");
+  if (opt.left_arm_moves) h = fnv1a64(h, opt.right_arm_shield ? "|left_arm_moves" : "|left_arm_moves|no_right_shield");
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   key = buf;

@@ -21,7 +21,7 @@ DirectSegments direct_segments(const GeneratorConfig& c, const GeneratedTable& o
     SharedProgress progress(direct_bar, 4096);
     parallel_for(covered_list.size(), c.threads, [&](std::size_t k) {
       JointVector q;
-      if (state_joints(out.spec, LatticeState::from_key(covered_list[k].first), &q) == Status::kOk &&
+      if (arm_state_joints(out.spec, left_arm(c), LatticeState::from_key(covered_list[k].first), &q) == Status::kOk &&
           world.check_segment(out.home_q, pavise::robot::unwrap_toward(out.home_q, q), false).valid) {
         direct[k] = 1;
       }

@@ -29,7 +29,7 @@ void home_path_statistics(const GeneratedTable& out, nlohmann::json& s) {
       prev = q;
     }
     if (tr.path_count == 0) {
-      state_joints(out.spec, LatticeState::from_key(tr.attractor), &q);
+      arm_state_joints(out.spec, left_arm(out.config), LatticeState::from_key(tr.attractor), &q);
       len = (pavise::robot::unwrap_toward(out.home_q, q) - out.home_q).norm();
     }
     path_len_sum += len;
@@ -54,6 +54,7 @@ void record_statistics(const RunFacts& f, GeneratedTable* out) {
   s["chain_histogram"] = st.chain_histogram;
   s["radius_histogram"] = st.radius_histogram;
   s["membership_margin_checks"] = f.margin_checks;
+  if (left_arm(out->config)) s["left_half_checks"] = f.left_half_checks;
   s["home_paths"] = {
       {"straight", f.oracle->straight_}, {"planned", f.oracle->planned_}, {"calls", f.oracle->home_calls_}};
   s["reverified_states"] = f.reverified;
@@ -100,7 +101,14 @@ void quantities(const GeneratedTable& t, std::ostringstream& o) {
     o << "| home pose read as | the wrist centre (r_gripper_palm_link) and the wrist frame; the disc centre is 0.22 m "
          "ahead along its x axis (docs/tables.md, \"Homes\") |\n";
   }
-  if (t.config.other_arm == "mirrored_home") {
+  if (generate::left_arm(t.config)) {
+    o << "| arm | LEFT: the direct left-arm patch (left IK checked by KDL's FK on the left chain, the left arm's own "
+         "FCL geometry, the left half of the cap); each state is labelled by its mirror image on the right lattice "
+         "(docs/tables.md, \"The left patch\"). Not a table to plan with |\n"
+      << "| goal states proven in the left half of the cap | " << s.value("left_half_checks", 0) << " |\n"
+      << "| right arm in the tables' world | the mirror of the home, with its shield: ";
+    for (int j = 0; j < 7; ++j) o << num(t.other_arm_q[static_cast<std::size_t>(j)]) << (j < 6 ? ", " : " |\n");
+  } else if (t.config.other_arm == "mirrored_home") {
     o << "| left arm in the tables' world | the mirror of the home, with its shield: ";
     for (int j = 0; j < 7; ++j) o << num(t.other_arm_q[static_cast<std::size_t>(j)]) << (j < 6 ? ", " : " |\n");
   }

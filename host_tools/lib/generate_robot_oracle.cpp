@@ -1,6 +1,7 @@
 // The generator's robot oracle (runtime IK + the FCL collision world) and the choice of the home configuration.
 #include <pavise/ik.hpp>
 #include <pavise/kinematics.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/robot.hpp>
 
 #include <cmath>
@@ -18,25 +19,26 @@ using pavise::Status;
 using pavise::robot::unwrap_toward;
 
 RobotOracle::RobotOracle(const pavise::LatticeSpec& spec, const CollisionWorld& world, const JointVector& home,
-                         int threads, const HomePlannerHook& planner)
-    : spec_(spec), world_(world), home_(home), threads_(std::max(1, threads)), planner_(planner) {}
+                         int threads, const HomePlannerHook& planner, bool left)
+    : spec_(spec), world_(world), home_(home), left_(left), threads_(std::max(1, threads)), planner_(planner) {}
 
 bool RobotOracle::valid(const LatticeState& s) {
   JointVector q;
-  if (state_joints(spec_, s, &q) != Status::kOk) return false;
+  if (arm_state_joints(spec_, left_, s, &q) != Status::kOk) return false;
   return world_.is_valid(q);
 }
 
 bool RobotOracle::edge_ok(const LatticeState& s, const LatticeState& t) {
   JointVector a, b;
-  if (state_joints(spec_, s, &a) != Status::kOk || state_joints(spec_, t, &b) != Status::kOk) return false;
+  if (arm_state_joints(spec_, left_, s, &a) != Status::kOk || arm_state_joints(spec_, left_, t, &b) != Status::kOk)
+    return false;
   // Symmetric: the segment t->s is the same set of configurations shifted by whole turns on continuous joints.
   return world_.check_segment(a, unwrap_toward(a, b), false).valid;
 }
 
 bool RobotOracle::plan_home(const LatticeState& attractor, std::vector<JointVector>* path) {
   JointVector q;
-  if (state_joints(spec_, attractor, &q) != Status::kOk) return false;
+  if (arm_state_joints(spec_, left_, attractor, &q) != Status::kOk) return false;
   const JointVector goal = unwrap_toward(home_, q);
   path->clear();
   ++home_calls_;
@@ -134,7 +136,10 @@ JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spe
     for (int i = 0; i < fa.count; ++i) {
       JointVector q;
       const double f = pavise::axis_value(fa, i);
-      if (pavise::ik_selected(pose, f, &q) != Status::kOk || !world.is_valid(q)) continue;
+      // The left patch: the left arm's IK at the left free angle -f (its window is the right one's negated).
+      const Status st =
+          left_arm(c) ? pavise::ik_selected(pavise::Arm::kLeft, pose, -f, &q) : pavise::ik_selected(pose, f, &q);
+      if (st != Status::kOk || !world.is_valid(q)) continue;
       const double d = world.min_distance(q);
       found = true;
       if (d > best_any) best_any = d, q_any = q;
@@ -158,8 +163,9 @@ JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeSpec& spe
 JointVector explicit_home(const GeneratorConfig& c, const CollisionWorld& world, double* clearance) {
   JointVector q;
   for (int k = 0; k < pavise::kArmJoints; ++k) q(k) = c.home_joints.at(static_cast<std::size_t>(k));
-  if (!q.allFinite() || !pavise::robot::within_soft_limits(q))
-    throw std::runtime_error("home_joints: not finite or outside the soft joint limits");
+  const bool within =
+      left_arm(c) ? pavise::within_soft_limits(pavise::Arm::kLeft, q) : pavise::robot::within_soft_limits(q);
+  if (!q.allFinite() || !within) throw std::runtime_error("home_joints: not finite or outside the soft joint limits");
   if (!world.is_valid(q)) throw std::runtime_error("home_joints: the home configuration is in collision");
   *clearance = world.min_distance(q);
   if (*clearance < kHomeMinClearance)
@@ -184,9 +190,26 @@ std::array<double, 7> mirror_arm_joints(const JointVector& q) { return {-q(0), q
 
 CollisionWorldOptions world_options(const GeneratorConfig& c, const JointVector& home) {
   CollisionWorldOptions o;
+  if (left_arm(c)) {
+    o.left_arm_moves = true;
+    o.right_arm_joints = mirror_arm_joints(home);
+    return o;
+  }
   if (c.other_arm == "mirrored_home") {
     o.left_arm_at_joints = true;
     o.left_arm_joints = mirror_arm_joints(home);
+  }
+  return o;
+}
+
+CollisionWorldOptions home_choice_world_options(const GeneratorConfig& c) {
+  CollisionWorldOptions o;
+  if (left_arm(c)) {
+    JointVector tucked;
+    for (int k = 0; k < pavise::kArmJoints; ++k) tucked(k) = kLeftTucked[static_cast<std::size_t>(k)];
+    o.left_arm_moves = true;
+    o.right_arm_joints = mirror_arm_joints(tucked);
+    o.right_arm_shield = false;  // a tucked arm carries no shield
   }
   return o;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Private to the table generator: the stages generate_table() runs in order, one file each, and what they share.
 //   generate_robot_oracle.cpp   the robot oracle (runtime IK + FCL) and the home configuration
+//   generate_left_arm.cpp       the direct left-arm patch: a label's left state, its configuration (left IK, KDL FK)
 //   generate_goal_set.cpp       lattice, cap window, heuristic, window validity, G_S and its membership margins
 //   generate_extra_goals.cpp    extra goal states E for the (cell, direction) pairs the window cannot serve
 //   generate_preprocess.cpp     CTMP preprocessing over G_S (ctmp_preprocess.hpp)
@@ -83,12 +84,41 @@ class SharedProgress {
   std::mutex mutex_;
 };
 
+// ---- the arm (generate_left_arm.cpp) ----------------------------------------------------------------------------
+
+//! True for the direct left-arm patch (config arm "left").
+bool left_arm(const GeneratorConfig& c);
+
+//! The left-half state a label of the left patch stands for: the shield pose and free angle of the left lattice,
+//! whose values are the right lattice's with y, roll, yaw and the free angle negated (the lattice's own
+//! rotation_zyx of those angles, not a reflected matrix). kInvalidInput outside the spec.
+pavise::Status left_state_pose(const pavise::LatticeSpec& spec, const pavise::LatticeState& s, pavise::Pose* shield,
+                               double* free_angle);
+
+//! The configuration of a lattice state for the table's arm: the runtime IK rule (right), or the left arm's
+//! configuration of the label's left state: the runtime's left IK (pavise::ik_selected(Arm::kLeft), which
+//! test_mirror_kdl checks against KDL on the left chain), proven by KDL's FK on the URDF's left chain to reach the
+//! state's pose within kLeftFkTolerance (std::runtime_error otherwise: a failed proof).
+pavise::Status arm_state_joints(const pavise::LatticeSpec& spec, bool left, const pavise::LatticeState& s,
+                                pavise::JointVector* q);
+inline constexpr double kLeftFkTolerance = 1e-9;  //!< [m] and rotation entries
+
+//! The shield pose of the left arm at q by KDL's FK on the left chain, as x, y, z [m], roll, pitch, yaw [rad].
+std::array<double, 6> left_shield_pose_xyzrpy(const pavise::JointVector& q);
+
+//! The proof that the left patch's goal region is the left half: the left state of every G_S label, on a lattice
+//! whose y cells are the left half's, is in the cap goal region (tested with right_half off) at y > 0, at least
+//! 1e-9 m from both thresholds. Throws otherwise; returns the states checked.
+std::size_t prove_left_half(const pavise::LatticeSpec& spec, const pavise::CapGoalParams& goal,
+                            const std::vector<pavise::LatticeState>& goal_states);
+
 //! The robot oracle. valid() and edge_ok() are pure functions of the states (IK is deterministic, the collision
 //! world immutable), so batches can be split over threads without changing any answer.
 class RobotOracle final : public CtmpOracle {
  public:
+  //! `left`: the left patch (arm_state_joints); world must then be one with left_arm_moves.
   RobotOracle(const pavise::LatticeSpec& spec, const CollisionWorld& world, const pavise::JointVector& home,
-              int threads, const HomePlannerHook& planner);
+              int threads, const HomePlannerHook& planner, bool left = false);
 
   bool valid(const pavise::LatticeState& s) override;
   bool edge_ok(const pavise::LatticeState& s, const pavise::LatticeState& t) override;
@@ -109,6 +139,7 @@ class RobotOracle final : public CtmpOracle {
   const pavise::LatticeSpec& spec_;
   const CollisionWorld& world_;
   pavise::JointVector home_;
+  bool left_ = false;
   int threads_;
   HomePlannerHook planner_;
   const std::vector<std::uint64_t>* cache_keys_ = nullptr;
@@ -137,7 +168,12 @@ std::array<double, 7> mirror_arm_joints(const pavise::JointVector& q);
 
 //! The tables' collision world for a config and its home: the left arm tucked, or at the mirror of the home with
 //! its shield (config `other_arm`); in the latter case the home must keep its clearance against the left arm.
+//! For the left patch: the left arm moving, the right arm at the home's mirror image with its shield.
 CollisionWorldOptions world_options(const GeneratorConfig& c, const pavise::JointVector& home);
+//! The world the home is chosen in: the left arm tucked (right tables), or for the left patch the left arm moving
+//! and the right arm at the mirror image of the left arm's tucked pose without its shield (so both choices see
+//! mirror-image worlds).
+CollisionWorldOptions home_choice_world_options(const GeneratorConfig& c);
 
 // ---- goal set (generate_goal_set.cpp) ---------------------------------------------------------------------------
 
@@ -232,6 +268,7 @@ struct RunFacts {
   const DirectSegments* direct = nullptr;
   const RobotOracle* oracle = nullptr;
   std::size_t margin_checks = 0;
+  std::size_t left_half_checks = 0;  //!< the left patch: goal states proven in the left half (prove_left_half)
   std::size_t reverified = 0;
 };
 //! out->stats (the coverage entry excepted).

@@ -39,6 +39,7 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
                                        "output",
                                        "home_joints",
                                        "other_arm",
+                                       "arm",
                                        "limit_profile",
                                        "metric",
                                        "weights",
@@ -76,6 +77,11 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   c.other_arm = j.value("other_arm", c.other_arm);
   if (c.other_arm != "tucked" && c.other_arm != "mirrored_home")
     throw std::runtime_error("generator config: other_arm must be \"tucked\" or \"mirrored_home\", not " + c.other_arm);
+  c.arm = j.value("arm", c.arm);
+  if (c.arm != "right" && c.arm != "left")
+    throw std::runtime_error("generator config: arm must be \"right\" or \"left\", not " + c.arm);
+  if (c.arm == "left" && c.other_arm != "mirrored_home")
+    throw std::runtime_error("generator config: arm \"left\" needs other_arm \"mirrored_home\"");
   c.limit_profile = j.value("limit_profile", c.limit_profile);
   if (c.limit_profile.empty() || c.limit_profile.size() > pavise::kMaxLimitProfileName)
     throw std::runtime_error("generator config: limit_profile needs 1 to 31 characters");
@@ -105,6 +111,12 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
   c.planner_max_iterations = j.value("planner_max_iterations", c.planner_max_iterations);
   c.coverage = j.value("coverage", c.coverage);
   c.extra_goal_states = j.value("extra_goal_states", c.extra_goal_states);
+  // The coverage map classifies with the right arm's IK and world; the joint metric maps states with it.
+  if (c.arm == "left" && c.metric != "lattice")
+    throw std::runtime_error("generator config: arm \"left\" needs the lattice metric");
+  // The coverage map classifies with the right arm's IK and world.
+  if (c.arm == "left" && c.coverage)
+    throw std::runtime_error("generator config: arm \"left\" has no coverage map (set coverage false)");
   return c;
 }
 
@@ -119,6 +131,7 @@ nlohmann::json GeneratorConfig::to_json() const {
   // Written only when set, so the inputs hash of a table without them keeps its meaning.
   if (!home_joints.empty()) j["home_joints"] = home_joints;
   j["other_arm"] = other_arm;
+  if (arm != "right") j["arm"] = arm;  // only when set: the right tables' inputs hashes stay as they were
   j["limit_profile"] = limit_profile;
   j["metric"] = metric;
   j["weights"] = weights;
@@ -203,7 +216,8 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   const pavise::Heuristic h = make_heuristic(c, out.spec);
   // The home is chosen in the world with the left arm tucked; with other_arm "mirrored_home" the world is then
   // rebuilt with the left arm at the home's mirror image, and the home must keep its clearance there too.
-  CollisionWorld tucked{CollisionWorldOptions{}};
+  // The left patch chooses its home in the mirror image of that world (home_choice_world_options).
+  CollisionWorld tucked{home_choice_world_options(c)};
   if (c.home_joints.empty()) {
     out.home_q = choose_home(c, out.spec, tucked, &out.home_clearance, &out.home_x);
     // The disc's pose: the configured one (disc reading, x moved to home_x if it had to be) or the disc ahead of
@@ -220,21 +234,23 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
     out.home_shield[0] = out.home_x;
   } else {
     out.home_q = explicit_home(c, tucked, &out.home_clearance);
-    out.home_shield = shield_pose_xyzrpy(out.home_q);
+    out.home_shield = left_arm(c) ? left_shield_pose_xyzrpy(out.home_q) : shield_pose_xyzrpy(out.home_q);
     out.home_x = out.home_shield[0];
   }
   const CollisionWorldOptions wo = world_options(c, out.home_q);
-  out.other_arm_q = wo.left_arm_at_joints ? wo.left_arm_joints : kLeftTucked;
+  // The other arm's joints: the left arm's (right tables), or the resting right arm's (the left patch).
+  const bool two_arms = wo.left_arm_at_joints || wo.left_arm_moves;
+  out.other_arm_q = wo.left_arm_moves ? wo.right_arm_joints : wo.left_arm_at_joints ? wo.left_arm_joints : kLeftTucked;
   std::optional<CollisionWorld> mirrored;
-  if (wo.left_arm_at_joints) mirrored.emplace(wo);
+  if (two_arms) mirrored.emplace(wo);
   const CollisionWorld& world = mirrored ? *mirrored : tucked;
-  if (wo.left_arm_at_joints) {
-    if (!world.is_valid(out.home_q)) throw std::runtime_error("the home collides with the left arm at its mirror");
+  if (two_arms) {
+    if (!world.is_valid(out.home_q)) throw std::runtime_error("the home collides with the other arm at its mirror");
     out.home_clearance = std::min(out.home_clearance, world.min_distance(out.home_q));
-    if (out.home_clearance < 0.01) throw std::runtime_error("the home is within 1 cm of the left arm at its mirror");
+    if (out.home_clearance < 0.01) throw std::runtime_error("the home is within 1 cm of the other arm at its mirror");
   }
   RobotOracle oracle(out.spec, world, out.home_q, c.threads,
-                     make_home_planner(c.planner_seed, c.planner_max_iterations));
+                     make_home_planner(c.planner_seed, c.planner_max_iterations), left_arm(c));
   const WindowStates window = window_validity(region, oracle, c.name, show_progress);
   oracle.set_validity_cache(&window.keys, &window.valid);
 
@@ -248,6 +264,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   const std::vector<pavise::LatticeState> goal_states = goal_set(window, extra.keys);
   RunFacts facts;
   facts.margin_checks = prove_membership_margins(out.spec, region, goal_states);
+  if (left_arm(c)) facts.left_half_checks = prove_left_half(out.spec, out.goal, goal_states);
 
   const CtmpResult result =
       preprocess(c, out.spec, h, table_goal, oracle, window, extra.keys, goal_states, show_progress);

@@ -35,6 +35,13 @@ struct GeneratorConfig {
   //! The left arm in the tables' world: "tucked" (the paper's one-arm robot) or "mirrored_home" (the mirror image
   //! of the home, with its shield, so that either arm can be served by this table through the mirror).
   std::string other_arm = "tucked";
+  //! The arm the table is generated for. "right": every table the runtime uses. "left": the direct left-arm patch
+  //! that proves the mirror (docs/tables.md, "The left patch"): home_shield is the left arm's pose, the left arm
+  //! moves in the FCL world with the right arm resting at the home's mirror image (other_arm must be
+  //! "mirrored_home"), a state's configuration is the left arm's (runtime left IK, checked by KDL's FK on the
+  //! URDF's left chain), and each lattice state of the table is the label of the left-half state that is its mirror
+  //! image, so the table compares state for state with the right patch. Not a table to plan with.
+  std::string arm = "right";
   //! Name of the limit profile the report's timings use ("moveit": the PR2 MoveIt limits).
   std::string limit_profile = "moveit";
   // Heuristic (lattice.hpp). The shipped tables use the weighted lattice metric; "joint" is the paper's.

@@ -91,4 +91,37 @@ pavise::Pose KdlIk::forward(const pavise::JointVector& q) const {
   return out;
 }
 
+struct KdlShieldFk::Impl {
+  KDL::Chain chain;
+};
+
+KdlShieldFk::KdlShieldFk(bool left_arm) : impl_(std::make_unique<Impl>()) {
+  const std::string urdf = std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/pr2_shield.urdf";
+  KDL::Tree tree;
+  const char* tip = left_arm ? "l_shield_link" : "shield_link";
+  if (!kdl_parser::treeFromFile(urdf, tree) || !tree.getChain("torso_lift_link", tip, impl_->chain)) {
+    throw std::runtime_error(std::string("cannot build the KDL chain torso_lift_link -> ") + tip + " from " + urdf);
+  }
+  if (impl_->chain.getNrOfJoints() != static_cast<unsigned>(pavise::kArmJoints)) {
+    throw std::runtime_error(std::string("the KDL chain to ") + tip + " does not have 7 movable joints");
+  }
+}
+
+KdlShieldFk::~KdlShieldFk() = default;
+
+pavise::Pose KdlShieldFk::forward(const pavise::JointVector& q) const {
+  // A copy of the chain and a solver per call, so that threads share nothing mutable: KDL's joints cache their
+  // last pose in mutable members (Joint::pose), a data race when two threads evaluate one chain.
+  const KDL::Chain chain = impl_->chain;
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::Frame f;
+  if (fk.JntToCart(to_kdl(q), f) < 0) throw std::runtime_error("KDL forward kinematics failed");
+  pavise::Pose out;
+  // The chain starts at torso_lift_link, a pure translation of base_footprint (in the mirror plane).
+  out.position = pavise::Vec3(f.p.x(), f.p.y(), f.p.z()) + pavise::torso_pose().position;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) out.rotation(a, b) = f.M(a, b);
+  return out;
+}
+
 }  // namespace pavise_host

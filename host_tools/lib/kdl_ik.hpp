@@ -35,6 +35,24 @@ class KdlIk {
   std::unique_ptr<Impl> impl_;
 };
 
+//! The shield pose of one arm by KDL's forward kinematics on the URDF's own chain: torso_lift_link -> shield_link
+//! (right) or -> l_shield_link (left, the URDF's l_* joints and origins; nothing of the runtime's mirror map). The
+//! independent FK of the generator's direct left-arm patch (docs/tables.md, "The left patch"). Thread safe.
+class KdlShieldFk {
+ public:
+  //! Throws std::runtime_error if the URDF cannot be parsed or the chain does not have exactly 7 movable joints.
+  explicit KdlShieldFk(bool left_arm);
+  ~KdlShieldFk();
+  KdlShieldFk(const KdlShieldFk&) = delete;
+  KdlShieldFk& operator=(const KdlShieldFk&) = delete;
+  //! Shield pose in base_footprint at joints q (the arm's own joint values, URDF order) [m].
+  pavise::Pose forward(const pavise::JointVector& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 //! Thread CPU time [s] (the machine is shared: wall time would charge other processes' load to a solver).
 double thread_cpu_seconds();
 

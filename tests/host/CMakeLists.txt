@@ -32,6 +32,12 @@ pavise_add_test(HOST NAME test_home_planner SOURCES test_home_planner.cpp LIBS p
 pavise_add_test(HOST NAME test_tables_fresh SOURCES test_tables_fresh.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_table_regen SOURCES test_table_regen.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_table_crc SOURCES test_table_crc.cpp LIBS pavise_host LABELS host)
+# ---- the proof of the mirror: the direct left-arm patch against the right patch it mirrors, state for state, and
+# its stored paths and clearances in the two arms' real FCL worlds (docs/tables.md, "The left patch")
+pavise_add_test(HOST NAME test_left_patch
+                SOURCES test_left_patch.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp
+                        ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_left.cpp
+                LIBS pavise_host LABELS host)
 
 # ---- optimize-home: mirror checks vs an independent FCL reference, determinism over threads, constraints; the host
 # tools' limit-profile files (docs/tables.md, "Optimising the home"; docs/planner.md, "Limit profiles")

@@ -1,5 +1,6 @@
 // The committed regression tables are exactly what the generator produces now, for one thread and for two: a patch
-// with the shipped lattice metric (and extra goal states), and a patch with the paper's joint-space metric.
+// with the shipped lattice metric (and extra goal states), a patch with the paper's joint-space metric, and the direct
+// left-arm patch.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -38,6 +39,14 @@ TEST(TableRegen, JointMetricPatchIsByteIdenticalToTheCommittedCopy) {
   EXPECT_NE(one.find("Metric::kJoint"), std::string::npos);
   EXPECT_TRUE(one == committed) << "gen/regression/table_patch_joint.cpp is stale: run the `regen` target";
   EXPECT_TRUE(regenerate(2, kJointConfig) == one) << "the output depends on the thread count";
+}
+
+// The direct left-arm patch (the proof of the mirror, tests/host/test_left_patch.cpp), one thread.
+TEST(TableRegen, LeftArmPatchIsByteIdenticalToTheCommittedCopy) {
+  const std::string committed =
+      pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch_left.cpp");
+  EXPECT_TRUE(regenerate(1, "host_tools/tables/patch_left.json") == committed)
+      << "gen/regression/table_patch_left.cpp is stale: run the `regen` target";
 }
 
 TEST(TableRegen, AChangedInputChangesTheTable) {

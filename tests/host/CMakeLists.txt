@@ -38,6 +38,10 @@ pavise_add_test(HOST NAME test_left_patch
                 SOURCES test_left_patch.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp
                         ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_left.cpp
                 LIBS pavise_host LABELS host)
+# ---- the whole cap's exhaustive coverage check with both arms, on the two-arm patch: the halves are mirror images
+pavise_add_test(HOST NAME test_whole_cap_coverage
+                SOURCES test_whole_cap_coverage.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp
+                LIBS pavise_host LABELS host)
 
 # ---- optimize-home: mirror checks vs an independent FCL reference, determinism over threads, constraints; the host
 # tools' limit-profile files (docs/tables.md, "Optimising the home"; docs/planner.md, "Limit profiles")

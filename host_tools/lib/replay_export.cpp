@@ -2,6 +2,7 @@
 
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/status.hpp>
 
@@ -66,6 +67,36 @@ json frame_origins(const pavise::JointVector& q) {
   return pavise::arm_poses(q, &poses) == pavise::Status::kOk ? frame_origins(poses) : json::array();
 }
 
+//! The 9 frame origins of either arm at q (the left arm's l_* frames through its FK); empty if FK refuses q.
+json frame_origins(pavise::Arm arm, const pavise::JointVector& q) {
+  pavise::ArmPoses poses;
+  return pavise::arm_poses(arm, q, &poses) == pavise::Status::kOk ? frame_origins(poses) : json::array();
+}
+
+//! An arm at rest: {side, joints, origins, shield {p, normal} | null (a tucked arm carries none)}.
+json resting_arm_json(pavise::Arm arm, const pavise::JointVector& q, bool with_shield) {
+  json j;
+  j["side"] = pavise::arm_name(arm);
+  j["joints"] = array_of(q);
+  j["origins"] = frame_origins(arm, q);
+  pavise::Pose shield;
+  j["shield"] = nullptr;
+  if (with_shield && pavise::shield_pose(arm, q, &shield) == pavise::Status::kOk)
+    j["shield"] = {{"p", array_of(shield.position)}, {"normal", array_of(pavise::shield_normal(shield))}};
+  return j;
+}
+
+//! The other arm while `moving` moves on table t: the left arm as the table's world holds it (tucked, or at the
+//! home's mirror with its shield), or, while the left arm moves, the right arm resting at the table's home.
+json resting_arm_json(const pavise::Table& t, pavise::Arm moving) {
+  if (moving == pavise::Arm::kLeft) return resting_arm_json(pavise::Arm::kRight, pavise::table_home(t), true);
+  pavise::JointVector q;
+  for (int k = 0; k < pavise::kArmJoints; ++k) q(k) = t.other_arm_joints[k];
+  json j = resting_arm_json(pavise::Arm::kLeft, q, t.other_arm == pavise::OtherArm::kMirroredHome);
+  j["kind"] = t.other_arm == pavise::OtherArm::kMirroredHome ? "mirrored_home" : "tucked";
+  return j;
+}
+
 json table_json(const pavise::Table& t) {
   json j;
   const pavise::TableGoalRegion& g = t.goal;
@@ -84,6 +115,8 @@ json table_json(const pavise::Table& t) {
     h["shield"] = {{"p", array_of(shield.position)}, {"normal", array_of(pavise::shield_normal(shield))}};
   h["origins"] = frame_origins(home);
   j["home"] = h;
+  j["serves_both_arms"] = pavise::table_serves_both_arms(t);
+  j["other_arm"] = resting_arm_json(t, pavise::Arm::kRight);
   return j;
 }
 
@@ -138,6 +171,11 @@ json throw_json(const ReplayThrow& r, double dt) {
   }
   j["object"] = object;
 
+  // The arm that moves (a left plan's trajectory is in the left arm's joints) and the other one at rest.
+  const pavise::Arm moving = p.has_plan ? p.arm : pavise::Arm::kRight;
+  j["arm_side"] = pavise::arm_name(moving);
+  j["resting_arm"] = resting_arm_json(*r.table, moving);
+
   // The arm: every dt over [0, execution_time], the last sample exactly at execution_time (the shield at the goal).
   json arm = json::array(), shield = json::array();
   if (p.has_plan && p.trajectory.waypoints.size() > 0) {
@@ -148,7 +186,7 @@ json throw_json(const ReplayThrow& r, double dt) {
       pavise::TrajectorySample s;
       if (pavise::sample(p.trajectory, t, &s) != pavise::Status::kOk) break;
       pavise::ArmPoses poses;
-      if (pavise::arm_poses(s.position, &poses) != pavise::Status::kOk) break;
+      if (pavise::arm_poses(moving, s.position, &poses) != pavise::Status::kOk) break;
       arm.push_back(frame_origins(poses));
       const pavise::Pose& d = poses[pavise::ArmFrame::kShield];
       json c = json::array();
@@ -301,6 +339,9 @@ json closed_loop_throw_json(const pavise::Table& table, const ClosedLoopThrow& r
   j["margin"] = moved ? json(rounded(r.arrival - execution)) : json(nullptr);
   j["plan_us"] = nullptr;
   j["dt"] = dt;
+  // The blocker's executed chain is the right arm's.
+  j["arm_side"] = pavise::arm_name(pavise::Arm::kRight);
+  j["resting_arm"] = resting_arm_json(table, pavise::Arm::kRight);
 
   auto shield_at = [&](double t, pavise::JointVector* q, pavise::ArmPoses* poses) {
     pavise::TrajectorySample s;

@@ -43,7 +43,7 @@ const floor = new THREE.GridHelper(10, 40, 0x52606d, 0x323f4b);
 floor.rotation.x = Math.PI / 2;  // GridHelper lies in x-z; the floor is z = 0
 scene.add(floor);
 
-// ---- static robot body: the URDF's collision primitives of every link the right arm does not move --------------
+// ---- static robot body: the URDF's collision primitives of every link neither arm moves ---------------------------
 const bodyMaterial = new THREE.MeshStandardMaterial({ color: 0x9aa5b1, roughness: 0.7, metalness: 0.1 });
 for (const e of (data.robot && data.robot.body) || []) {
   let g = null;
@@ -112,22 +112,34 @@ const armMaterial = new THREE.MeshStandardMaterial({ color: 0xcbd2d9, roughness:
 const jointMaterial = new THREE.MeshStandardMaterial({ color: 0x3e4c59, roughness: 0.6 });
 const segmentRadius = [0.06, 0.06, 0.05, 0.05, 0.045, 0.035, 0.025, 0.012];  // drawing choice, not the model's
 const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 20);
-const segments = segmentRadius.map((rad) => {
-  const m = new THREE.Mesh(unitCylinder, armMaterial);
-  m.userData.radius = rad;
-  scene.add(m);
-  return m;
-});
-const joints = Array.from({ length: 8 }, (_, k) => {
-  const m = new THREE.Mesh(new THREE.SphereGeometry(segmentRadius[Math.min(k, 7)] * 1.15, 16, 12), jointMaterial);
-  scene.add(m);
-  return m;
-});
+// A stick figure: 8 segments between the 9 frame origins and a ball at each joint.
+function makeFigure(segmentMaterial, ballMaterial) {
+  const segments = segmentRadius.map((rad) => {
+    const m = new THREE.Mesh(unitCylinder, segmentMaterial);
+    m.userData.radius = rad;
+    scene.add(m);
+    return m;
+  });
+  const joints = Array.from({ length: 8 }, (_, k) => {
+    const m = new THREE.Mesh(new THREE.SphereGeometry(segmentRadius[Math.min(k, 7)] * 1.15, 16, 12), ballMaterial);
+    scene.add(m);
+    return m;
+  });
+  return { segments, joints, origins: null };
+}
+// The moving arm (right or left, the plan's arm_side) and the other arm at rest (the table's world: the left arm
+// tucked or at the home's mirror; the right arm at the home while the left one moves), drawn darker.
+const movingFigure = makeFigure(armMaterial, jointMaterial);
+const restingFigure = makeFigure(new THREE.MeshStandardMaterial({ color: 0x7b8794, roughness: 0.7, metalness: 0.1 }),
+  new THREE.MeshStandardMaterial({ color: 0x323f4b, roughness: 0.7 }));
 const shieldRadius = (data.robot && data.robot.shield_radius) || 0.08;
 const discGeometry = new THREE.CylinderGeometry(shieldRadius, shieldRadius, 0.008, 48);
 const shield = new THREE.Mesh(discGeometry, new THREE.MeshStandardMaterial({
   color: 0xff9f1c, roughness: 0.4, side: THREE.DoubleSide, emissive: 0x402000 }));
 scene.add(shield);
+const restingShield = new THREE.Mesh(discGeometry, new THREE.MeshStandardMaterial({
+  color: 0xa8743c, roughness: 0.6, side: THREE.DoubleSide }));
+scene.add(restingShield);
 const goalDisc = new THREE.Mesh(discGeometry, new THREE.MeshBasicMaterial({
   color: 0xff9f1c, transparent: true, opacity: 0.35, depthWrite: false }));
 scene.add(goalDisc);
@@ -152,18 +164,31 @@ function orientDisc(mesh, centre, normal) {
   mesh.quaternion.setFromUnitVectors(Y, normal.clone().normalize());
 }
 
-function placeArm(origins) {
+function placeFigure(figure, origins) {
+  figure.origins = origins;
   for (let k = 0; k < 8; ++k) {
     const p = v3(origins, 3 * k), q = v3(origins, 3 * (k + 1));
-    const d = new THREE.Vector3().subVectors(q, p), len = d.length(), seg = segments[k];
+    const d = new THREE.Vector3().subVectors(q, p), len = d.length(), seg = figure.segments[k];
     seg.visible = len > 1e-6;
     if (seg.visible) {
       seg.position.copy(p).addScaledVector(d, 0.5);
       seg.quaternion.setFromUnitVectors(Y, d.divideScalar(len));
       seg.scale.set(seg.userData.radius, len, seg.userData.radius);
     }
-    joints[k].position.copy(p);
+    figure.joints[k].position.copy(p);
   }
+}
+const placeArm = (origins) => placeFigure(movingFigure, origins);
+
+// The arm at rest ({side, origins, shield | null}); hidden when there is none. data-resting on <body> names it.
+function placeResting(rest) {
+  const ok = !!(rest && rest.origins && rest.origins.length === 27);
+  for (const m of [...restingFigure.segments, ...restingFigure.joints]) m.visible = ok;
+  if (ok) placeFigure(restingFigure, rest.origins);
+  restingShield.visible = ok && !!rest.shield;
+  if (restingShield.visible) orientDisc(restingShield, v3(rest.shield.p), v3(rest.shield.normal));
+  document.body.dataset.resting = ok ? `${rest.side}${rest.shield ? '+shield' : ''}` : '';
+  document.body.dataset.restingOrigins = ok ? rest.origins.join(',') : '';
 }
 
 // ---- state ------------------------------------------------------------------------------------------------------
@@ -237,6 +262,8 @@ function selectThrow(i) {
   goalDisc.visible = !!current.goal;
   if (current.goal) orientDisc(goalDisc, v3(current.goal.p), v3(current.goal.normal));
   if (!isStereo(current)) predictedMark.visible = ellipse.visible = false;
+  document.body.dataset.arm = current.arm_side || 'right';
+  placeResting(current.resting_arm || table.other_arm);
   select.value = String(i);
   setTime(0);
 }
@@ -249,6 +276,7 @@ function setTime(time) {
   const arm = lerpSamples(current.arm, current.armTimes, t, 27) || (table.home && table.home.origins);
   const sh = lerpSamples(current.shield, current.armTimes, t, 6);
   if (arm && arm.length === 27) placeArm(arm);
+  document.body.dataset.armOrigins = movingFigure.origins ? movingFigure.origins.join(',') : '';
   if (sh) orientDisc(shield, v3(sh, 0), v3(sh, 3));
   else if (table.home && table.home.shield) orientDisc(shield, v3(table.home.shield.p), v3(table.home.shield.normal));
   const o = lerpSamples(current.object, current.objectTimes, t, 3);
@@ -296,8 +324,10 @@ function updateOverlay() {
       `t = ${t.toFixed(3)} s: ${moving}, ${objState}`;
     return;
   }
+  const side = th.arm_side === 'left' ? 'the <b>left</b> arm (through the mirror)' : 'the right arm';
+  const rest = th.resting_arm ? `, the ${th.resting_arm.side} arm at rest` : '';
   overlay.innerHTML =
-    `<b>throw ${i + 1} / ${throws.length}</b> (sequence #${th.index}) on table ${th.table}\n` +
+    `<b>throw ${i + 1} / ${throws.length}</b> (sequence #${th.index}) on table ${th.table}: ${side}${rest}\n` +
     `status: ${th.status} (${th.message}) - ${verdict}\n` +
     `object arrives at ${fmt(arr)} s, shield at goal at ${fmt(exec)} s; planned in ${Number(th.plan_us).toFixed(0)} us\n` +
     `t = ${t.toFixed(3)} s: ${armState}, ${objState}`;
@@ -352,6 +382,7 @@ function frame(now) {
 if (throws.length === 0) {
   buildCap(data.surface);
   const table = data.tables && data.tables[data.default_table];
+  if (table) placeResting(table.other_arm);
   if (table && table.home) {
     if (table.home.origins && table.home.origins.length === 27) placeArm(table.home.origins);
     if (table.home.shield) orientDisc(shield, v3(table.home.shield.p), v3(table.home.shield.normal));

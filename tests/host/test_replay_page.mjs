@@ -261,5 +261,46 @@ const ls = late.png ? screenshotStats(late.png) : null;
 check(ls !== null && screenshotOk(ls), `stereo screenshot not blank` +
       (ls ? ` (${ls.distinct} colours, ${ls.orange} shield pixels)` : ''));
 
+// ---- both arms: a two-arm table on the full arc, where some plans are the left arm's -------------------------------
+// The export names the arm that moves and the other arm at rest; on a two-arm table the left arm's motion starts at
+// the mirror image of the home and the right arm rests at the home, and the right arm's starts at the home with the
+// left arm resting at its mirror image (computed here from the table's home, independently of the export's code).
+// The page, opened on a left plan, must draw the moving figure on the left and the resting one at the home.
+const twoExport = join(work, 'two_arms.json');
+const tsim = run(args.pavise, ['simulate', '--table', 'home_opt', '--arc', 'full', '--throws', '20', '--no-baselines',
+                               '--quiet', '--export', twoExport, '--export-throws', '20']);
+if (tsim.status !== 0) die(`pavise simulate --arc full failed (${tsim.status}):\n${tsim.stdout}${tsim.stderr}`);
+const tdoc = JSON.parse(readFileSync(twoExport, 'utf8'));
+const optHome = tdoc.tables.home_opt.home.origins;
+const mirrorOrigins = (o) => o.map((x, k) => (k % 3 === 1 ? -x : x));
+const lefts = tdoc.throws.filter((t) => t.arm_side === 'left'), rights = tdoc.throws.filter((t) => t.arm_side === 'right');
+check(lefts.length > 0 && rights.length > 0 && lefts.length + rights.length === tdoc.throws.length,
+      `two arms: ${lefts.length} left and ${rights.length} right plans of ${tdoc.throws.length} on home_opt, full arc`);
+check(tdoc.tables.home_opt.serves_both_arms === true && tdoc.tables.home_opt.other_arm.kind === 'mirrored_home' &&
+      near(tdoc.tables.home_opt.other_arm.origins, mirrorOrigins(optHome), 2e-5) && tdoc.tables.home_opt.other_arm.shield,
+      'two arms: the table\'s world holds the left arm at the home\'s mirror image, with its shield');
+check(lefts.every((t) => t.resting_arm.side === 'right' && near(t.resting_arm.origins, optHome, 2e-5) &&
+                         t.resting_arm.shield && near(t.resting_arm.shield.p, tdoc.tables.home_opt.home.shield.p, 2e-5) &&
+                         near(t.arm[0], mirrorOrigins(optHome), 2e-5) && t.arm.every((o) => o[1] > 0) &&
+                         t.landing.p[1] > -0.05),
+      'two arms: a left plan starts at the mirrored home (shoulder at y > 0), the right arm rests at the home');
+check(rights.every((t) => t.resting_arm.side === 'left' && near(t.resting_arm.origins, mirrorOrigins(optHome), 2e-5) &&
+                          near(t.arm[0], optHome, 2e-5) && t.arm.every((o) => o[1] < 0)),
+      'two arms: a right plan starts at the home, the left arm rests at its mirror image');
+const twoHtml = join(work, 'two_arms.html');
+build(twoExport, twoHtml);
+const li = tdoc.throws.indexOf(lefts[0]), lt = lefts[0];
+const tLeft = Math.min(lt.arrival_time, lt.execution_time) * 0.8;
+const lp = openPage(twoHtml, `?throw=${li}&t=${tLeft.toFixed(3)}`, join(work, 'two_arms_left.png'));
+const nums = (p, name) => (attr(p, name) || '').split(',').filter((x) => x !== '').map(Number);
+const drawn = nums(lp, 'arm-origins'), resting = nums(lp, 'resting-origins');
+check(pageOk(lp, tdoc.throws.length) && attr(lp, 'arm') === 'left' && attr(lp, 'resting') === 'right+shield',
+      `two-arm page on a left plan: data-arm "${attr(lp, 'arm')}", data-resting "${attr(lp, 'resting')}"`);
+check(drawn.length === 27 && drawn[1] > 0 && resting.length === 27 && near(resting, optHome, 1e-9),
+      `two-arm page: the moving arm's shoulder at y = ${drawn[1]} (left), the resting arm at the home`);
+const lps = lp.png ? screenshotStats(lp.png) : null;
+check(lps !== null && screenshotOk(lps), `two-arm screenshot not blank` +
+      (lps ? ` (${lps.distinct} colours, ${lps.orange} shield pixels)` : ''));
+
 if (failures > 0) die(`${failures} check(s) failed`);
 console.log('test_replay_page: all checks passed');

@@ -61,7 +61,8 @@ KdlIk::Result KdlIk::solve(const pavise::Pose& shield, const pavise::JointVector
   const KDL::Frame target(
       KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
       KDL::Vector(p.x(), p.y(), p.z()));
-  // A solver per call: NR_JL keeps state, and the evaluation may call from several threads.
+  // A solver per call: NR_JL keeps state between calls. The shared FK and velocity solvers (and the chain's joints,
+  // which cache their last pose) are mutable too, so one KdlIk serves one thread (kdl_ik.hpp).
   KDL::ChainIkSolverPos_NR_JL kdl(impl_->chain, impl_->lower, impl_->upper, *impl_->fk, *impl_->vel, 1, eps);
   KDL::JntArray q(pavise::kArmJoints), result = to_kdl(seed);
   Result out;

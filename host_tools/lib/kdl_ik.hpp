@@ -2,7 +2,8 @@
 // KDL's numeric IK (ChainIkSolverPos_NR_JL) for the shield pose, the way the TRAC-IK authors ran it: one Newton
 // iteration per call, restarted from its own result until it converges to the full 6-D pose at `eps` or the
 // timeout passes (thread CPU time). The baseline the analytic IK is compared with (bench_ik, pavise simulate).
-// Host only.
+// Host only. Not thread safe: the FK and velocity solvers it shares between calls keep state (and KDL's joints
+// cache their last pose), so use one KdlIk per thread; KdlShieldFk below copies per call and is thread safe.
 #include <memory>
 #include <pavise/types.hpp>
 

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <string>
@@ -48,7 +49,9 @@ inline constexpr const char* kGeneratorVersion = "pavise-generate 1";
 using pavise::state_joints;
 
 //! f(k) for k in [0, n) on `threads` threads, interleaved: each index is computed by exactly one thread, into its
-//! own slot, so results do not depend on the thread count. Small jobs stay on the calling thread.
+//! own slot, so results do not depend on the thread count. Small jobs stay on the calling thread. An exception
+//! thrown by f (a failed proof) stops its thread and is rethrown here after the join, the one of the lowest
+//! failing index, so a failure ends the run with its message (not std::terminate) whatever the thread count.
 template <typename F>
 void parallel_for(std::size_t n, int threads, F f) {
   threads = std::max(1, threads);
@@ -57,12 +60,28 @@ void parallel_for(std::size_t n, int threads, F f) {
     return;
   }
   std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> failure(static_cast<std::size_t>(threads));
+  std::vector<std::size_t> failed_at(static_cast<std::size_t>(threads), n);
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&, t]() {
-      for (std::size_t k = static_cast<std::size_t>(t); k < n; k += static_cast<std::size_t>(threads)) f(k);
+      const auto slot = static_cast<std::size_t>(t);
+      for (std::size_t k = slot; k < n; k += static_cast<std::size_t>(threads)) {
+        try {
+          f(k);
+        } catch (...) {
+          failure[slot] = std::current_exception();
+          failed_at[slot] = k;
+          return;
+        }
+      }
     });
   }
   for (auto& th : pool) th.join();
+  std::size_t first = 0;
+  for (std::size_t t = 1; t < failed_at.size(); ++t) {
+    if (failed_at[t] < failed_at[first]) first = t;
+  }
+  if (failure[first]) std::rethrow_exception(failure[first]);
 }
 
 //! Counts finished jobs across threads and redraws a progress bar every `every` of them.

@@ -4,6 +4,7 @@
 // bound (also under last-bit noise in the joint map: the tie rule), (c) byte-identical reruns, also batched over
 // two threads, (d) a failed home plan never makes an attractor, (e) the r_max cap bounds every chain.
 #include "ctmp_preprocess.hpp"
+#include "generate_stages.hpp"
 
 #include <pavise/ctmp/greedy_search.hpp>
 #include <pavise/ctmp/lattice.hpp>
@@ -13,7 +14,10 @@
 #include <cmath>
 #include <deque>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -495,3 +499,25 @@ TEST(CtmpPreprocess, CapGoalEnumerationMatchesBruteForce) {
 }
 
 }  // namespace
+
+// parallel_for (generate_stages.hpp): a worker's exception ends the run with its message after the join, the one
+// of the lowest failing index whatever the thread count, and every index before it ran.
+TEST(ParallelFor, RethrowsTheLowestFailingIndexAfterTheJoin) {
+  for (int threads : {1, 2, 3}) {
+    std::vector<int> ran(1000, 0);
+    try {
+      pavise_host::generate::parallel_for(ran.size(), threads, [&](std::size_t k) {
+        if (k == 611 || k == 907) throw std::runtime_error("proof failed at " + std::to_string(k));
+        ran[k] = 1;
+      });
+      FAIL() << "no exception with " << threads << " threads";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "proof failed at 611") << threads << " threads";
+    }
+    for (std::size_t k = 0; k < 611; ++k) {
+      if (threads == 1 || k % static_cast<std::size_t>(threads) == 611 % static_cast<std::size_t>(threads)) {
+        ASSERT_EQ(ran[k], 1) << k;  // the failing thread's earlier items
+      }
+    }
+  }
+}

@@ -61,7 +61,8 @@ KdlIk::Result KdlIk::solve(const pavise::Pose& shield, const pavise::JointVector
   const KDL::Frame target(
       KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
       KDL::Vector(p.x(), p.y(), p.z()));
-  // A solver per call: NR_JL keeps state, and the evaluation may call from several threads.
+  // A solver per call: NR_JL keeps state between calls. The shared FK and velocity solvers (and the chain's joints,
+  // which cache their last pose) are mutable too, so one KdlIk serves one thread (kdl_ik.hpp).
   KDL::ChainIkSolverPos_NR_JL kdl(impl_->chain, impl_->lower, impl_->upper, *impl_->fk, *impl_->vel, 1, eps);
   KDL::JntArray q(pavise::kArmJoints), result = to_kdl(seed);
   Result out;
@@ -85,6 +86,39 @@ pavise::Pose KdlIk::forward(const pavise::JointVector& q) const {
   KDL::Frame f;
   impl_->fk->JntToCart(to_kdl(q), f);
   pavise::Pose out;
+  out.position = pavise::Vec3(f.p.x(), f.p.y(), f.p.z()) + pavise::torso_pose().position;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) out.rotation(a, b) = f.M(a, b);
+  return out;
+}
+
+struct KdlShieldFk::Impl {
+  KDL::Chain chain;
+};
+
+KdlShieldFk::KdlShieldFk(bool left_arm) : impl_(std::make_unique<Impl>()) {
+  const std::string urdf = std::string(PAVISE_SOURCE_DIR) + "/host_tools/robot/pr2_shield.urdf";
+  KDL::Tree tree;
+  const char* tip = left_arm ? "l_shield_link" : "shield_link";
+  if (!kdl_parser::treeFromFile(urdf, tree) || !tree.getChain("torso_lift_link", tip, impl_->chain)) {
+    throw std::runtime_error(std::string("cannot build the KDL chain torso_lift_link -> ") + tip + " from " + urdf);
+  }
+  if (impl_->chain.getNrOfJoints() != static_cast<unsigned>(pavise::kArmJoints)) {
+    throw std::runtime_error(std::string("the KDL chain to ") + tip + " does not have 7 movable joints");
+  }
+}
+
+KdlShieldFk::~KdlShieldFk() = default;
+
+pavise::Pose KdlShieldFk::forward(const pavise::JointVector& q) const {
+  // A copy of the chain and a solver per call, so that threads share nothing mutable: KDL's joints cache their
+  // last pose in mutable members (Joint::pose), a data race when two threads evaluate one chain.
+  const KDL::Chain chain = impl_->chain;
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::Frame f;
+  if (fk.JntToCart(to_kdl(q), f) < 0) throw std::runtime_error("KDL forward kinematics failed");
+  pavise::Pose out;
+  // The chain starts at torso_lift_link, a pure translation of base_footprint (in the mirror plane).
   out.position = pavise::Vec3(f.p.x(), f.p.y(), f.p.z()) + pavise::torso_pose().position;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) out.rotation(a, b) = f.M(a, b);

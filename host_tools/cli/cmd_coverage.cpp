@@ -23,6 +23,7 @@ struct CoverageCliOptions {
   bool table_window = false;
   std::vector<double> box;
   std::string holes;  // optional file: every reachable, uncovered pair (JSON lines)
+  std::string svg;    // optional file: the whole-cap coverage map
 };
 
 nlohmann::json counts_json(const pavise_host::WholeCapCounts& c) {
@@ -44,6 +45,7 @@ int run_coverage(const CoverageCliOptions& o) {
     return 2;
   }
   pavise_cli::require_output_folder(o.holes, "--holes");
+  pavise_cli::require_output_folder(o.svg, "--svg");
   pavise_host::WholeCapOptions opt;
   opt.threads = o.threads;
   opt.show_progress = !o.quiet;
@@ -64,6 +66,7 @@ int run_coverage(const CoverageCliOptions& o) {
           << "\n";
     }
   }
+  if (!o.svg.empty()) std::ofstream(o.svg) << pavise_host::whole_cap_svg(r, table->name);
   const nlohmann::json j = {{"table", table->name},
                             {"directions", o.table_window ? "the table's window (mirrored for the left half)"
                                                           : "yaw 0, -10, -20 (left half: 0, 10, 20) x pitch -50..50"},
@@ -84,6 +87,7 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--box", o->box, "only cells with centres in x0 x1 y0 y1 z0 z1 [m]")->expected(6);
   c->add_flag("--table-window", o->table_window, "only the table's own yaw and pitch window (mirrored on the left)");
   c->add_option("--holes", o->holes, "write every reachable, uncovered pair here (JSON lines)");
+  c->add_option("--svg", o->svg, "write the whole-cap coverage map (SVG) here");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run_coverage(*o); });
 });

@@ -7,9 +7,17 @@
 #include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "collision_world.hpp"
 #include "generate_stages.hpp"
@@ -173,6 +181,88 @@ WholeCapResult measure_whole_cap(const pavise::Table& table, const WholeCapOptio
     h.covered_by_left += p.covered_by_left;
   }
   return out;
+}
+
+std::string whole_cap_svg(const WholeCapResult& result, const char* table_name) {
+  // One square per (|yaw| column, pitch row, iy, iz); its shade is the first of these that any of its depth cells
+  // has: 0 hole, 1 covered by the right arm only, 2 by the left only, 3 by both, 4 in collision, 5 unreachable.
+  struct Square {
+    bool hole = false, right = false, left = false, collision = false;
+  };
+  std::map<std::tuple<int, int, int, int>, Square> squares;
+  int y_min = 1 << 20, y_max = -(1 << 20), z_min = 1 << 20, z_max = -(1 << 20);
+  int cols = 1, pitch_min = 1 << 20, pitch_max = -(1 << 20);
+  for (const WholeCapPair& p : result.pairs) {
+    y_min = std::min(y_min, p.iy), y_max = std::max(y_max, p.iy);
+    z_min = std::min(z_min, p.iz), z_max = std::max(z_max, p.iz);
+    cols = std::max(cols, std::abs(p.yaw_deg) / 10 + 1);
+    pitch_min = std::min(pitch_min, p.pitch_deg), pitch_max = std::max(pitch_max, p.pitch_deg);
+  }
+  if (result.pairs.empty()) pitch_min = pitch_max = 0;
+  const int rows = (pitch_max - pitch_min) / 10 + 1;
+  for (const WholeCapPair& p : result.pairs) {
+    Square& q = squares[{std::abs(p.yaw_deg) / 10, (p.pitch_deg - pitch_min) / 10, p.iy, p.iz}];
+    q.hole = q.hole || p.cls == WholeCapClass::kReachableOnly;
+    q.right = q.right || (p.cls == WholeCapClass::kCovered && p.covered_by_right);
+    q.left = q.left || (p.cls == WholeCapClass::kCovered && p.covered_by_left);
+    q.collision = q.collision || p.cls == WholeCapClass::kInCollision;
+  }
+  const int px = 5, pw = (y_max - y_min + 1) * px + 10, ph = (z_max - z_min + 1) * px + 22;
+  const int left = 60, top = 40, legend = 36;
+  const int width = std::max(left + cols * pw + 20, left + 3 * 190), height = top + rows * ph + 2 * legend;
+  const char* colour[6] = {"#c62828", "#2e7d32", "#1565c0", "#00897b", "#f9a825", "#bdbdbd"};
+  const char* label[6] = {"reachable, not covered", "covered: right arm", "covered: left arm",
+                          "covered: both arms",     "in collision",       "unreachable"};
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << left << "\" y=\"16\" font-size=\"14\">table " << table_name
+    << ": whole-cap coverage with both arms (rows: pitch; columns: yaw, right half -|yaw| | left half +|yaw|; seen "
+       "from the front)</text>\n";
+  for (int col = 0; col < cols; ++col) {
+    o << "<text x=\"" << left + col * pw + pw / 2 - 30 << "\" y=\"32\">yaw " << -10 * col << "° | " << 10 * col
+      << "°</text>\n";
+  }
+  for (int row = 0; row < rows; ++row) {
+    o << "<text x=\"4\" y=\"" << top + row * ph + ph / 2 << "\">pitch " << pitch_min + 10 * row << "°</text>\n";
+  }
+  // One <path> per shade, each vertical run of squares one "Mx yh5vLh-5z" (keeps the file small).
+  std::vector<std::pair<int, int>> corners[6];
+  for (const auto& [key, q] : squares) {
+    const auto [col, row, iy, iz] = key;
+    const int shade = q.hole                ? 0
+                      : (q.right || q.left) ? (q.right && q.left ? 3
+                                               : q.right         ? 1
+                                                                 : 2)
+                      : q.collision         ? 4
+                                            : 5;
+    // Seen from the front of the robot the viewer's left is the robot's right (y < 0); y grows to the right.
+    corners[shade].emplace_back(left + col * pw + (iy - y_min) * px, top + row * ph + (z_max - iz) * px);
+  }
+  std::string paths[6];
+  for (int k = 0; k < 6; ++k) {
+    std::sort(corners[k].begin(), corners[k].end());
+    for (std::size_t a = 0; a < corners[k].size();) {
+      std::size_t b = a + 1;
+      while (b < corners[k].size() && corners[k][b].first == corners[k][a].first &&
+             corners[k][b].second == corners[k][b - 1].second + px)
+        ++b;
+      paths[k] += "M" + std::to_string(corners[k][a].first) + " " + std::to_string(corners[k][a].second) + "h" +
+                  std::to_string(px) + "v" + std::to_string(px * static_cast<int>(b - a)) + "h-" + std::to_string(px) +
+                  "z";
+      a = b;
+    }
+  }
+  for (int k = 0; k < 6; ++k) {
+    if (!paths[k].empty()) o << "<path fill=\"" << colour[k] << "\" d=\"" << paths[k] << "\"/>\n";
+  }
+  for (int k = 0; k < 6; ++k) {
+    const int x = left + (k % 3) * 190, y = height - 2 * legend + 8 + (k / 3) * 18;
+    o << "<rect x=\"" << x << "\" y=\"" << y << "\" width=\"10\" height=\"10\" fill=\"" << colour[k] << "\"/>"
+      << "<text x=\"" << x + 14 << "\" y=\"" << y + 10 << "\">" << label[k] << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
 }
 
 }  // namespace pavise_host

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pavise_host {
@@ -60,5 +61,13 @@ struct WholeCapResult {
 
 //! Runs the check for a table that serves both arms (other_arm "mirrored_home"; std::runtime_error otherwise).
 WholeCapResult measure_whole_cap(const pavise::Table& table, const WholeCapOptions& options);
+
+//! The whole cap's coverage map (SVG): small multiples, one panel per (pitch, |yaw|) with both halves side by side
+//! as seen from in front of the robot (the right half at yaw -|yaw| on the viewer's left, the left half at +|yaw|
+//! on the viewer's right, so each panel is symmetric when the halves agree); each 2 cm cell coloured by its class,
+//! covered cells by the arm whose candidates cover it (right, left, both). Cells that differ only in depth (x)
+//! share a square, drawn in the first class of: reachable but not covered (a hole must show), covered (by the
+//! union of their arms), in collision, unreachable.
+std::string whole_cap_svg(const WholeCapResult& result, const char* table_name);
 
 }  // namespace pavise_host

@@ -11,7 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <set>
+#include <string>
 #include <tuple>
 
 namespace pavise {
@@ -66,6 +69,28 @@ TEST(WholeCapCoverage, BothHalvesOfThePatchAreMirrorImages) {
   EXPECT_EQ(right.reachable_not_covered, left.reachable_not_covered);
   EXPECT_EQ(right.unreachable, left.unreachable);
   EXPECT_EQ(right.in_collision, left.in_collision);
+
+  // The map (whole_cap_svg): one square per (|yaw|, pitch, iy, iz), the patch's right-arm squares and left-arm
+  // squares mirror images of each other, so as many of each; none covered by both arms here.
+  const std::string svg = pavise_host::whole_cap_svg(r, "patch_mirror");
+  const auto squares_of = [&svg](const std::string& colour) {
+    const std::string head = "<path fill=\"" + colour + "\" d=\"";
+    const std::size_t at = svg.find(head);
+    if (at == std::string::npos) return std::size_t{0};
+    const std::size_t end = svg.find('"', at + head.size());
+    // Each run "Mx yh5vLh-5z" holds L / 5 squares.
+    std::size_t n = 0;
+    for (std::size_t k = svg.find('v', at); k < end; k = svg.find('v', k + 1)) n += std::stoul(svg.substr(k + 1)) / 5;
+    return n;
+  };
+  std::set<std::tuple<int, int, int, int>> keys;
+  for (const auto& p : r.pairs) keys.insert({std::abs(p.yaw_deg), p.pitch_deg, p.iy, p.iz});
+  const std::size_t by_right = squares_of("#2e7d32"), by_left = squares_of("#1565c0");
+  EXPECT_GT(by_right, 20u);
+  EXPECT_EQ(by_right, by_left);
+  EXPECT_EQ(squares_of("#00897b"), 0u);
+  EXPECT_EQ(squares_of("#c62828"), 0u);  // no hole
+  EXPECT_EQ(by_right + by_left + squares_of("#f9a825") + squares_of("#bdbdbd"), keys.size());
 }
 
 TEST(WholeCapCoverage, RefusesAOneArmTable) {

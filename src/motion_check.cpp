@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <pavise/kinematics.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/motion_check.hpp>
 #include <pavise/robot.hpp>
 
@@ -18,14 +19,24 @@ namespace {
 
 namespace mm = motion_model;
 
-static_assert(mm::kSchemaVersion == 1, "gen/pr2_motion_model.hpp has another schema: regenerate it");
+static_assert(mm::kSchemaVersion == 2, "gen/pr2_motion_model.hpp has another schema: regenerate it");
 static_assert(mm::kUrdfHash == pr2::kUrdfHash, "the motion model and the FK constants come from different URDFs");
 static_assert(mm::kRobotParamsHash == pr2::kConfigHash, "the motion model and the FK constants disagree on the robot");
 static_assert(mm::kMovingElementCount > 0 && mm::kMovingElementCount <= mm::kElementCount, "malformed motion model");
 static_assert(mm::kMargin > 0.0, "the continuous check needs a positive margin");
 
 constexpr int kMoving = mm::kMovingElementCount;
-constexpr int kPairs = mm::kPairCount;
+constexpr int kPairs = static_cast<int>(kMotionPairs);  // the larger world's pair count: every per-pair array
+constexpr int kTuckedStatics = mm::kElementCount - kMoving;
+//! Static elements of one world (the tucked world's, or the two-arm world's body and other arm).
+constexpr int kMaxStatics = kTuckedStatics > mm::kTwoArmStaticCount ? kTuckedStatics : mm::kTwoArmStaticCount;
+static_assert(mm::kOtherArmElementCount == kMoving, "the other arm's elements are the moving elements' twins");
+static_assert(mm::kElementCount + mm::kOtherArmElementCount <= 255, "unified element indices are bytes");
+
+//! An element by unified index: kElements, then kOtherArmElements.
+constexpr const mm::Element& element(int u) {
+  return u < mm::kElementCount ? mm::kElements[u] : mm::kOtherArmElements[u - mm::kElementCount];
+}
 
 //! Rounding allowance of every distance decision [m]: the computed distances (FK, products, GJK's bound) are within
 //! ~1e-12 m of exact, so separation is only claimed with this much to spare, far below the 1 mm margin.
@@ -314,6 +325,7 @@ GjkResult gjk(const Core& A, const Core& B, double threshold, double stop_above)
 // ---- the configuration check -----------------------------------------------------------------------------------
 
 Core moving_core(const mm::Element& e, Posed& p, const ArmPoses& fk) noexcept {
+  // The element's frame is its own mirror image (mm::Element::mirror_position), so the mirror frame uses it too.
   if (!p.has_rotation) {
     p.rotation = detail::mul(fk.frames[static_cast<std::size_t>(e.body)].rotation, element_rotation(e));
     p.has_rotation = true;
@@ -321,37 +333,39 @@ Core moving_core(const mm::Element& e, Posed& p, const ArmPoses& fk) noexcept {
   return Core{e.shape, p.centre, p.rotation, v3(e.half)};
 }
 
-Core static_core(const mm::Element& e) noexcept {
-  return Core{e.shape, v3(e.position), element_rotation(e), v3(e.half)};
-}
-
-//! The per-pair constants in flat arrays (structure of arrays: the first stage is one pass that vectorises). Pairs
-//! of moving element a are [first[a], first[a + 1]) (kPairs is sorted by a, and by b within, so the moving partners
-//! come first: [first[a], first_static[a])).
+//! The per-pair constants of one world in flat arrays (structure of arrays: the first stage is one pass). Pairs of
+//! moving element a are [first[a], first[a + 1]) (the pairs are sorted by a, and by b within, so the moving
+//! partners come first: [first[a], first_static[a])). A static partner is a slot of the world's static list, posed
+//! once per check (WorldPoses).
 struct PairTable {
-  double bx[kPairs], by[kPairs], bz[kPairs];  // a static partner's centre (base_footprint) [m]
-  double b0[kPairs][3], b1[kPairs][3];        // a static partner's capsule end points [m]
-  double reach[kPairs];                       // sum of the two bounding radii [m]
-  double capsule_free[kPairs];                // sum of the two capsule radii + kAllowance [m]
-  double core_free[kPairs];                   // sum of the two inflations + kAllowance [m]
+  int count;
+  std::uint8_t b[kPairs];       // the partner (unified element index)
+  std::uint8_t slot[kPairs];    // a static partner's slot in `statics`
+  double reach[kPairs];         // sum of the two bounding radii [m]
+  double capsule_free[kPairs];  // sum of the two capsule radii + kAllowance [m]
+  double core_free[kPairs];     // sum of the two inflations + kAllowance [m]
   int first[kMoving + 1];
   int first_static[kMoving];
+  int static_count;
+  std::uint8_t statics[kMaxStatics];  // unified element index of each slot
+  std::uint8_t a[kPairs];             // the moving element
 };
 
-constexpr PairTable make_pair_table() {
+constexpr PairTable make_pair_table(const mm::ElementPair* pairs, int n, const std::uint8_t* statics, int ns) {
   PairTable t{};
-  for (int a = 0; a <= kMoving; ++a) t.first[a] = kPairs;  // bounded: mm::kMovingElementCount
-  for (int a = 0; a < kMoving; ++a) t.first_static[a] = kPairs;
-  for (int k = kPairs - 1; k >= 0; --k) {  // bounded: kMotionPairs
-    const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
-    const mm::Element &ea = mm::kElements[ia], &eb = mm::kElements[ib];
-    t.bx[k] = eb.position[0];
-    t.by[k] = eb.position[1];
-    t.bz[k] = eb.position[2];
-    for (int i = 0; i < 3; ++i) {  // bounded: 3 coordinates
-      t.b0[k][i] = eb.position[i] - eb.capsule_axis[i];
-      t.b1[k][i] = eb.position[i] + eb.capsule_axis[i];
-    }
+  t.count = n;
+  t.static_count = ns;
+  for (int s = 0; s < ns; ++s) t.statics[s] = statics[s];  // bounded: kMaxStatics
+  for (int a = 0; a <= kMoving; ++a) t.first[a] = n;       // bounded: mm::kMovingElementCount
+  for (int a = 0; a < kMoving; ++a) t.first_static[a] = n;
+  for (int k = n - 1; k >= 0; --k) {  // bounded: kMotionPairs
+    const int ia = pairs[k].a, ib = pairs[k].b;
+    const mm::Element &ea = element(ia), &eb = element(ib);
+    t.a[k] = static_cast<std::uint8_t>(ia);
+    t.b[k] = static_cast<std::uint8_t>(ib);
+    t.slot[k] = 0xFF;
+    for (int s = 0; s < ns; ++s)  // bounded: kMaxStatics
+      if (statics[s] == ib) t.slot[k] = static_cast<std::uint8_t>(s);
     t.reach[k] = ea.bound_radius + eb.bound_radius;
     t.capsule_free[k] = ea.capsule_radius + eb.capsule_radius + kAllowance;
     t.core_free[k] = ea.radius + eb.radius + kAllowance;
@@ -364,18 +378,111 @@ constexpr PairTable make_pair_table() {
   }
   return t;
 }
-constexpr PairTable kTable = make_pair_table();
-static_assert(kTable.first[0] == 0, "motion model pairs must be sorted by their moving element");
 
-constexpr bool pairs_sorted() {
-  for (int k = 1; k < kPairs; ++k) {  // bounded: kMotionPairs
-    const auto& p = mm::kPairs[k - 1];
-    const auto& q = mm::kPairs[k];
-    if (p.a > q.a || (p.a == q.a && p.b >= q.b)) return false;
+struct TuckedStatics {
+  std::uint8_t s[kTuckedStatics];
+};
+constexpr TuckedStatics make_tucked_statics() {
+  TuckedStatics t{};
+  for (int i = 0; i < kTuckedStatics; ++i) t.s[i] = static_cast<std::uint8_t>(kMoving + i);  // bounded: statics
+  return t;
+}
+constexpr TuckedStatics kTuckedStaticList = make_tucked_statics();
+constexpr PairTable kTuckedTable = make_pair_table(mm::kPairs, mm::kPairCount, kTuckedStaticList.s, kTuckedStatics);
+constexpr PairTable kTwoArmTable =
+    make_pair_table(mm::kTwoArmPairs, mm::kTwoArmPairCount, mm::kTwoArmStatics, mm::kTwoArmStaticCount);
+
+constexpr bool table_well_formed(const PairTable& t, const mm::ElementPair* pairs) {
+  if (t.first[0] != 0) return false;
+  for (int k = 0; k < t.count; ++k) {  // bounded: kMotionPairs
+    if (pairs[k].a >= kMoving || pairs[k].a >= pairs[k].b) return false;
+    if (pairs[k].b >= kMoving && t.slot[k] == 0xFF) return false;  // every static partner has a slot
+    if (k > 0 && (pairs[k - 1].a > pairs[k].a || (pairs[k - 1].a == pairs[k].a && pairs[k - 1].b >= pairs[k].b)))
+      return false;
   }
+  for (int s = 0; s < t.static_count; ++s)  // bounded: kMaxStatics
+    if (t.statics[s] < kMoving) return false;
   return true;
 }
-static_assert(pairs_sorted(), "motion model pairs must be sorted by (a, b)");
+static_assert(table_well_formed(kTuckedTable, mm::kPairs), "motion model pairs must be sorted by (a, b)");
+static_assert(table_well_formed(kTwoArmTable, mm::kTwoArmPairs), "two-arm pairs must be sorted by (a, b)");
+
+//! A static element posed for one check: the tucked world's constants, or the two-arm world's body (in the mirror
+//! frame at its mirrored position) and the other arm at its rest.
+struct StaticPose {
+  double centre[3];
+  double cap_a[3], cap_b[3];  // enclosing capsule end points
+  Mat3 rotation;
+};
+
+//! One check's world: its pair table, the frame, and its static elements posed (~2.9 KiB: on the caller's stack).
+struct WorldPoses {
+  const PairTable* table;
+  bool mirrored;
+  StaticPose statics[kMaxStatics];
+};
+
+void set_pose(const Vec3& centre, const Vec3& half_axis, const Mat3& rotation, StaticPose& p) noexcept {
+  for (int c = 0; c < 3; ++c) {  // bounded: 3 coordinates
+    p.centre[c] = centre(c);
+    p.cap_a[c] = centre(c) - half_axis(c);
+    p.cap_b[c] = centre(c) + half_axis(c);
+  }
+  p.rotation = rotation;
+}
+
+//! S R S with S = diag(1, -1, 1): negates the entries that mix y with x or z (exact).
+Mat3 mirror_rotation(const Mat3& r) noexcept {
+  Mat3 m = r;
+  m(0, 1) = -m(0, 1);
+  m(1, 0) = -m(1, 0);
+  m(1, 2) = -m(1, 2);
+  m(2, 1) = -m(2, 1);
+  return m;
+}
+
+//! Poses the world's static elements. kInvalidInput for a world the model cannot represent (mirrored with the other
+//! arm tucked) or resting joints that are not finite or beyond robot::kMaxJointMagnitude.
+Status make_world(const MotionWorld& world, WorldPoses* w) noexcept {
+  if (world.mirrored && world.other_arm_tucked) return Status::kInvalidInput;
+  w->mirrored = world.mirrored;
+  w->table = world.other_arm_tucked ? &kTuckedTable : &kTwoArmTable;
+  ArmPoses rest;
+  if (!world.other_arm_tucked) {
+    // The left arm's frames are the mirror images of the right arm's at the mirrored joints (mirror.hpp).
+    JointVector q;
+    if (mirror_joints(world.other_arm_joints, &q) != Status::kOk) return Status::kInvalidInput;
+    if (arm_poses(q, &rest) != Status::kOk) return Status::kInvalidInput;
+  }
+  const PairTable& t = *w->table;
+  for (int s = 0; s < t.static_count; ++s) {  // bounded: kMaxStatics
+    const int u = t.statics[s];
+    const mm::Element& e = element(u);
+    const Mat3 r = element_rotation(e);
+    if (u < mm::kElementCount) {
+      // The body (or the tucked arm): constants; in the mirror frame at the position of its twin's image (the
+      // frames and capsules are their own images, docs/collision.md).
+      const double* p = world.mirrored ? e.mirror_position : e.position;
+      set_pose(v3(p), v3(e.capsule_axis), r, w->statics[s]);
+      continue;
+    }
+    // The other arm: the left twin of a moving element, posed in the left arm's frame `body` as the image of the
+    // right arm's frame: S (F (S p) + t). In the mirror frame the resting arm is the image of the right arm at
+    // rest, whose element is the right arm's own: S (F p + t). Both with F the right arm's frame at the mirrored
+    // joints; every step but F's product is an exact negation.
+    const Pose& f = rest.frames[static_cast<std::size_t>(e.body)];
+    const Vec3 local = v3(world.mirrored ? e.position : e.mirror_position);
+    const Vec3 c = detail::mul(f.rotation, local) + f.position;
+    const Vec3 h = detail::mul(f.rotation, v3(e.capsule_axis));
+    const Mat3 rot = detail::mul(f.rotation, world.mirrored ? r : mirror_rotation(r));
+    set_pose(Vec3(c.x(), -c.y(), c.z()), Vec3(h.x(), -h.y(), h.z()), mirror_rotation(rot), w->statics[s]);
+  }
+  return Status::kOk;
+}
+
+Core static_core(const mm::Element& e, const StaticPose& p) noexcept {
+  return Core{e.shape, v3(p.centre), p.rotation, v3(e.half)};
+}
 
 //! Per continuous check: each pair's speed bound and the time windows it grants (docs/collision.md). V_p bounds how
 //! fast any point of one element of pair p moves relative to the other: for a static partner the moving element's
@@ -388,16 +495,19 @@ struct PairMotion {
   double max_speed;          // max_p V_p [m/s]
 };
 
-void pair_motion(const JointVector& max_speed, double cap, PairMotion& pm) noexcept {
+void pair_motion(const PairTable& t, bool mirrored, const JointVector& max_speed, double cap, PairMotion& pm) noexcept {
   pm.max_speed = 0.0;
   pm.min_far_window = __builtin_inf();
-  for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
-    const mm::Element& ea = mm::kElements[mm::kPairs[k].a];
-    const bool b_moves = mm::kPairs[k].b < kMoving;
-    const mm::Element& moved = b_moves ? mm::kElements[mm::kPairs[k].b] : ea;
+  for (int k = 0; k < t.count; ++k) {  // bounded: kMotionPairs
+    const mm::Element& ea = element(t.a[k]);
+    const bool b_moves = t.b[k] < kMoving;
+    const mm::Element& moved = b_moves ? element(t.b[k]) : ea;
     const int first_joint = b_moves ? ea.body + 1 : 0;
+    // In the mirror frame the moving elements are their twins' images, whose reach may exceed theirs by the
+    // distance they moved (mm::Element::mirror_reach).
+    const double* reach = mirrored ? moved.mirror_reach : moved.reach;
     double v = 0.0;
-    for (int j = first_joint; j < kArmJoints; ++j) v += moved.reach[j] * std::fabs(max_speed(j));  // bounded: 7
+    for (int j = first_joint; j < kArmJoints; ++j) v += reach[j] * std::fabs(max_speed(j));  // bounded: 7
     pm.inflation[k] = b_moves ? 2.0 * mm::kMargin : mm::kMargin;
     pm.inv_speed[k] = v > 0.0 ? 1.0 / v : __builtin_inf();
     const double w = (cap + 2.0 * pm.inflation[k]) * pm.inv_speed[k];
@@ -407,10 +517,19 @@ void pair_motion(const JointVector& max_speed, double cap, PairMotion& pm) noexc
 }
 
 //! Proven lower bound on the distance between the enclosing capsules of pair k (minus nothing: raw) [m].
-double capsule_lower_bound(int k, const Posed* moving) noexcept {
-  const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
-  return ib < kMoving ? segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, moving[ib].cap_a, moving[ib].cap_b)
-                      : segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, kTable.b0[k], kTable.b1[k]);
+double capsule_lower_bound(int k, const Posed* moving, const WorldPoses& w) noexcept {
+  const PairTable& t = *w.table;
+  const int ia = t.a[k], ib = t.b[k];
+  if (ib < kMoving) return segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, moving[ib].cap_a, moving[ib].cap_b);
+  const StaticPose& sp = w.statics[t.slot[k]];
+  return segment_lower_bound(moving[ia].cap_a, moving[ia].cap_b, sp.cap_a, sp.cap_b);
+}
+
+//! The exact core of pair k's partner.
+Core partner_core(int k, Posed* moving, const ArmPoses& fk, const WorldPoses& w) noexcept {
+  const PairTable& t = *w.table;
+  const int ib = t.b[k];
+  return ib < kMoving ? moving_core(element(ib), moving[ib], fk) : static_core(element(ib), w.statics[t.slot[k]]);
 }
 
 //! The step after a free sample: min over pairs of (c_p + 2 m_p) / V_p, with the clearances of the pairs that limit
@@ -418,7 +537,8 @@ double capsule_lower_bound(int k, const Posed* moving) noexcept {
 //! The kMaxStepRefinements + 1 smallest windows are kept sorted; every pair outside that list has a window of at least
 //! `floor`, so the answer is a valid step whatever the refinements achieved.
 double refine_step(const PairMotion& motion, double* pc, std::uint8_t* level, Posed* moving, const ArmPoses& fk,
-                   MotionWork& work) noexcept {
+                   const WorldPoses& world, MotionWork& work) noexcept {
+  const PairTable& t = *world.table;
   constexpr int kTop = static_cast<int>(kMaxStepRefinements) + 1;
   double top_w[kTop];
   int top_k[kTop];
@@ -443,7 +563,7 @@ double refine_step(const PairMotion& motion, double* pc, std::uint8_t* level, Po
     top_k[i] = k;
     ++n;
   };
-  for (int k = 0; k < kPairs; ++k)  // bounded: kMotionPairs
+  for (int k = 0; k < t.count; ++k)  // bounded: kMotionPairs
     insert((pc[k] + 2.0 * motion.inflation[k]) * motion.inv_speed[k], k);
   for (std::uint32_t r = 0; r < kMaxStepRefinements && n > 0; ++r) {  // bounded: kMaxStepRefinements
     const int k = top_k[0];
@@ -452,17 +572,17 @@ double refine_step(const PairMotion& motion, double* pc, std::uint8_t* level, Po
     double c = pc[k];
     if (level[k] == 0) {
       ++work.capsule_tests;
-      const double lower = capsule_lower_bound(k, moving) - kTable.capsule_free[k];
+      const double lower = capsule_lower_bound(k, moving, world) - t.capsule_free[k];
       if (lower > c) c = lower;
       level[k] = 1;
     }
     if (level[k] == 1 && !((c + 2.0 * motion.inflation[k]) * motion.inv_speed[k] >= next)) {
       // GJK, stopped once the window no longer limits (or at the cap). A failed proof keeps the capsules' bound.
       ++work.exact_tests;
-      const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
-      const Core ca = moving_core(mm::kElements[ia], moving[ia], fk);
-      const Core cb = ib < kMoving ? moving_core(mm::kElements[ib], moving[ib], fk) : static_core(mm::kElements[ib]);
-      const double threshold = kTable.core_free[k];
+      const int ia = t.a[k];
+      const Core ca = moving_core(element(ia), moving[ia], fk);
+      const Core cb = partner_core(k, moving, fk, world);
+      const double threshold = t.core_free[k];
       double target = next / motion.inv_speed[k] - 2.0 * motion.inflation[k];
       target = target < kMaxClearanceCap ? target : kMaxClearanceCap;
       const GjkResult g = gjk(ca, cb, threshold, threshold + target);
@@ -488,8 +608,9 @@ double refine_step(const PairMotion& motion, double* pc, std::uint8_t* level, Po
 //! the elements of any pair, capped at `cap`) and, given `motion`, *step: the longest step to the next sample that
 //! the margin argument allows; or kInCollision with *pair. cap = 0 without motion: the boolean check (each pair stops
 //! at its first proof).
-Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, double* clearance, double* step,
-                 std::int32_t* pair, MotionWork& work) noexcept {
+Status run_pairs(const WorldPoses& w, const JointVector& q, double cap, const PairMotion* motion, double* clearance,
+                 double* step, std::int32_t* pair, MotionWork& work) noexcept {
+  const PairTable& t = *w.table;
   ArmPoses fk;
   if (arm_poses(q, &fk) != Status::kOk) return Status::kInvalidInput;
   ++work.samples;
@@ -497,8 +618,9 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
   for (int i = 0; i < kMoving; ++i) {  // bounded: mm::kMovingElementCount
     const mm::Element& e = mm::kElements[i];
     const Pose& f = fk.frames[static_cast<std::size_t>(e.body)];
-    // The capsule is centred on the element origin: centre +- half axis.
-    moving[i].centre = detail::mul(f.rotation, v3(e.position)) + f.position;
+    // The capsule is centred on the element origin: centre +- half axis. In the mirror frame the element is its
+    // left twin's image, at mirror_position (same frame, same capsule).
+    moving[i].centre = detail::mul(f.rotation, v3(w.mirrored ? e.mirror_position : e.position)) + f.position;
     const Vec3 half = detail::mul(f.rotation, v3(e.capsule_axis));
     for (int c = 0; c < 3; ++c) {  // bounded: 3 coordinates
       moving[i].cap_a[c] = moving[i].centre(c) - half(c);
@@ -506,7 +628,7 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
     }
     moving[i].has_rotation = false;
   }
-  work.pair_tests += kMotionPairs;
+  work.pair_tests += static_cast<std::uint32_t>(t.count);
   const double extra = cap + kAllowance;
   // A first guess of the step, only to stop GJK early in the loop below (refine_step computes the real one).
   double best_step = motion != nullptr ? motion->min_far_window : __builtin_inf();
@@ -515,18 +637,19 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
   double d2[kPairs];                   // squared centre distances
   for (int a = 0; a < kMoving; ++a) {  // bounded: mm::kMovingElementCount
     const double cx = moving[a].centre.x(), cy = moving[a].centre.y(), cz = moving[a].centre.z();
-    for (int k = kTable.first[a]; k < kTable.first_static[a]; ++k)  // bounded: kMotionPairs in all
-      d2[k] = detail::squared_norm3(moving[a].centre - moving[mm::kPairs[k].b].centre);
-    const int k0 = kTable.first_static[a], k1 = kTable.first[a + 1];
-    for (int k = k0; k < k1; ++k) {  // bounded: kMotionPairs in all; vectorises
-      const double dx = cx - kTable.bx[k], dy = cy - kTable.by[k], dz = cz - kTable.bz[k];
+    for (int k = t.first[a]; k < t.first_static[a]; ++k)  // bounded: kMotionPairs in all
+      d2[k] = detail::squared_norm3(moving[a].centre - moving[t.b[k]].centre);
+    const int k0 = t.first_static[a], k1 = t.first[a + 1];
+    for (int k = k0; k < k1; ++k) {  // bounded: kMotionPairs in all
+      const double* b = w.statics[t.slot[k]].centre;
+      const double dx = cx - b[0], dy = cy - b[1], dz = cz - b[2];
       d2[k] = dx * dx + dy * dy + dz * dz;
     }
   }
   int near[kPairs];
   int n_near = 0;
-  for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
-    const double r = kTable.reach[k] + extra;
+  for (int k = 0; k < t.count; ++k) {  // bounded: kMotionPairs
+    const double r = t.reach[k] + extra;
     const bool is_near = !(d2[k] > r * r);
     near[n_near] = k;
     n_near += is_near;
@@ -535,7 +658,7 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
   double pc[kPairs];
   std::uint8_t level[kPairs];
   if (motion != nullptr) {
-    for (int k = 0; k < kPairs; ++k) {  // bounded: kMotionPairs
+    for (int k = 0; k < t.count; ++k) {  // bounded: kMotionPairs
       pc[k] = cap;
       level[k] = 0;
     }
@@ -543,24 +666,22 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
   double clear = cap;
   for (int i = 0; i < n_near; ++i) {  // bounded: kMotionPairs
     const int k = near[i];
-    const int ia = mm::kPairs[k].a, ib = mm::kPairs[k].b;
-    const bool b_moves = ib < kMoving;
+    const int ia = t.a[k];
     Posed& pa = moving[ia];
     // 2. Enclosing capsules, a proven lower bound on their distance.
     ++work.capsule_tests;
-    const double lower = capsule_lower_bound(k, moving);
+    const double lower = capsule_lower_bound(k, moving, w);
     double c = 0.0;
     std::uint8_t how = 1;
-    if (lower > kTable.capsule_free[k]) {
-      c = lower - kTable.capsule_free[k];
+    if (lower > t.capsule_free[k]) {
+      c = lower - t.capsule_free[k];
     } else {
       // 3. Exact cores: separation by more than the two inflations, proven by GJK's lower bound. Refined only as
       // far as this pair could still shorten the step (or lower the clearance).
       ++work.exact_tests;
-      const mm::Element &ea = mm::kElements[ia], &eb = mm::kElements[ib];
-      const Core ca = moving_core(ea, pa, fk);
-      const Core cb = b_moves ? moving_core(eb, moving[ib], fk) : static_core(eb);
-      const double threshold = kTable.core_free[k];
+      const Core ca = moving_core(element(ia), pa, fk);
+      const Core cb = partner_core(k, moving, fk, w);
+      const double threshold = t.core_free[k];
       double target = clear;
       if (motion != nullptr) {
         const double useful = best_step / motion->inv_speed[k] - 2.0 * motion->inflation[k];
@@ -579,11 +700,11 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
     if (motion != nullptr) {
       pc[k] = c < kMaxClearanceCap ? c : kMaxClearanceCap;
       level[k] = how;
-      const double w = (pc[k] + 2.0 * motion->inflation[k]) * motion->inv_speed[k];
-      if (w < best_step) best_step = w;
+      const double window = (pc[k] + 2.0 * motion->inflation[k]) * motion->inv_speed[k];
+      if (window < best_step) best_step = window;
     }
   }
-  if (motion != nullptr) best_step = refine_step(*motion, pc, level, moving, fk, work);
+  if (motion != nullptr) best_step = refine_step(*motion, pc, level, moving, fk, w, work);
   *clearance = clear;
   if (step != nullptr) *step = best_step;
   return Status::kOk;
@@ -592,23 +713,41 @@ Status run_pairs(const JointVector& q, double cap, const PairMotion* motion, dou
 }  // namespace
 
 Status check_configuration(const JointVector& q, MotionWork* work) noexcept {
+  return check_configuration(MotionWorld{}, q, work);
+}
+
+Status check_configuration(const MotionWorld& world, const JointVector& q, MotionWork* work) noexcept {
+  WorldPoses w;
+  if (make_world(world, &w) != Status::kOk) return Status::kInvalidInput;
   MotionWork local;
   double clearance = 0.0;
-  return run_pairs(q, 0.0, nullptr, &clearance, nullptr, nullptr, work != nullptr ? *work : local);
+  return run_pairs(w, q, 0.0, nullptr, &clearance, nullptr, nullptr, work != nullptr ? *work : local);
 }
 
 Status configuration_clearance(const JointVector& q, double cap, double* clearance, std::int32_t* pair,
                                MotionWork* work) noexcept {
+  return configuration_clearance(MotionWorld{}, q, cap, clearance, pair, work);
+}
+
+Status configuration_clearance(const MotionWorld& world, const JointVector& q, double cap, double* clearance,
+                               std::int32_t* pair, MotionWork* work) noexcept {
   if (pair != nullptr) *pair = -1;
   if (clearance == nullptr || !(cap >= 0.0 && cap <= kMaxClearanceCap)) return Status::kInvalidInput;
   *clearance = 0.0;
+  WorldPoses w;
+  if (make_world(world, &w) != Status::kOk) return Status::kInvalidInput;
   MotionWork local;
-  return run_pairs(q, cap, nullptr, clearance, nullptr, pair, work != nullptr ? *work : local);
+  return run_pairs(w, q, cap, nullptr, clearance, nullptr, pair, work != nullptr ? *work : local);
 }
 
 double motion_speed_bound(const JointVector& max_speed) noexcept {
+  return motion_speed_bound(MotionWorld{}, max_speed);
+}
+
+double motion_speed_bound(const MotionWorld& world, const JointVector& max_speed) noexcept {
+  if (world.mirrored && world.other_arm_tucked) return 0.0;
   PairMotion pm;
-  pair_motion(max_speed, 0.0, pm);
+  pair_motion(world.other_arm_tucked ? kTuckedTable : kTwoArmTable, world.mirrored, max_speed, 0.0, pm);
   return pm.max_speed;
 }
 
@@ -620,6 +759,11 @@ std::uint32_t motion_sample_bound(double duration, double speed_bound) noexcept 
 
 Status check_motion(MotionSampler sampler, const void* context, double duration, const JointVector& max_speed,
                     const MotionCheckOptions& options, MotionCheckResult* out) noexcept {
+  return check_motion(MotionWorld{}, sampler, context, duration, max_speed, options, out);
+}
+
+Status check_motion(const MotionWorld& world, MotionSampler sampler, const void* context, double duration,
+                    const JointVector& max_speed, const MotionCheckOptions& options, MotionCheckResult* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;
   *out = MotionCheckResult{};
   const double cap = options.clearance_cap;
@@ -630,8 +774,10 @@ Status check_motion(MotionSampler sampler, const void* context, double duration,
       !(cap >= 0.0 && cap <= kMaxClearanceCap)) {
     return out->status = Status::kInvalidInput;
   }
+  WorldPoses w;
+  if (make_world(world, &w) != Status::kOk) return out->status = Status::kInvalidInput;
   PairMotion pm;
-  pair_motion(max_speed, cap, pm);
+  pair_motion(*w.table, w.mirrored, max_speed, cap, pm);
   out->speed_bound = pm.max_speed;
   out->sample_bound = motion_sample_bound(duration, pm.max_speed);
   if (out->sample_bound > kMaxMotionSamples) return out->status = Status::kBudgetExhausted;
@@ -643,7 +789,7 @@ Status check_motion(MotionSampler sampler, const void* context, double duration,
     if (s != Status::kOk) return out->status = s;
     double c = 0.0, step = 0.0;
     std::int32_t pair = -1;
-    const Status cs = run_pairs(q, cap, &pm, &c, &step, &pair, out->work);
+    const Status cs = run_pairs(w, q, cap, &pm, &c, &step, &pair, out->work);
     if (cs == Status::kInCollision) {
       out->collision_time = t;
       out->pair = pair;
@@ -689,13 +835,18 @@ Status sample_trajectory(const void* context, double t, JointVector* q) noexcept
 
 Status check_trajectory(const Trajectory& trajectory, const MotionCheckOptions& options,
                         MotionCheckResult* out) noexcept {
+  return check_trajectory(MotionWorld{}, trajectory, options, out);
+}
+
+Status check_trajectory(const MotionWorld& world, const Trajectory& trajectory, const MotionCheckOptions& options,
+                        MotionCheckResult* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;
   JointVector speed;
   if (trajectory_max_speed(trajectory, &speed) != Status::kOk) {
     *out = MotionCheckResult{};
     return out->status = Status::kInvalidInput;
   }
-  return check_motion(&sample_trajectory, &trajectory, trajectory.duration, speed, options, out);
+  return check_motion(world, &sample_trajectory, &trajectory, trajectory.duration, speed, options, out);
 }
 
 }  // namespace pavise

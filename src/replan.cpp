@@ -9,7 +9,8 @@
 // more IK calls, deterministic, so the same joints), which keeps ~3 KiB of goal joints off the stack.
 //
 // Either arm: a left-arm replan is the right arm's on the mirror image (object, start state) in the table's frame,
-// with the left arm's limits, mirrored back; the moving arm is the one replanned (no switch of arms mid-motion).
+// with the left arm's limits, mirrored back; the moving arm is the one replanned (no switch of arms mid-motion). Its
+// motion check runs in that mirror frame on the mirror image of the true geometry (MotionWorld::mirrored).
 #include <cmath>
 #include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
@@ -184,8 +185,20 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   r.landing = predict_landing(object, goal_.cap.params.surface);
   if (r.landing.status != Status::kOk) return r.status = r.landing.status;
   if (arm == Arm::kLeft && !two_arms_) return r.status = Status::kLeftArmUnavailable;
-  // The motion check's geometry is the tucked-arm world; a transition in any other world cannot be proven free.
-  if (table_->other_arm != OtherArm::kTucked) return r.status = Status::kMotionModelMismatch;
+  // The motion check's world is the table's: the left arm tucked (the right arm moves), or the other arm at rest at
+  // other_arm_joints with its shield. A left replan runs in the mirror frame, where the resting right arm's image is
+  // the model's left arm at the home's mirror (other_arm_joints again) and the check tests the images of the true
+  // primitives. Any other world cannot be proven free.
+  MotionWorld world;
+  if (table_->other_arm == OtherArm::kTucked) {
+    world.other_arm_tucked = true;
+  } else if (table_->other_arm == OtherArm::kMirroredHome) {
+    world.other_arm_tucked = false;
+    world.mirrored = arm == Arm::kLeft;
+    for (int j = 0; j < kArmJoints; ++j) world.other_arm_joints(j) = table_->other_arm_joints[j];  // bounded: 7
+  } else {
+    return r.status = Status::kMotionModelMismatch;
+  }
   r.arm = arm;
   r.arrival_time = r.landing.time;
   r.start = start;
@@ -221,8 +234,8 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
       continue;
     }
     ++r.work.motion_checks;
-    const Status checked =
-        check_motion(sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed, options.motion, &r.check);
+    const Status checked = check_motion(world, sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed,
+                                        options.motion, &r.check);
     r.work.motion.samples += r.check.work.samples;
     r.work.motion.pair_tests += r.check.work.pair_tests;
     r.work.motion.capsule_tests += r.check.work.capsule_tests;

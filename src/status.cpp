@@ -34,7 +34,7 @@ constexpr StatusEntry kStatusTable[] = {
     {Status::kLeftArmUnavailable, "left_arm_unavailable",
      "the landing needs the left arm, which this one-arm table keeps tucked"},
     {Status::kMotionModelMismatch, "motion_model_mismatch",
-     "the motion check models the other arm tucked, this table's world does not: keep the current motion"},
+     "the motion check cannot model this table's other arm (neither tucked nor at rest): keep the current motion"},
     {Status::kRejectedByGate, "rejected_by_gate", "measurement rejected by the gate: state unchanged"},
     {Status::kOutOfOrder, "out_of_order", "measurement not after the last used one: state unchanged"},
     {Status::kNoTrack, "no_track", "the filter has no state yet"},

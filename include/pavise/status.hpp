@@ -45,9 +45,10 @@ enum class Status : std::uint8_t {
                               //!< serves the right arm only (its world keeps the left arm tucked: the paper's
                               //!< one-arm setting, docs/planner.md "Two arms"). Not a gap in the coverage.
   kMotionModelMismatch = 48,  //!< Replanning needs the runtime motion check, whose compiled model
-                              //!< (gen/pr2_motion_model.hpp) holds the other arm tucked; this table's world rests
-                              //!< it at the home's mirror, so no transition can be checked: keep the current
-                              //!< motion. First plans from home are unaffected (their motions are the table's).
+                              //!< (gen/pr2_motion_model.hpp) represents two worlds: the other arm tucked, or at
+                              //!< rest at the table's other_arm_joints with its shield. This table's world is
+                              //!< neither, so no transition can be checked: keep the current motion. First plans
+                              //!< from home are unaffected (their motions are the table's).
 
   // --- estimation ------------------------------------------------------------------------------------------------
   kRejectedByGate = 50,  //!< A measurement failed the filter's Mahalanobis gate: not used, the state is unchanged.

@@ -26,7 +26,13 @@
 #include "emit_constants.hpp"
 #include "emit_motion_model.hpp"
 #include "hash.hpp"
+#include "plan_verify.hpp"
 #include "throws.hpp"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
 
 namespace {
 
@@ -241,7 +247,8 @@ TEST(MotionModel, PairsAreTheWorldsCheckedPairs) {
   const auto names = world().checked_primitive_pair_names();
   const std::set<std::pair<std::string, std::string>> fcl(names.begin(), names.end());
   EXPECT_EQ(model, fcl);
-  EXPECT_EQ(pavise::kMotionPairs, world().checked_primitive_pairs());
+  EXPECT_EQ(static_cast<std::size_t>(mm::kPairCount), world().checked_primitive_pairs());
+  EXPECT_GE(pavise::kMotionPairs, static_cast<std::uint32_t>(mm::kPairCount));
 }
 
 TEST(MotionModel, ElementsAreThePrimitivesPlusTheMargin) {
@@ -718,6 +725,283 @@ TEST(MotionCheckVsFcl, PlannedTrajectories) {
       planned, n, accepted, pct(accepted, planned), per(samples, accepted), misses);
   EXPECT_GT(planned, n / 4);
   EXPECT_EQ(misses, 0u);
+}
+
+// ---- (d) the two-arm world: the other arm at rest with its shield, either arm moving -------------------------------
+// The reference is FCL on the true primitives (the URDF's padded shapes, posed by the collision world's own tree
+// walk): for the right arm the tables' world of a two-arm table itself (its derived ACM); for the left arm, which
+// the host world cannot move, every pair the runtime's mirror-frame check stands for, mapped back to the true
+// robot (left twin against body or resting right arm), tested with fcl::collide on the true shapes. So the
+// left-arm reference sees the four boxes that are 1 mm off their mirror images where they really are.
+
+const pavise::Table& two_arm_table() {
+  const pavise::Table* t = pavise::find_table("home_opt");
+  EXPECT_NE(t, nullptr);
+  return *t;
+}
+
+// The table's own world (left arm at other_arm_joints with its shield, its ACM derived as the generator does).
+const CollisionWorld& two_arm_world() {
+  static const CollisionWorld w{pavise_host::table_world_options(two_arm_table())};
+  return w;
+}
+
+pavise::MotionWorld runtime_world(const pavise::Table& t, bool mirrored) {
+  pavise::MotionWorld w;
+  w.mirrored = mirrored;
+  w.other_arm_tucked = false;
+  for (int j = 0; j < 7; ++j) w.other_arm_joints(j) = t.other_arm_joints[j];
+  return w;
+}
+
+const mm::Element& unified(int u) {
+  return u < mm::kElementCount ? mm::kElements[u] : mm::kOtherArmElements[u - mm::kElementCount];
+}
+
+std::string two_arm_pair_name(std::int32_t k) {
+  if (k < 0) return "-";
+  return std::string(unified(mm::kTwoArmPairs[k].a).source) + " / " + unified(mm::kTwoArmPairs[k].b).source;
+}
+
+// The true robot's name of what a mirror-frame element stands for: a moving element is the left twin of its
+// right primitive, the other arm's element the right primitive itself, a turret the other side's.
+std::string swap_side(const std::string& n) {
+  if (n.rfind("r_", 0) == 0) return "l_" + n.substr(2);
+  if (n.rfind("l_shield_link/", 0) == 0) return n.substr(2);
+  if (n.rfind("l_", 0) == 0) return "r_" + n.substr(2);
+  if (n.rfind("shield_link/", 0) == 0) return "l_" + n;
+  return n;
+}
+std::string true_name(int u) {
+  const std::string n = unified(u).source;
+  if (u < mm::kMovingElementCount || u >= mm::kElementCount) return swap_side(n);
+  return n.find("turret") != std::string::npos ? swap_side(n) : n;
+}
+
+std::shared_ptr<fcl::CollisionGeometry<double>> fcl_shape(const pavise_host::PrimitiveInfo& p) {
+  switch (p.shape) {
+    case pavise_host::PrimitiveShape::kBox:
+      return std::make_shared<fcl::Box<double>>(p.size.x(), p.size.y(), p.size.z());
+    case pavise_host::PrimitiveShape::kCylinder:
+      return std::make_shared<fcl::Cylinder<double>>(p.size.x(), p.size.z());
+    case pavise_host::PrimitiveShape::kSphere:
+      break;
+  }
+  return std::make_shared<fcl::Sphere<double>>(p.size.x());
+}
+
+// The true robot with the left arm moving and the right arm resting at `home`: each primitive's shape and pose.
+// The left primitives come from a world with the left arm at the given joints (the world's tree walk on the URDF's
+// left chain); the right ones from the tucked world's right arm posed at home.
+struct TrueLeftScene {
+  std::map<std::string, std::pair<std::shared_ptr<fcl::CollisionGeometry<double>>, Eigen::Isometry3d>> prims;
+};
+
+TrueLeftScene true_left_scene(const JointVector& left_q, const JointVector& home) {
+  pavise_host::CollisionWorldOptions o;
+  o.acm_source = pavise_host::AcmSource::kNone;
+  o.left_arm_at_joints = true;
+  for (int j = 0; j < 7; ++j) o.left_arm_joints[static_cast<std::size_t>(j)] = left_q(j);
+  const CollisionWorld w(o);
+  TrueLeftScene s;
+  for (const auto& p : w.primitives()) {
+    const Eigen::Isometry3d body =
+        p.body < 0 ? Eigen::Isometry3d::Identity() : w.link_pose(home, pavise::arm_frame_link(p.body));
+    s.prims[p.name] = {fcl_shape(p), body * p.offset};
+  }
+  return s;
+}
+
+// True if some pair the mirror-frame check stands for overlaps in the true robot (FCL); `which` gets its index.
+bool true_left_collides(const TrueLeftScene& s, std::int32_t* which) {
+  for (int k = 0; k < mm::kTwoArmPairCount; ++k) {
+    const auto& a = s.prims.at(true_name(mm::kTwoArmPairs[k].a));
+    const auto& b = s.prims.at(true_name(mm::kTwoArmPairs[k].b));
+    fcl::CollisionObject<double> oa(a.first, a.second), ob(b.first, b.second);
+    fcl::CollisionRequest<double> req;
+    fcl::CollisionResult<double> res;
+    if (fcl::collide(&oa, &ob, req, res) > 0) {
+      *which = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(TwoArmModel, PairsCoverEveryCheckedPairOfTheTablesWorld) {
+  // Every primitive pair the two-arm table's world checks (its derived ACM removed) is a pair of the runtime's
+  // two-arm world; the runtime checks more (every moving element against every element of the resting arm).
+  std::set<std::pair<std::string, std::string>> model;
+  for (const auto& p : mm::kTwoArmPairs) {
+    ASSERT_LT(p.a, mm::kMovingElementCount);
+    std::string a = unified(p.a).source, b = unified(p.b).source;
+    if (b < a) std::swap(a, b);
+    EXPECT_TRUE(model.insert({a, b}).second) << a << " / " << b;
+  }
+  const auto names = two_arm_world().checked_primitive_pair_names();
+  for (const auto& pr : names)
+    EXPECT_TRUE(model.count(pr)) << "not checked at run time: " << pr.first << " / " << pr.second;
+  std::printf("[ two-arm pairs ] the table's world checks %zu primitive pairs, the runtime %d\n", names.size(),
+              mm::kTwoArmPairCount);
+  EXPECT_EQ(pavise::kMotionPairs, static_cast<std::uint32_t>(std::max(mm::kPairCount, mm::kTwoArmPairCount)));
+  // The other arm's elements are the moving elements' twins at rest: same shape and sizes, no margin.
+  for (int i = 0; i < mm::kOtherArmElementCount; ++i) {
+    const mm::Element &o = mm::kOtherArmElements[i], &m = mm::kElements[i];
+    EXPECT_EQ(o.shape, m.shape);
+    EXPECT_EQ(o.body, m.body);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(o.half[c], m.half[c]);
+    EXPECT_EQ(o.radius, m.radius - mm::kMargin + (m.shape == mm::kPoint ? 0.0 : 0.0)) << o.source;
+    EXPECT_EQ(swap_side(m.source), o.source);
+  }
+}
+
+TEST(TwoArmModel, TrueLeftSceneMatchesTheMirrorOfTheRightArm) {
+  // The reference's own premise, checked: with both arms at mirror-image configurations, each left primitive is the
+  // mirror image of its right twin up to the 1 mm of the four asymmetric boxes (docs/collision.md, "Mirror symmetry").
+  std::uint64_t st = pavise_test::seed() ^ 0x2A2;
+  for (int c = 0; c < 5; ++c) {
+    const ArmConfig q = pavise_host::sample_config(st, world().lower_limits(), world().upper_limits());
+    JointVector m;
+    ASSERT_EQ(pavise::mirror_joints(q, &m), Status::kOk);
+    const TrueLeftScene s = true_left_scene(m, q);
+    double worst = 0.0;
+    for (int i = 0; i < mm::kMovingElementCount; ++i) {
+      const std::string r = mm::kElements[i].source, l = swap_side(r);
+      const Eigen::Vector3d pr = s.prims.at(r).second.translation(), pl = s.prims.at(l).second.translation();
+      worst = std::max(worst, (pl - Eigen::Vector3d(pr.x(), -pr.y(), pr.z())).norm());
+    }
+    EXPECT_LE(worst, 1e-3 + 1e-9);
+    EXPECT_GE(worst, 1e-3 - 1e-9) << "the asymmetric boxes are 1 mm off their mirror images";
+  }
+}
+
+// A random configuration of the suite's stream (right-arm joints; its mirror is a left-arm configuration).
+TEST(TwoArmVsFcl, RandomConfigurationsOfEitherArmNeverMiss) {
+  const pavise::Table& t = two_arm_table();
+  JointVector home;
+  for (int j = 0; j < 7; ++j) home(j) = t.home_joints[j];
+  const std::size_t n = pavise_test::cases(100000), n_left = pavise_test::cases(4000);
+  const pavise::MotionWorld right_w = runtime_world(t, false), left_w = runtime_world(t, true);
+  // 1. The runtime (heap trap, this thread): right configurations in the true frame, left ones in the mirror frame.
+  std::vector<char> rt_right(n, 0), rt_left(n_left, 0);
+  pavise::MotionWork work;
+  {
+    pavise_test::NoHeapScope no_heap;
+    for (std::size_t i = 0; i < n; ++i)
+      rt_right[i] = pavise::check_configuration(right_w, nth_config(0x2A2A, i), &work) == Status::kOk;
+    for (std::size_t i = 0; i < n_left; ++i)
+      rt_left[i] = pavise::check_configuration(left_w, nth_config(0x2A2B, i), &work) == Status::kOk;
+  }
+  // 2. FCL: the table's world for the right arm; the true robot for the left arm at the mirror image.
+  std::vector<char> ref_right(n, 0), ref_left(n_left, 0);
+  std::vector<std::int32_t> left_pair(n_left, -1);
+  parallel_for(n, [&](int, std::size_t i) { ref_right[i] = two_arm_world().is_valid(nth_config(0x2A2A, i)); });
+  parallel_for(n_left, [&](int, std::size_t i) {
+    JointVector ql;
+    pavise::mirror_joints(nth_config(0x2A2B, i), &ql);
+    ref_left[i] = !true_left_collides(true_left_scene(ql, home), &left_pair[i]);
+  });
+  std::size_t misses = 0, free_r = 0, alarms_r = 0, free_l = 0, alarms_l = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    free_r += ref_right[i];
+    alarms_r += ref_right[i] && !rt_right[i];
+    if (rt_right[i] && !ref_right[i]) ++misses, ADD_FAILURE() << "right arm: runtime free, FCL in collision";
+  }
+  for (std::size_t i = 0; i < n_left; ++i) {
+    free_l += ref_left[i];
+    alarms_l += ref_left[i] && !rt_left[i];
+    if (rt_left[i] && !ref_left[i])
+      ++misses, ADD_FAILURE() << "left arm: runtime free, FCL in collision: " << two_arm_pair_name(left_pair[i]);
+  }
+  std::printf(
+      "[ two-arm configurations ] right arm: %zu random, FCL free %zu, false alarms %.2f %%; left arm (mirror frame, "
+      "true geometry): %zu random, FCL free %zu, false alarms %.2f %%; misses %zu\n",
+      n, free_r, pct(alarms_r, free_r), n_left, free_l, pct(alarms_l, free_l), misses);
+  EXPECT_EQ(misses, 0u);
+  EXPECT_GT(free_l, n_left / 4);
+  EXPECT_LE(pct(alarms_r, free_r), 3.0);
+  EXPECT_LE(pct(alarms_l, free_l), 3.0);
+  EXPECT_LE(work.pair_tests, (n + n_left) * pavise::kMotionPairs);
+}
+
+TEST(TwoArmVsFcl, RandomSegmentsOfEitherArmNeverMiss) {
+  // Straight segments (+-0.2 rad per joint) from free configurations; the reference checks states every 2.5 mm of
+  // the motion bound (the table world's R_j), on the table's world (right) or the true robot (left).
+  const pavise::Table& t = two_arm_table();
+  JointVector home;
+  for (int j = 0; j < 7; ++j) home(j) = t.home_joints[j];
+  const std::size_t n = pavise_test::cases(3000), n_left = pavise_test::cases(100);
+  std::vector<Segment> segs_r, segs_l;
+  std::uint64_t st = pavise_test::seed() ^ 0x5E6;
+  auto make = [&](std::vector<Segment>& out, std::size_t count) {
+    while (out.size() < count) {
+      Segment s;
+      s.a = pavise_host::sample_config(st, world().lower_limits(), world().upper_limits());
+      s.b = s.a;
+      for (int j = 0; j < 7; ++j) {
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        s.b(j) += 0.4 * (static_cast<double>(st >> 11) * 0x1.0p-53 - 0.5);
+      }
+      out.push_back(s);
+    }
+  };
+  make(segs_r, n);
+  make(segs_l, n_left);
+  const pavise::MotionWorld right_w = runtime_world(t, false), left_w = runtime_world(t, true);
+  std::vector<char> rt_r(n, 0), rt_l(n_left, 0);
+  {
+    pavise_test::NoHeapScope no_heap;
+    for (std::size_t i = 0; i < n + n_left; ++i) {
+      const Segment& s = i < n ? segs_r[i] : segs_l[i - n];
+      const JointVector speed = (s.b - s.a).cwiseAbs();
+      pavise::MotionCheckResult r;
+      pavise::check_motion(i < n ? right_w : left_w, &segment_sampler, &s, 1.0, speed, pavise::MotionCheckOptions{},
+                           &r);
+      (i < n ? rt_r[i] : rt_l[i - n]) = r.status == Status::kOk;
+    }
+  }
+  std::vector<char> miss_r(n, 0), miss_l(n_left, 0);
+  parallel_for(n, [&](int, std::size_t i) {
+    if (!rt_r[i]) return;
+    const Segment& s = segs_r[i];
+    const int steps = std::max(1, static_cast<int>(std::ceil(two_arm_world().motion_bound(s.a, s.b) / 0.0025)));
+    for (int k = 0; k <= steps && !miss_r[i]; ++k)
+      miss_r[i] = !two_arm_world().is_valid(s.a + (s.b - s.a) * (static_cast<double>(k) / steps));
+  });
+  parallel_for(n_left, [&](int, std::size_t i) {
+    if (!rt_l[i]) return;
+    const Segment& s = segs_l[i];
+    const int steps = std::max(1, static_cast<int>(std::ceil(two_arm_world().motion_bound(s.a, s.b) / 0.0025)));
+    for (int k = 0; k <= steps && !miss_l[i]; ++k) {
+      JointVector ql;
+      pavise::mirror_joints(s.a + (s.b - s.a) * (static_cast<double>(k) / steps), &ql);
+      std::int32_t pair = -1;
+      miss_l[i] = true_left_collides(true_left_scene(ql, home), &pair);
+    }
+  });
+  std::size_t acc_r = 0, acc_l = 0, misses = 0;
+  for (std::size_t i = 0; i < n; ++i) acc_r += rt_r[i], misses += miss_r[i];
+  for (std::size_t i = 0; i < n_left; ++i) acc_l += rt_l[i], misses += miss_l[i];
+  std::printf(
+      "[ two-arm segments ] right: %zu of %zu accepted; left (mirror frame): %zu of %zu accepted; "
+      "reference every 2.5 mm; misses %zu\n",
+      acc_r, n, acc_l, n_left, misses);
+  EXPECT_EQ(misses, 0u);
+  EXPECT_GT(acc_l, n_left / 5);
+}
+
+TEST(TwoArmVsFcl, RefusesWhatTheModelCannotRepresent) {
+  pavise::MotionWorld w;
+  w.mirrored = true;  // the tucked world has no mirror image in the model
+  const JointVector q = JointVector::Zero();
+  EXPECT_EQ(pavise::check_configuration(w, q), Status::kInvalidInput);
+  w.other_arm_tucked = false;
+  w.other_arm_joints(3) = std::nan("");
+  EXPECT_EQ(pavise::check_configuration(w, q), Status::kInvalidInput);
+  pavise::MotionCheckResult r;
+  EXPECT_EQ(pavise::check_motion(w, &segment_sampler, nullptr, 1.0, JointVector::Zero(), {}, &r),
+            Status::kInvalidInput);
+  EXPECT_EQ(pavise::motion_speed_bound(pavise::MotionWorld{true, true, JointVector::Zero()}, JointVector::Ones()), 0.0);
 }
 
 }  // namespace

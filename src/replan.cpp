@@ -129,6 +129,23 @@ Status splice_state(const ArmState& in, const JointLimits& limits, bool sampled,
 
 }  // namespace
 
+Status replan_motion_world(const Table& table, Arm arm, MotionWorld* out) noexcept {
+  if (out == nullptr || (arm != Arm::kRight && arm != Arm::kLeft)) return Status::kInvalidInput;
+  *out = MotionWorld{};
+  // The left arm tucked (the right arm moves), or the other arm at rest at other_arm_joints with its shield. A left
+  // replan runs in the mirror frame, where the resting right arm's image is the model's left arm at the home's mirror
+  // (other_arm_joints again) and the check tests the images of the true primitives.
+  if (table.other_arm == OtherArm::kTucked) {
+    if (arm == Arm::kLeft) return Status::kLeftArmUnavailable;
+    return Status::kOk;
+  }
+  if (table.other_arm != OtherArm::kMirroredHome) return Status::kMotionModelMismatch;
+  out->other_arm_tucked = false;
+  out->mirrored = arm == Arm::kLeft;
+  for (int j = 0; j < kArmJoints; ++j) out->other_arm_joints(j) = table.other_arm_joints[j];  // bounded: kArmJoints
+  return Status::kOk;
+}
+
 Status sample(const CurrentMotion& motion, double t, TrajectorySample* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;
   *out = TrajectorySample{};
@@ -185,20 +202,10 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   r.landing = predict_landing(object, goal_.cap.params.surface);
   if (r.landing.status != Status::kOk) return r.status = r.landing.status;
   if (arm == Arm::kLeft && !two_arms_) return r.status = Status::kLeftArmUnavailable;
-  // The motion check's world is the table's: the left arm tucked (the right arm moves), or the other arm at rest at
-  // other_arm_joints with its shield. A left replan runs in the mirror frame, where the resting right arm's image is
-  // the model's left arm at the home's mirror (other_arm_joints again) and the check tests the images of the true
-  // primitives. Any other world cannot be proven free.
+  // The motion check's world is the table's (any other world cannot be proven free).
   MotionWorld world;
-  if (table_->other_arm == OtherArm::kTucked) {
-    world.other_arm_tucked = true;
-  } else if (table_->other_arm == OtherArm::kMirroredHome) {
-    world.other_arm_tucked = false;
-    world.mirrored = arm == Arm::kLeft;
-    for (int j = 0; j < kArmJoints; ++j) world.other_arm_joints(j) = table_->other_arm_joints[j];  // bounded: 7
-  } else {
-    return r.status = Status::kMotionModelMismatch;
-  }
+  const Status ws = replan_motion_world(*table_, arm, &world);
+  if (ws != Status::kOk) return r.status = ws;
   r.arm = arm;
   r.arrival_time = r.landing.time;
   r.start = start;

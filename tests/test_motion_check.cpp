@@ -199,7 +199,8 @@ TEST(MotionCheck, TooLongAMotionIsRefusedBeforeAnySample) {
 }
 
 TEST(MotionCheck, BoundsAreNamedAndConsistent) {
-  EXPECT_EQ(pavise::kMotionPairs, static_cast<std::uint32_t>(mm::kPairCount));
+  EXPECT_EQ(pavise::kMotionPairs,
+            static_cast<std::uint32_t>(mm::kPairCount > mm::kTwoArmPairCount ? mm::kPairCount : mm::kTwoArmPairCount));
   EXPECT_EQ(pavise::kMaxMotionPairTests, static_cast<std::uint64_t>(pavise::kMaxMotionSamples) * pavise::kMotionPairs);
   JointVector v = JointVector::Zero();
   EXPECT_EQ(pavise::motion_speed_bound(v), 0.0);

@@ -16,6 +16,18 @@
 
 namespace {
 
+// One configuration of `arm` checked in the default table's world, as a replan checks it (the left arm's in the
+// mirror frame).
+pavise::Status check_in_table_world(pavise::Arm arm, const pavise::JointVector& q) {
+  pavise::MotionWorld w;
+  if (pavise::replan_motion_world(pavise::default_table(), arm, &w) != pavise::Status::kOk)
+    return pavise::Status::kInvalidInput;
+  pavise::JointVector m = q;
+  if (arm == pavise::Arm::kLeft && pavise::mirror_joints(q, &m) != pavise::Status::kOk)
+    return pavise::Status::kInvalidInput;
+  return pavise::check_configuration(w, m);
+}
+
 using pavise::Status;
 
 using Rng = pavise_test::ThrowRng;
@@ -53,7 +65,7 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     // Drawn one by one: the evaluation order of a call's arguments differs between compilers and targets.
     const double dvx = rng.u(-0.3, 0.3), dvy = rng.u(-0.3, 0.3), dvz = rng.u(-0.3, 0.3);
     second.velocity += pavise::Vec3(dvx, dvy, dvz);
-    const pavise::CurrentMotion current{&f.plan.trajectory, nullptr};
+    const pavise::CurrentMotion current{&f.plan.trajectory, nullptr, f.plan.arm};
     Status st;
     {
       pavise_test::NoHeapScope no_heap;
@@ -124,10 +136,10 @@ TEST(Replan, MidMotionScenariosStayWithinBoundsLimitsAndTheMotionCheck) {
     for (double t = 0.0; t <= r.trajectory.duration; t += 0.001) {
       pavise::TrajectorySample s;
       ASSERT_EQ(pavise::sample(r.trajectory, t, &s), Status::kOk);
-      ASSERT_EQ(pavise::check_configuration(s.position), Status::kOk) << "scenario " << scenarios << " t " << t;
+      ASSERT_EQ(check_in_table_world(r.arm, s.position), Status::kOk) << "scenario " << scenarios << " t " << t;
     }
     // Replanning again from the transition itself (a replan of a replan) works the same way.
-    const pavise::CurrentMotion chained{nullptr, &f.replan.trajectory};
+    const pavise::CurrentMotion chained{nullptr, &f.replan.trajectory, f.replan.arm};
     {
       pavise_test::NoHeapScope no_heap;
       f.planner.replan(advance(second, 0.01), chained, 0.01, pavise::ReplanOptions{}, &f.again);
@@ -172,7 +184,7 @@ TEST(Replan, RandomArmStatesFallBackOrKeepTheCurrentMotion) {
     const pavise::Replan& r = f.replan;
     EXPECT_LE(r.work.motion_checks, pavise::kMaxReplanChecks);
     EXPECT_EQ(r.work.limit_rejections + r.work.motion_checks, r.work.retimes);
-    const bool start_collides = pavise::check_configuration(arm.position) != Status::kOk;
+    const bool start_collides = check_in_table_world(arm.arm, arm.position) != Status::kOk;
     colliding_starts += start_collides;
     if (start_collides) {
       EXPECT_FALSE(r.has_plan) << "a motion from a colliding start";
@@ -190,7 +202,7 @@ TEST(Replan, RandomArmStatesFallBackOrKeepTheCurrentMotion) {
     for (double t = 0.0; t <= r.trajectory.duration; t += 0.001) {
       pavise::TrajectorySample s;
       ASSERT_EQ(pavise::sample(r.trajectory, t, &s), Status::kOk);
-      ASSERT_EQ(pavise::check_configuration(s.position), Status::kOk) << "state " << i << " t " << t;
+      ASSERT_EQ(check_in_table_world(r.arm, s.position), Status::kOk) << "state " << i << " t " << t;
     }
   }
   std::printf(

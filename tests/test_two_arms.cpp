@@ -17,6 +17,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 
 namespace pavise {
 namespace tables {
@@ -46,8 +48,15 @@ pavise::ObjectState mirrored(const pavise::ObjectState& o) {
   return m;
 }
 
+// The paper's one-arm table (the left arm tucked).
+const pavise::Table& one_arm_table() {
+  const pavise::Table* t = pavise::find_table("home_070");
+  EXPECT_NE(t, nullptr);
+  return *t;
+}
+
 TEST(TwoArms, OneArmTableAnswersTheLeftHalfWithLeftArmUnavailable) {
-  const pavise::Table& t = pavise::default_table();
+  const pavise::Table& t = one_arm_table();
   ASSERT_FALSE(pavise::table_serves_both_arms(t));
   pavise::Planner planner;
   ASSERT_EQ(planner.setup(t), Status::kOk);
@@ -108,20 +117,16 @@ TEST(TwoArms, RightOnlyOptionNeverUsesTheLeftArm) {
   EXPECT_EQ(planner.home(Arm::kRight), planner.home());
 }
 
-// A copy of the default table that says its world holds the left arm at the mirror image of its home. The runtime
-// reads nothing else of the world, so this exercises the two-arm mechanics on real table data; whether such a table's
-// left motions are collision free is the generator's business (a mirrored-home table is verified in that world).
-pavise::Table two_arm_copy() {
-  pavise::Table t = pavise::default_table();
-  t.other_arm = pavise::OtherArm::kMirroredHome;
-  pavise::JointVector home = pavise::table_home(t), m;
-  EXPECT_EQ(pavise::mirror_joints(home, &m), Status::kOk);
-  for (int j = 0; j < 7; ++j) t.other_arm_joints[j] = m(j);
-  return t;
+// The generated two-arm table (its world rests the left arm at the mirror image of its home, with its shield):
+// home_opt, the optimised home.
+const pavise::Table& two_arm_table() {
+  const pavise::Table* t = pavise::find_table("home_opt");
+  EXPECT_NE(t, nullptr);
+  return *t;
 }
 
 struct TwoArmFixture {
-  pavise::Table table = two_arm_copy();
+  const pavise::Table& table = two_arm_table();
   pavise::Planner both, right_only;
   Plan p, r1, q1;  // two-arm plan of a throw; right-only plans of the throw and of its mirror image
 };
@@ -249,7 +254,8 @@ TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
   ASSERT_EQ(f.right_only.setup(f.table, one), Status::kOk);
   static pavise::Replan left, right;
   pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2d};
-  std::size_t compared = 0, accepted = 0;
+  std::size_t compared = 0, accepted = 0, differ = 0;
+  std::map<std::string, std::size_t> by_status;
   for (std::size_t c = 0; c < pavise_test::cases(300); ++c) {
     const pavise::ObjectState o = mirrored(rng.next_throw());
     f.both.plan(o, &f.p);
@@ -269,20 +275,26 @@ TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
       sr = f.right_only.replan(mirrored(next), cur_r, elapsed, pavise::ReplanOptions{}, &right);
     }
     ++compared;
-    ASSERT_EQ(sl, sr);
-    // The runtime motion check's model holds the other arm tucked; this table rests it at the home's mirror, so
-    // no replan can be proven free (both arms alike). The comparison below runs again once the model follows
-    // the table's world.
-    if (left.landing.status == Status::kOk) {
-      EXPECT_EQ(sl, Status::kMotionModelMismatch);
-    }
-    EXPECT_FALSE(left.has_plan);
-    EXPECT_EQ(left.work.retimes, right.work.retimes);
-    EXPECT_EQ(left.work.motion.samples, right.work.motion.samples);
+    // Everything before the motion check is the mirrored right replan's, exactly.
+    EXPECT_EQ(left.landing.status, right.landing.status);
+    EXPECT_EQ(left.work.candidates, right.work.candidates);
+    EXPECT_EQ(left.work.covered, right.work.covered);
+    EXPECT_EQ(left.work.durations, right.work.durations);
     EXPECT_LE(left.work.lookups, pavise::kMaxCandidates);
+    EXPECT_LE(left.work.retimes, pavise::kMaxReplanChecks);
+    // The left arm's check runs in the mirror frame on the images of the true primitives; the right replan of the
+    // mirrored throw checks the right arm's own. The two differ by the four boxes that are 1 mm off their mirror
+    // images, so the checks' samples may differ, and near a contact even their answers.
+    if (sl != sr || left.candidate != right.candidate) {
+      ++differ;
+      continue;
+    }
+    EXPECT_NE(sl, Status::kMotionModelMismatch);
+    ++by_status[pavise::status_name(sl)];
     if (!left.has_plan) continue;
     ++accepted;
     EXPECT_EQ(left.arm, Arm::kLeft);
+    EXPECT_EQ(left.check.status, Status::kOk);
     EXPECT_EQ(left.goal_state.key(), right.goal_state.key());
     pavise::JointVector g;
     ASSERT_EQ(pavise::mirror_joints(right.goal_joints, &g), Status::kOk);
@@ -298,11 +310,17 @@ TEST(TwoArms, LeftReplanIsTheMirroredRightReplan) {
       EXPECT_EQ(a.position, mb);
     }
   }
-  std::printf("%zu left replans compared with the mirrored right replans, %zu accepted\n", compared, accepted);
+  std::printf(
+      "%zu left replans compared with the mirrored right replans: %zu accepted alike, %zu differ (the 1 mm "
+      "boxes)\n",
+      compared, accepted, differ);
+  for (const auto& kv : by_status) std::printf("  %s: %zu\n", kv.first.c_str(), kv.second);
   EXPECT_GT(compared, 20u);
+  EXPECT_GT(accepted, compared / 2);
+  EXPECT_LE(differ, compared / 10);
   // A one-arm planner refuses to move the left arm.
   pavise::Planner one_arm;
-  ASSERT_EQ(one_arm.setup(pavise::default_table()), Status::kOk);
+  ASSERT_EQ(one_arm.setup(one_arm_table()), Status::kOk);
   pavise::ArmState st;
   st.position = one_arm.home(Arm::kLeft);
   st.arm = Arm::kLeft;
@@ -366,3 +384,58 @@ TEST(TwoArms, GeneratedMirroredHomeTableServesBothHalves) {
 }
 
 }  // namespace
+
+TEST(TwoArms, ReplansOfEitherArmOnTheGeneratedTwoArmTable) {
+  // Mid-motion replans on the generated mirrored-home table: the motion check follows the table's world (the other
+  // arm at rest at its home's mirror, with its shield), so both arms replan; a left replan's check runs in the mirror
+  // frame on the images of the true primitives. tests/host/test_replan_verification checks such replans with FCL.
+  const pavise::Table& t = pavise::tables::patch_mirror;
+  static pavise::Planner both;
+  ASSERT_EQ(both.setup(t), Status::kOk);
+  ASSERT_TRUE(both.two_arms());
+  static Plan p;
+  static pavise::Replan r;
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0x2f};
+  std::size_t tried[2] = {0, 0}, replanned[2] = {0, 0};
+  std::map<std::string, std::size_t> by_status[2];
+  for (std::size_t c = 0; c < pavise_test::cases(3000); ++c) {
+    pavise::ObjectState o = rng.next_throw();
+    const double az = rng.u(-0.12, 0.12);
+    const double ca = std::cos(az), sa = std::sin(az);
+    const pavise::Vec3 p0 = o.position, v0 = o.velocity;
+    const double r0 = std::hypot(p0(0), p0(1)), rv = std::hypot(v0(0), v0(1));
+    o.position = pavise::Vec3(r0 * ca, r0 * sa, p0(2));
+    o.velocity = pavise::Vec3(-rv * ca, -rv * sa, v0(2));
+    both.plan(o, &p);
+    if (!p.has_plan) continue;
+    // Mid-motion, a new estimate 3 cm off in y.
+    const double elapsed = 0.3 * p.execution_time;
+    pavise::ObjectState next = pavise_test::advance(o, elapsed);
+    next.velocity(1) += 0.03 / std::fmax(p.arrival_time - elapsed, 0.1);
+    const int a = p.arm == Arm::kLeft ? 1 : 0;
+    ++tried[a];
+    Status s;
+    {
+      pavise_test::NoHeapScope no_heap;
+      s = both.replan(next, pavise::CurrentMotion{&p.trajectory, nullptr, p.arm}, elapsed, pavise::ReplanOptions{}, &r);
+    }
+    EXPECT_NE(s, Status::kMotionModelMismatch);
+    ++by_status[a][pavise::status_name(s)];
+    EXPECT_EQ(r.arm, p.arm);
+    EXPECT_LE(r.work.retimes, pavise::kMaxReplanChecks);
+    if (!r.has_plan) continue;
+    ++replanned[a];
+    EXPECT_EQ(r.check.status, Status::kOk);
+    pavise::Pose shield;
+    ASSERT_EQ(pavise::shield_pose(r.arm, r.goal_joints, &shield), Status::kOk);
+    EXPECT_LT((shield.position - r.goal_pose.position).norm(), 1e-9);
+  }
+  std::printf("replans on the two-arm patch: right %zu of %zu, left %zu of %zu\n", replanned[0], tried[0], replanned[1],
+              tried[1]);
+  for (int a = 0; a < 2; ++a)
+    for (const auto& kv : by_status[a])
+      std::printf("  %s arm %s: %zu\n", a ? "left" : "right", kv.first.c_str(), kv.second);
+  EXPECT_GT(replanned[0], tried[0] / 2);
+  EXPECT_GT(replanned[1], tried[1] / 2);
+  EXPECT_GT(tried[1], 20u);
+}

@@ -471,8 +471,8 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
       pavise::ReplanOptions replan_options;
       replan_options.reaction_latency = b.latency;
       const std::uint64_t t0 = measure_start(meter);
-      const pavise::Status st = g_planner.replan(second, pavise::CurrentMotion{&g_plan.trajectory, nullptr}, elapsed,
-                                                 replan_options, &g_replan);
+      const pavise::Status st = g_planner.replan(second, pavise::CurrentMotion{&g_plan.trajectory, nullptr, g_plan.arm},
+                                                 elapsed, replan_options, &g_replan);
       measure_end(meter, Op::kReplan, static_cast<std::uint32_t>(2 * i), t0, g_replan.work.motion.samples);
       r.add(st);
       record_replan(r, g_replan);
@@ -486,8 +486,9 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
       later.position[2] -= 0.5 * g * dt * dt;
       later.velocity[2] -= g * dt;
       const std::uint64_t t1 = measure_start(meter);
-      const pavise::Status st2 = g_planner.replan(later, pavise::CurrentMotion{nullptr, &g_replan.trajectory},
-                                                  dt - b.latency, pavise::ReplanOptions{}, &g_replan_again);
+      const pavise::Status st2 =
+          g_planner.replan(later, pavise::CurrentMotion{nullptr, &g_replan.trajectory, g_replan.arm}, dt - b.latency,
+                           pavise::ReplanOptions{}, &g_replan_again);
       measure_end(meter, Op::kReplan, static_cast<std::uint32_t>(2 * i + 1), t1, g_replan_again.work.motion.samples);
       r.add(st2);
       record_replan(r, g_replan_again);

@@ -120,7 +120,8 @@ void exercise_planning() {
   }
   later.position[2] -= 0.5 * pavise::kGravity * t * t;
   later.velocity[2] -= pavise::kGravity * t;
-  g_planner.replan(later, pavise::CurrentMotion{&g_plan.trajectory, nullptr}, t, pavise::ReplanOptions{}, &g_replan);
+  g_planner.replan(later, pavise::CurrentMotion{&g_plan.trajectory, nullptr, g_plan.arm}, t, pavise::ReplanOptions{},
+                   &g_replan);
   g_mailbox.replan_status = static_cast<std::uint8_t>(g_replan.status);
   g_mailbox.replan_candidate = static_cast<std::uint32_t>(g_replan.candidate);
   g_mailbox.replan_execution_time = g_replan.execution_time;

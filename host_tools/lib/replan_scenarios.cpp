@@ -8,7 +8,7 @@ namespace pavise_host {
 
 ReplanScenarioSampler::ReplanScenarioSampler(const pavise::Planner& planner, std::uint64_t seed,
                                              ReplanScenarioOptions options)
-    : planner_(planner), throws_(seed), state_(seed ^ 0x5EB1A45CE7A1105ull), options_(options) {
+    : planner_(planner), throws_(seed, options.throws), state_(seed ^ 0x5EB1A45CE7A1105ull), options_(options) {
   if (!planner.ready()) throw std::invalid_argument("ReplanScenarioSampler: the planner is not set up");
 }
 

@@ -15,6 +15,9 @@ struct ReplanScenarioOptions {
   double max_latency = 0.05;        //!< [s] reaction latency drawn uniformly in [0, min(this, splice time)]
   double arrival_jitter = 0.1;      //!< relative: the second estimate's remaining flight time is scaled by 1 +- this
   std::uint32_t max_attempts = 64;  //!< draws of a second landing per scenario before the scenario is redrawn
+  //! The first throws' distribution (default: the §IV protocol's right half; azimuth_max = 0.4 for the full arc,
+  //! whose left half a two-arm table serves with the left arm).
+  ThrowDistribution throws{};
 };
 
 //! One scenario. Times are on the current plan's clock: its trajectory starts at 0.

@@ -131,8 +131,8 @@ case "$mode" in
       log "pavise simulate ${*:2}"
       exec "$BUILD_ROOT/native/host_tools/pavise" simulate "${@:2}"
     fi
-    log "pavise simulate --throws 50 --table home_070"
-    exec "$BUILD_ROOT/native/host_tools/pavise" simulate --throws 50 --table home_070
+    log "pavise simulate --throws 50 --table home_opt"
+    exec "$BUILD_ROOT/native/host_tools/pavise" simulate --throws 50 --table home_opt
     ;;
   test)
     start=$SECONDS

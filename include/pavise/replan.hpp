@@ -19,6 +19,7 @@
 #include <pavise/motion_check.hpp>
 #include <pavise/retiming.hpp>
 #include <pavise/status.hpp>
+#include <pavise/table.hpp>
 #include <pavise/trajectory.hpp>
 #include <pavise/types.hpp>
 
@@ -28,6 +29,13 @@ namespace pavise {
 //! followed by the next-fastest, and after this many failures the replan gives up with kNoSafeMotion (the bound
 //! keeps the worst case a small multiple of one motion check).
 inline constexpr std::uint32_t kMaxReplanChecks = 4;
+//! The world the motion check of a replan of `arm` on `table` runs in (the table's frame): the left arm tucked, or
+//! the other arm at rest at Table::other_arm_joints with its shield, mirrored for the left arm (MotionWorld). A
+//! configuration of `arm` is checked as itself (right) or as mirror_joints of it (left). kMotionModelMismatch for a
+//! table whose other arm the model cannot represent; kLeftArmUnavailable for the left arm on a one-arm table;
+//! kInvalidInput for a null out or an unknown arm.
+Status replan_motion_world(const Table& table, Arm arm, MotionWorld* out) noexcept;
+
 //! Longest reaction latency a replan accepts [s].
 inline constexpr double kMaxReactionLatency = 1.0;
 

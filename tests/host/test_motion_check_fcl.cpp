@@ -81,9 +81,10 @@ void parallel_for(std::size_t n, Body body) {
   for (auto& t : threads) t.join();
 }
 
-Status runtime_check(const JointVector& q, pavise::MotionWork* work = nullptr) {
+Status runtime_check(const JointVector& q, pavise::MotionWork* work = nullptr,
+                     const pavise::MotionWorld& world = pavise::MotionWorld{}) {
   pavise_test::NoHeapScope no_heap;
-  return pavise::check_configuration(q, work);
+  return pavise::check_configuration(world, q, work);
 }
 
 // A straight joint-space segment as a timed trajectory: q(t) = a + t (b - a), t in [0, 1], speed |b - a|.
@@ -95,12 +96,33 @@ Status segment_sampler(const void* context, double t, JointVector* q) {
   *q = s->a + t * (s->b - s->a);
   return Status::kOk;
 }
-pavise::MotionCheckResult runtime_segment(const JointVector& a, const JointVector& b) {
+pavise::MotionCheckResult runtime_segment(const JointVector& a, const JointVector& b,
+                                          const pavise::MotionWorld& world = pavise::MotionWorld{}) {
   const Segment s{a, b};
   pavise::MotionCheckResult r;
   pavise_test::NoHeapScope no_heap;
-  pavise::check_motion(&segment_sampler, &s, 1.0, (b - a).cwiseAbs(), pavise::MotionCheckOptions{}, &r);
+  pavise::check_motion(world, &segment_sampler, &s, 1.0, (b - a).cwiseAbs(), pavise::MotionCheckOptions{}, &r);
   return r;
+}
+
+// The default table's own world (for a two-arm table the other arm at rest at its home's mirror, with its shield),
+// at the tables' and at the fine resolution, and the runtime's world of its right-arm motions.
+const CollisionWorld& default_world() {
+  static const CollisionWorld w{pavise_host::table_world_options(pavise::default_table())};
+  return w;
+}
+const CollisionWorld& default_fine_world() {
+  static const CollisionWorld w{[] {
+    pavise_host::CollisionWorldOptions o = pavise_host::table_world_options(pavise::default_table());
+    o.motion_resolution = 0.0025;
+    return o;
+  }()};
+  return w;
+}
+pavise::MotionWorld default_motion_world(pavise::Arm arm = pavise::Arm::kRight) {
+  pavise::MotionWorld w;
+  EXPECT_EQ(pavise::replan_motion_world(pavise::default_table(), arm, &w), Status::kOk);
+  return w;
 }
 
 std::string pair_name(std::int32_t k) {
@@ -643,10 +665,11 @@ TEST(MotionCheckVsFcl, DefaultTableStatesAndSegments) {
   const TableStates& ts = table_states();
   ASSERT_GT(ts.q.size(), 1000u);
   const JointVector home = pavise::table_home(pavise::default_table());
+  const pavise::MotionWorld mw = default_motion_world();
   std::size_t fcl_free = 0, alarms = 0, misses = 0;
   for (const JointVector& q : ts.q) {
-    const bool f = world().is_valid(q);
-    const bool r = runtime_check(q) == Status::kOk;
+    const bool f = default_world().is_valid(q);
+    const bool r = runtime_check(q, nullptr, mw) == Status::kOk;
     fcl_free += f;
     alarms += f && !r;
     misses += r && !f;
@@ -658,18 +681,18 @@ TEST(MotionCheckVsFcl, DefaultTableStatesAndSegments) {
   for (std::size_t i = 0; i < ts.q.size(); i += every) {
     if (ts.direct[i]) {
       const JointVector goal = pavise::robot::unwrap_toward(home, ts.q[i]);
-      const bool f = world().is_segment_valid(home, goal);
-      const bool r = runtime_segment(home, goal).status == Status::kOk;
+      const bool f = default_world().is_segment_valid(home, goal);
+      const bool r = runtime_segment(home, goal, mw).status == Status::kOk;
       direct += f;
       direct_alarms += f && !r;
-      direct_misses += r && !fine_world().is_segment_valid(home, goal);
+      direct_misses += r && !default_fine_world().is_segment_valid(home, goal);
     }
     if (i + 1 < ts.q.size()) {
       const JointVector b = pavise::robot::unwrap_toward(ts.q[i], ts.q[i + 1]);
       if ((b - ts.q[i]).cwiseAbs().maxCoeff() > 0.5) continue;  // another IK branch: not a neighbour
       ++nb;
-      const bool f = fine_world().is_segment_valid(ts.q[i], b);
-      const bool r = runtime_segment(ts.q[i], b).status == Status::kOk;
+      const bool f = default_fine_world().is_segment_valid(ts.q[i], b);
+      const bool r = runtime_segment(ts.q[i], b, mw).status == Status::kOk;
       nb_free += f;
       nb_alarms += f && !r;
       nb_misses += r && !f;
@@ -705,7 +728,10 @@ TEST(MotionCheckVsFcl, PlannedTrajectories) {
     pavise::MotionCheckResult r;
     {
       pavise_test::NoHeapScope no_heap;
-      pavise::check_trajectory(plan.trajectory, pavise::MotionCheckOptions{}, &r);
+      // A left plan is checked in the mirror frame, as a replan of it would be.
+      pavise::Trajectory t = plan.trajectory;
+      if (plan.arm == pavise::Arm::kLeft) pavise::mirror_trajectory(plan.trajectory, &t);
+      pavise::check_trajectory(default_motion_world(plan.arm), t, pavise::MotionCheckOptions{}, &r);
     }
     ASSERT_TRUE(r.status == Status::kOk || r.status == Status::kInCollision) << pavise::to_string(r.status);
     if (r.status != Status::kOk) continue;
@@ -715,7 +741,9 @@ TEST(MotionCheckVsFcl, PlannedTrajectories) {
     for (double t = 0.0; t <= plan.trajectory.duration && free; t += 0.001) {
       pavise::TrajectorySample s;
       ASSERT_EQ(pavise::sample(plan.trajectory, t, &s), Status::kOk);
-      free = world().is_valid(s.position);
+      JointVector q = s.position;  // the host world checks a left configuration as its mirror image
+      if (plan.arm == pavise::Arm::kLeft) pavise::mirror_joints(s.position, &q);
+      free = default_world().is_valid(q);
     }
     misses += !free;
   }

@@ -23,8 +23,10 @@
 
 namespace {
 
+// The default table's own world (for a two-arm table: the other arm at rest at its home's mirror, with its shield),
+// with the verification's padding.
 const pavise_host::CollisionWorld& world() {
-  static const pavise_host::CollisionWorld w(pavise_host::verification_world_options());
+  static const pavise_host::CollisionWorld w(pavise_host::verification_world_options(pavise::default_table()));
   return w;
 }
 
@@ -55,8 +57,8 @@ const Accepted& first_accepted() {
     pavise_host::ReplanScenarioSampler sampler(planner(), 5);
     for (int i = 0; i < 1000 && !out->replan.has_plan; ++i) {
       out->s = sampler.next(&out->plan);
-      planner().replan(out->s.second, pavise::CurrentMotion{&out->plan.trajectory, nullptr}, out->s.elapsed,
-                       options_of(out->s), &out->replan);
+      planner().replan(out->s.second, pavise::CurrentMotion{&out->plan.trajectory, nullptr, out->plan.arm},
+                       out->s.elapsed, options_of(out->s), &out->replan);
     }
     return out;
   }();
@@ -65,20 +67,25 @@ const Accepted& first_accepted() {
 
 TEST(ReplanVerification, EveryAcceptedReplanIsCollisionFreeContinuousWithinLimitsAndBlocks) {
   const std::size_t n = pavise_test::cases(3000);
-  pavise_host::ReplanScenarioSampler sampler(planner(), pavise_test::seed());
+  // The full arc [-alpha, alpha]: on a two-arm table the left half is the left arm's.
+  pavise_host::ReplanScenarioOptions so;
+  so.throws.azimuth_max = -so.throws.azimuth_min;
+  pavise_host::ReplanScenarioSampler sampler(planner(), pavise_test::seed(), so);
   static pavise::Plan plan;
   static pavise::Replan replan, again;
   std::map<std::string, std::size_t> outcomes;
   std::size_t accepted = 0, verified = 0, samples = 0, chained = 0, chained_verified = 0;
+  std::size_t by_arm[2] = {0, 0};  // accepted replans of the right and the left arm
   double max_dq = 0.0, max_dv = 0.0, max_shift = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const pavise_host::ReplanScenario s = sampler.next(&plan);
     max_shift = std::fmax(max_shift, s.shift);
-    const pavise::CurrentMotion current{&plan.trajectory, nullptr};
+    const pavise::CurrentMotion current{&plan.trajectory, nullptr, plan.arm};
     planner().replan(s.second, current, s.elapsed, options_of(s), &replan);
     ++outcomes[pavise::status_name(replan.status)];
     if (!replan.has_plan) continue;
     ++accepted;
+    ++by_arm[replan.arm == pavise::Arm::kLeft ? 1 : 0];
     const pavise_host::VerifyResult r = pavise_host::verify_replan(world(), s.second, current, s.elapsed, replan);
     EXPECT_TRUE(r.ok) << "scenario " << i << ": " << r.failure;
     verified += r.ok;
@@ -90,7 +97,7 @@ TEST(ReplanVerification, EveryAcceptedReplanIsCollisionFreeContinuousWithinLimit
     pavise::ObjectState later = s.second;
     later.position = pavise_host::object_position(s.second, 0.02);
     later.velocity.z() -= pavise::kGravity * 0.02;
-    const pavise::CurrentMotion transition{nullptr, &replan.trajectory};
+    const pavise::CurrentMotion transition{nullptr, &replan.trajectory, replan.arm};
     const double into = 0.02 - replan.splice_time;  // the transition starts splice_time after the second estimate
     if (into < 0.0) continue;
     planner().replan(later, transition, into, pavise::ReplanOptions{}, &again);
@@ -107,8 +114,14 @@ TEST(ReplanVerification, EveryAcceptedReplanIsCollisionFreeContinuousWithinLimit
       max_dv, chained, chained_verified);
   std::printf("outcomes:");
   for (const auto& [name, count] : outcomes) std::printf(" %s %zu", name.c_str(), count);
-  std::printf("\n");
+  std::printf("\naccepted: right arm %zu, left arm %zu (table %s)\n", by_arm[0], by_arm[1],
+              pavise::default_table().name);
   EXPECT_EQ(verified, accepted);
+  // On a two-arm table both arms replan (and are verified).
+  if (pavise::table_serves_both_arms(pavise::default_table())) {
+    EXPECT_GT(by_arm[0], 0u);
+    EXPECT_GT(by_arm[1], 0u);
+  }
   EXPECT_GT(accepted, n / 2);  // the check is not vacuous: most scenarios get a replan
   EXPECT_GT(chained, 0u);
 }
@@ -116,7 +129,7 @@ TEST(ReplanVerification, EveryAcceptedReplanIsCollisionFreeContinuousWithinLimit
 TEST(ReplanVerification, FailsAVelocityJumpAtTheSplice) {
   const Accepted& a = first_accepted();
   ASSERT_TRUE(a.replan.has_plan);
-  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr};
+  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr, a.plan.arm};
   ASSERT_TRUE(pavise_host::verify_replan(world(), a.s.second, current, a.s.elapsed, a.replan).ok);
   ASSERT_GT(a.replan.start.velocity.cwiseAbs().maxCoeff(), 0.05);  // the arm was moving at the splice
   // The same goal from the splice position, but from rest: the velocity jumps at the splice.
@@ -135,7 +148,7 @@ TEST(ReplanVerification, FailsAVelocityJumpAtTheSplice) {
 TEST(ReplanVerification, FailsAPositionJumpAtTheSplice) {
   const Accepted& a = first_accepted();
   ASSERT_TRUE(a.replan.has_plan);
-  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr};
+  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr, a.plan.arm};
   // The transition as planned, but spliced 50 ms later on the current motion: it starts where the arm was earlier.
   const pavise_host::VerifyResult r =
       pavise_host::verify_replan(world(), a.s.second, current, a.s.elapsed + 0.05, a.replan);
@@ -147,7 +160,7 @@ TEST(ReplanVerification, FailsAPositionJumpAtTheSplice) {
 TEST(ReplanVerification, FailsATransitionThroughACollision) {
   const Accepted& a = first_accepted();
   ASSERT_TRUE(a.replan.has_plan);
-  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr};
+  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr, a.plan.arm};
   // A colliding configuration within the soft limits from a seeded search, made the transition's goal: the motion
   // from the splice state runs into it (continuous at the splice, within the limits).
   std::mt19937_64 rng(7);
@@ -184,7 +197,7 @@ TEST(ReplanVerification, FailsATransitionThroughACollision) {
 TEST(ReplanVerification, FailsAShieldOffTheNewObjectsPath) {
   const Accepted& a = first_accepted();
   ASSERT_TRUE(a.replan.has_plan);
-  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr};
+  const pavise::CurrentMotion current{&a.plan.trajectory, nullptr, a.plan.arm};
   pavise::ObjectState shifted = a.s.second;
   shifted.position.y() += 0.3;
   const pavise_host::VerifyResult r = pavise_host::verify_replan(world(), shifted, current, a.s.elapsed, a.replan);
@@ -197,7 +210,7 @@ TEST(ReplanVerification, AReplanWithoutATransitionFailsWithAReason) {
   const Accepted& a = first_accepted();
   pavise::Replan none;
   const pavise_host::VerifyResult r = pavise_host::verify_replan(
-      world(), a.s.second, pavise::CurrentMotion{&a.plan.trajectory, nullptr}, a.s.elapsed, none);
+      world(), a.s.second, pavise::CurrentMotion{&a.plan.trajectory, nullptr, a.plan.arm}, a.s.elapsed, none);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.failure.empty());
 }

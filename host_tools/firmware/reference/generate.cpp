@@ -19,6 +19,7 @@
 #include <optional>
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
+#include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 #include <pavise/table.hpp>
@@ -42,7 +43,9 @@ constexpr std::size_t kExtraGoalEvery = 4;  // every 4th extra goal state of the
 constexpr std::size_t kLongestChainStates = 160;
 constexpr std::size_t kIkConfigurations = 256;
 constexpr std::size_t kRandomWindowStates = 64;
-constexpr std::size_t kReplanThrows = 128;  // the first protocol throws, each replanned once during its motion
+constexpr std::size_t kReplanThrows = 128;    // the first protocol throws, each replanned once during its motion
+constexpr std::size_t kMirroredThrows = 64;   // mirror images of the first protocol throws: the left half
+constexpr std::size_t kMirroredReplans = 64;  // each of them replanned once during its motion
 // Blocker streams: the first protocol throws that land on the cap, seen by the default stereo camera (100 Hz, 20 ms
 // latency, default noise) from the throw's start (a detection range of 30 m: the whole flight, as in the closed-loop
 // evaluation of docs/blocker.md); the last kOutlierStreams with 5 % outliers (the gate's path).
@@ -195,6 +198,14 @@ Generated generate() {
   for (std::size_t i = 0; i < kFirstCandidateThrows; ++i) {
     g.throws.push_back(to_batch(protocol[i], pavise_fw::kOptFirstCandidate, ThrowKind::kProtocol));
   }
+  // The left half: the mirror images of the first protocol throws, planned with pavise's options (on a two-arm
+  // default table the left arm's plans and replans; on a one-arm table left_arm_unavailable).
+  const std::size_t mirrored_begin = g.throws.size();
+  for (std::size_t i = 0; i < kMirroredThrows; ++i) {
+    pavise::ObjectState m;
+    if (pavise::mirror_object(protocol[i], &m) != pavise::Status::kOk) std::exit(2);
+    g.throws.push_back(to_batch(m, 0, ThrowKind::kProtocol));
+  }
   // Extra goal states: the landings with the most candidates (window + extra states per orientation).
   std::vector<pavise::LatticeState> extra;
   for (std::uint32_t k = 0; k < t.extra_count; k += kExtraGoalEvery) {
@@ -264,6 +275,14 @@ Generated generate() {
   for (std::size_t i = 0; i < kReplanThrows; ++i) {
     BatchReplan r{};
     r.throw_index = static_cast<std::uint32_t>(i);
+    r.fraction = rng.u(0.0, 1.0);
+    r.latency = rng.u(0.0, 0.05);
+    for (double& v : r.velocity) v = rng.u(-0.3, 0.3);
+    g.replans.push_back(r);
+  }
+  for (std::size_t i = 0; i < kMirroredReplans; ++i) {  // the left arm's replans (the mirrored throws)
+    BatchReplan r{};
+    r.throw_index = static_cast<std::uint32_t>(mirrored_begin + i);
     r.fraction = rng.u(0.0, 1.0);
     r.latency = rng.u(0.0, 0.05);
     for (double& v : r.velocity) v = rng.u(-0.3, 0.3);

@@ -164,6 +164,11 @@ int run_track(const TrackOptions& o) {
           em.plan = *bm.motion.path;
         else if (bm.motion.transition != nullptr)
           em.transition = *bm.motion.transition;
+        em.arm = bm.motion.arm;
+        if (chain.motions.empty()) {
+          chain.arm = em.arm;
+          chain.home = planner.home(em.arm);
+        }
         chain.motions.push_back(em);
       }
       out = {{"line", lineno},

@@ -168,13 +168,20 @@ void sample(pavise_fw::Op op, std::uint32_t index, std::uint64_t ticks, std::uin
   // measure_end has just read the clock, measure_start read it before the call: the dual timer's count of the same
   // interval must agree with SysTick's (both count the 25 MHz clock; their reads are one instruction apart).
   const std::uint64_t dual = g_clock.dual - g_clock.dual_prev;
-  if (op == pavise_fw::Op::kTableIntegrity) {
-    // The start-up CRC reads the whole table (~1.6 MB): by design longer than SysTick's period. Its count is the
-    // dual timer's, the same 25 MHz clock in 32 bits (2.7 G instructions at shift 6).
+  if (op == pavise_fw::Op::kTableIntegrity || dual >= kSysTickMask) {
+    // The start-up CRC reads the whole table (~1.6 MB): by design longer than SysTick's period, and so can a replan
+    // on a two-arm table (a motion check near the resting arm: up to ~26 M instructions in the batch). Their count
+    // is the dual timer's, the same 25 MHz clock in 32 bits (2.7 G instructions at shift 6).
     ticks = dual;
   }
   const std::uint64_t diff = dual > ticks ? dual - ticks : ticks - dual;
-  if (diff > 4u) ++g_overruns;
+  if (diff > 4u) {
+    ++g_overruns;
+    pavise_fw::Line o;  // which call: its SysTick count is wrong, the dual timer's is not
+    o.text("clock_overrun ").text(pavise_fw::op_name(op)).text(" ").dec(index).text(" systick=").dec(ticks);
+    o.text(" dual=").dec(dual);
+    print(o.c_str());
+  }
   pavise_fw::Line t;
   t.text("count ").text(pavise_fw::op_name(op)).text(" ").dec(index).text(" ").dec(ticks).text(" ").dec(work);
   print(t.c_str());

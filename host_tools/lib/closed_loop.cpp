@@ -47,6 +47,7 @@ const char* policy_label(Policy p) {
 
 pavise::CurrentMotion ExecutedMotion::motion() const {
   pavise::CurrentMotion m;
+  m.arm = arm;
   if (is_plan)
     m.path = &plan;
   else
@@ -87,7 +88,8 @@ BlockScore score_block(const ExecutedChain& chain, const pavise::ObjectState& st
   auto side = [&](double t, double* radial) {
     pavise::TrajectorySample q;
     pavise::Pose disc;
-    if (chain.sample(t, &q) != pavise::Status::kOk || pavise::shield_pose(q.position, &disc) != pavise::Status::kOk) {
+    if (chain.sample(t, &q) != pavise::Status::kOk ||
+        pavise::shield_pose(chain.arm, q.position, &disc) != pavise::Status::kOk) {
       throw std::runtime_error("score_block: the executed chain cannot be sampled");
     }
     const pavise::Vec3 d = object_position(start, t) - disc.position;
@@ -184,6 +186,9 @@ bool plan_once(const pavise::Planner& planner, const pavise::ObjectState& object
   m.start = t0;
   m.is_plan = true;
   m.plan = plan->trajectory;
+  m.arm = plan->arm;
+  chain.arm = plan->arm;
+  chain.home = planner.home(plan->arm);
   chain.motions.push_back(m);
   return true;
 }
@@ -260,6 +265,11 @@ ClosedLoopThrow run_closed_loop_throw(const pavise::Planner& planner, const Coll
           em.transition = *bm.motion.transition;
         else
           throw std::runtime_error("the blocker changed its plan to no motion");
+        em.arm = bm.motion.arm;
+        if (chains[3].motions.empty()) {
+          chains[3].arm = em.arm;
+          chains[3].home = planner.home(em.arm);
+        }
         chains[3].motions.push_back(em);
       }
       if (o.record_estimates && u.landing.has_covariance) {

@@ -38,13 +38,16 @@ struct ExecutedMotion {
   bool is_plan = true;
   pavise::Trajectory plan{};
   pavise::RetimedTrajectory transition{};
-  pavise::CurrentMotion motion() const;  //!< points into this object
-  double duration() const;               //!< [s]
+  pavise::Arm arm = pavise::Arm::kRight;  //!< the arm that executes it (its joints are that arm's)
+  pavise::CurrentMotion motion() const;   //!< points into this object
+  double duration() const;                //!< [s]
 };
 
 //! The motion an arm executed: at `home` at rest until the first motion starts, then always the motion in force (the
 //! last one whose start <= t). A copy keeps working (pieces are values).
 struct ExecutedChain {
+  //! The arm that moves (the first motion's: a replan never switches arms) and its home.
+  pavise::Arm arm = pavise::Arm::kRight;
   pavise::JointVector home = pavise::JointVector::Zero();
   std::vector<ExecutedMotion> motions;
   //! The commanded state at absolute time t [s]; kInvalidInput for a non-finite t.

@@ -29,7 +29,17 @@ struct Fixture {
   pavise::Blocker blocker;
   pavise::BlockerUpdate update;
 };
+// The right arm only (the paper's setting): these tests are about the blocker's mechanics on the §IV protocol's
+// right half. With both arms (the default table serves both) an early, noisy estimate can start the left arm for a
+// right-half throw, and a replan never switches arms (Blocker.TwoArmsKeepTheArmTheyStartedWith).
 Fixture& fixture() {
+  static Fixture f;
+  pavise::PlanOptions o;
+  o.both_arms = false;
+  if (!f.planner.ready()) f.planner.setup(pavise::default_table(), o);
+  return f;
+}
+Fixture& two_arm_fixture() {
   static Fixture f;
   if (!f.planner.ready()) f.planner.setup(pavise::default_table());
   return f;
@@ -49,6 +59,8 @@ struct ThrowRun {
   double final_error = 1e9;  // [m] the current goal's landing vs the true landing
   double start_time = -1.0;  // [s] when the blocker started the arm
   bool work_within_bounds = true, continuous = true, heap_free = true;
+  pavise::Arm arm = pavise::Arm::kRight;  // the arm of the motion in force
+  bool switched_arms = false;             // a motion of another arm replaced the first one
 };
 
 // Feeds one throw to the blocker from first detection until the object reaches the cap.
@@ -89,6 +101,10 @@ ThrowRun run_throw(Fixture& f, const pavise::ObjectState& o, double t_kick, cons
     const pavise::BlockerWork& w = u.work;
     if (w.filter_updates > 1 || w.landing_calls > pavise::kLandingCallsPerEstimate || w.plans + w.replans > 1)
       run.work_within_bounds = false;
+    if (u.plan_changed && f.blocker.current().motion.arm != run.arm) {
+      if (run.starts > 0 || u.action != pavise::BlockerAction::kStarted) run.switched_arms = true;
+      run.arm = f.blocker.current().motion.arm;
+    }
     if (u.action == pavise::BlockerAction::kStarted) {
       ++run.starts;
       run.start_time = now;
@@ -159,6 +175,33 @@ TEST(Blocker, StartsOnceAndEndsOnTheTrueLandingOfNoisyThrows) {
       runs, started, on_disc, most_replans);
   EXPECT_EQ(started, runs);
   EXPECT_GE(on_disc, runs * 95 / 100);
+}
+
+TEST(Blocker, TwoArmsKeepTheArmTheyStartedWith) {
+  // On a two-arm table the blocker starts the arm of the first good estimate's plan and replans only that arm (the
+  // table's world rests the other arm at its home). The §IV throws all land on the right half: a start on the left
+  // arm (a noisy early estimate across the middle) cannot follow them; a start on the right arm does as with one arm.
+  Fixture& f = two_arm_fixture();
+  if (!pavise::table_serves_both_arms(pavise::default_table())) GTEST_SKIP() << "the default table has one arm";
+  ASSERT_EQ(f.blocker.setup(&f.planner), Status::kOk);
+  pavise_test::ThrowRng rng{pavise_test::seed() ^ 0xB10CCull};
+  const std::size_t n = pavise_test::cases(40);
+  std::size_t runs = 0, started[2] = {0, 0}, on_disc[2] = {0, 0};
+  for (std::size_t i = 0; i < 20 * n && runs < n; ++i) {
+    const pavise::ObjectState o = rng.next_throw();
+    if (f.planner.plan(o, &f.oracle) != Status::kOk) continue;
+    ++runs;
+    const ThrowRun r = run_throw(f, o, 0.0, pavise::Vec3::Zero(), 1.0, rng);
+    EXPECT_FALSE(r.switched_arms);
+    EXPECT_TRUE(r.continuous);
+    if (r.starts == 0) continue;
+    const int a = r.arm == pavise::Arm::kLeft ? 1 : 0;
+    ++started[a];
+    if (r.final_error <= pavise::robot::kShieldRadius) ++on_disc[a];
+  }
+  std::printf("two arms: %zu right-half throws; started right %zu (%zu end on the disc), left %zu (%zu)\n", runs,
+              started[0], on_disc[0], started[1], on_disc[1]);
+  EXPECT_GE(on_disc[0], started[0] * 95 / 100);
 }
 
 TEST(Blocker, ExactMeasurementsNeverReplan) {

@@ -2,7 +2,8 @@
 // KDL's numeric IK (ChainIkSolverPos_NR_JL) for the shield pose, the way the TRAC-IK authors ran it: one Newton
 // iteration per call, restarted from its own result until it converges to the full 6-D pose at `eps` or the
 // timeout passes (thread CPU time). The baseline the analytic IK is compared with (bench_ik, pavise simulate).
-// Host only.
+// Host only. Not thread safe: the FK and velocity solvers it shares between calls keep state (and KDL's joints
+// cache their last pose), so use one KdlIk per thread; KdlShieldFk below copies per call and is thread safe.
 #include <memory>
 #include <pavise/types.hpp>
 
@@ -28,6 +29,24 @@ class KdlIk {
   //! The seed TRAC-IK's benchmark uses: the middle of the soft limits.
   static pavise::JointVector mid_limits();
   //! Shield pose in base_footprint by KDL's own forward kinematics (the independent reference).
+  pavise::Pose forward(const pavise::JointVector& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+//! The shield pose of one arm by KDL's forward kinematics on the URDF's own chain: torso_lift_link -> shield_link
+//! (right) or -> l_shield_link (left, the URDF's l_* joints and origins; nothing of the runtime's mirror map). The
+//! independent FK of the generator's direct left-arm patch (docs/tables.md, "The left patch"). Thread safe.
+class KdlShieldFk {
+ public:
+  //! Throws std::runtime_error if the URDF cannot be parsed or the chain does not have exactly 7 movable joints.
+  explicit KdlShieldFk(bool left_arm);
+  ~KdlShieldFk();
+  KdlShieldFk(const KdlShieldFk&) = delete;
+  KdlShieldFk& operator=(const KdlShieldFk&) = delete;
+  //! Shield pose in base_footprint at joints q (the arm's own joint values, URDF order) [m].
   pavise::Pose forward(const pavise::JointVector& q) const;
 
  private:

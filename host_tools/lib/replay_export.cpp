@@ -339,13 +339,14 @@ json closed_loop_throw_json(const pavise::Table& table, const ClosedLoopThrow& r
   j["margin"] = moved ? json(rounded(r.arrival - execution)) : json(nullptr);
   j["plan_us"] = nullptr;
   j["dt"] = dt;
-  // The blocker's executed chain is the right arm's.
-  j["arm_side"] = pavise::arm_name(pavise::Arm::kRight);
-  j["resting_arm"] = resting_arm_json(table, pavise::Arm::kRight);
+  // The blocker's executed chain is one arm's (a replan never switches arms).
+  j["arm_side"] = pavise::arm_name(chain.arm);
+  j["resting_arm"] = resting_arm_json(table, chain.arm);
 
   auto shield_at = [&](double t, pavise::JointVector* q, pavise::ArmPoses* poses) {
     pavise::TrajectorySample s;
-    if (chain.sample(t, &s) != pavise::Status::kOk || pavise::arm_poses(s.position, poses) != pavise::Status::kOk)
+    if (chain.sample(t, &s) != pavise::Status::kOk ||
+        pavise::arm_poses(chain.arm, s.position, poses) != pavise::Status::kOk)
       throw std::runtime_error("replay: the executed chain cannot be sampled");
     if (q != nullptr) *q = s.position;
   };
@@ -364,7 +365,7 @@ json closed_loop_throw_json(const pavise::Table& table, const ClosedLoopThrow& r
     pavise::TrajectorySample end;
     pavise::ArmPoses poses;
     if (pavise::sample(m.motion(), m.duration(), &end) != pavise::Status::kOk ||
-        pavise::arm_poses(end.position, &poses) != pavise::Status::kOk)
+        pavise::arm_poses(m.arm, end.position, &poses) != pavise::Status::kOk)
       throw std::runtime_error("replay: an executed motion cannot be sampled");
     motions.push_back({{"start", rounded(m.start)},
                        {"kind", m.is_plan ? "plan" : "transition"},

@@ -1,7 +1,8 @@
 // Runtime motion check (motion_check.hpp): the generated elements of gen/pr2_motion_model.hpp posed by the runtime
 // FK, each checked pair through three stages of increasing cost and exactness: bounding spheres, enclosing capsules
 // (segment distance), then GJK on the exact cores (point, cylinder, box) whose lower bound proves separation. Only
-// + - * / and sqrt decide anything here, so the answers are the same bits on every IEEE-754 target.
+// + - * / and sqrt decide anything here, so the answers are the same bits on every IEEE-754 target. The world
+// (MotionWorld: the tucked arm, or the other arm at rest; the robot or its mirror image) is posed once per check.
 #include <cmath>
 #include <cstddef>
 #include <pavise/kinematics.hpp>

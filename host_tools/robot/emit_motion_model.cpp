@@ -2,7 +2,8 @@
 // checked pair: the primitive itself as the core (box, cylinder, or the centre of a sphere), inflated by the margin
 // when it moves, plus an enclosing capsule and a bounding sphere for the cheap early tests. The pairs are exactly the
 // collision world's checked primitive pairs (its allowed-collision list removed), so the runtime checks what the
-// tables were verified against.
+// tables were verified against. The two-arm world (the other arm at rest with its shield) adds the other arm's
+// elements, its pairs and, per element, where it lies in the mirror frame (docs/collision.md, "The two-arm world").
 #include "emit_motion_model.hpp"
 
 #include <algorithm>

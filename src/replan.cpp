@@ -9,7 +9,8 @@
 // more IK calls, deterministic, so the same joints), which keeps ~3 KiB of goal joints off the stack.
 //
 // Either arm: a left-arm replan is the right arm's on the mirror image (object, start state) in the table's frame,
-// with the left arm's limits, mirrored back; the moving arm is the one replanned (no switch of arms mid-motion).
+// with the left arm's limits, mirrored back; the moving arm is the one replanned (no switch of arms mid-motion). Its
+// motion check runs in that mirror frame on the mirror image of the true geometry (MotionWorld::mirrored).
 #include <cmath>
 #include <pavise/mirror.hpp>
 #include <pavise/planner.hpp>
@@ -128,6 +129,23 @@ Status splice_state(const ArmState& in, const JointLimits& limits, bool sampled,
 
 }  // namespace
 
+Status replan_motion_world(const Table& table, Arm arm, MotionWorld* out) noexcept {
+  if (out == nullptr || (arm != Arm::kRight && arm != Arm::kLeft)) return Status::kInvalidInput;
+  *out = MotionWorld{};
+  // The left arm tucked (the right arm moves), or the other arm at rest at other_arm_joints with its shield. A left
+  // replan runs in the mirror frame, where the resting right arm's image is the model's left arm at the home's mirror
+  // (other_arm_joints again) and the check tests the images of the true primitives.
+  if (table.other_arm == OtherArm::kTucked) {
+    if (arm == Arm::kLeft) return Status::kLeftArmUnavailable;
+    return Status::kOk;
+  }
+  if (table.other_arm != OtherArm::kMirroredHome) return Status::kMotionModelMismatch;
+  out->other_arm_tucked = false;
+  out->mirrored = arm == Arm::kLeft;
+  for (int j = 0; j < kArmJoints; ++j) out->other_arm_joints(j) = table.other_arm_joints[j];  // bounded: kArmJoints
+  return Status::kOk;
+}
+
 Status sample(const CurrentMotion& motion, double t, TrajectorySample* out) noexcept {
   if (out == nullptr) return Status::kInvalidInput;
   *out = TrajectorySample{};
@@ -184,8 +202,10 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
   r.landing = predict_landing(object, goal_.cap.params.surface);
   if (r.landing.status != Status::kOk) return r.status = r.landing.status;
   if (arm == Arm::kLeft && !two_arms_) return r.status = Status::kLeftArmUnavailable;
-  // The motion check's geometry is the tucked-arm world; a transition in any other world cannot be proven free.
-  if (table_->other_arm != OtherArm::kTucked) return r.status = Status::kMotionModelMismatch;
+  // The motion check's world is the table's (any other world cannot be proven free).
+  MotionWorld world;
+  const Status ws = replan_motion_world(*table_, arm, &world);
+  if (ws != Status::kOk) return r.status = ws;
   r.arm = arm;
   r.arrival_time = r.landing.time;
   r.start = start;
@@ -221,8 +241,8 @@ Status Planner::replan(const ObjectState& object, const ArmState& start_in, cons
       continue;
     }
     ++r.work.motion_checks;
-    const Status checked =
-        check_motion(sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed, options.motion, &r.check);
+    const Status checked = check_motion(world, sampler, &r.trajectory, r.trajectory.duration, r.trajectory.peak_speed,
+                                        options.motion, &r.check);
     r.work.motion.samples += r.check.work.samples;
     r.work.motion.pair_tests += r.check.work.pair_tests;
     r.work.motion.capsule_tests += r.check.work.capsule_tests;

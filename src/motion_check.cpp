@@ -634,26 +634,27 @@ Status run_pairs(const WorldPoses& w, const JointVector& q, double cap, const Pa
   // A first guess of the step, only to stop GJK early in the loop below (refine_step computes the real one).
   double best_step = motion != nullptr ? motion->min_far_window : __builtin_inf();
   // 1. Bounding spheres more than `cap` apart: nothing more to learn from the pair (in motion, it allows its far
-  // window). The others go to a short list, in pair order. Flat passes without branches.
-  double d2[kPairs];                   // squared centre distances
+  // window). The others go to a short list, in pair order (the pairs are sorted by moving element). One pass without
+  // branches: the list index advances by the test's outcome.
+  int near[kPairs];
+  int n_near = 0;
   for (int a = 0; a < kMoving; ++a) {  // bounded: mm::kMovingElementCount
     const double cx = moving[a].centre.x(), cy = moving[a].centre.y(), cz = moving[a].centre.z();
-    for (int k = t.first[a]; k < t.first_static[a]; ++k)  // bounded: kMotionPairs in all
-      d2[k] = detail::squared_norm3(moving[a].centre - moving[t.b[k]].centre);
     const int k0 = t.first_static[a], k1 = t.first[a + 1];
+    for (int k = t.first[a]; k < k0; ++k) {  // bounded: kMotionPairs in all
+      const double d2 = detail::squared_norm3(moving[a].centre - moving[t.b[k]].centre);
+      const double r = t.reach[k] + extra;
+      near[n_near] = k;
+      n_near += !(d2 > r * r);
+    }
     for (int k = k0; k < k1; ++k) {  // bounded: kMotionPairs in all
       const double* b = w.statics[t.slot[k]].centre;
       const double dx = cx - b[0], dy = cy - b[1], dz = cz - b[2];
-      d2[k] = dx * dx + dy * dy + dz * dz;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double r = t.reach[k] + extra;
+      near[n_near] = k;
+      n_near += !(d2 > r * r);
     }
-  }
-  int near[kPairs];
-  int n_near = 0;
-  for (int k = 0; k < t.count; ++k) {  // bounded: kMotionPairs
-    const double r = t.reach[k] + extra;
-    const bool is_near = !(d2[k] > r * r);
-    near[n_near] = k;
-    n_near += is_near;
   }
   // Per pair, in motion: the proven clearance and how it was obtained (0 bounding spheres, 1 capsules, 2 GJK).
   double pc[kPairs];

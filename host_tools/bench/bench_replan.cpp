@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   all.reserve(n * rounds);
   std::map<std::string, std::size_t> outcomes;
   pavise::ReplanWork most;  // the largest value of each counter over all calls
-  double sum_samples = 0.0, sum_checks = 0.0, sum_pairs = 0.0, sum_exact = 0.0;
+  double sum_samples = 0.0, sum_checks = 0.0, sum_pairs = 0.0, sum_exact = 0.0, sum_pair_tests = 0.0;
   std::size_t limit_rejections = 0, collision_rejections = 0, budget_rejections = 0;
   std::size_t by_checks[pavise::kMaxReplanChecks + 1] = {};
   double worst_us = 0.0;
@@ -159,6 +159,7 @@ int main(int argc, char** argv) {
     most.collision_rejections = std::max(most.collision_rejections, w.collision_rejections);
     most.motion.samples = std::max(most.motion.samples, w.motion.samples);
     most.motion.pair_tests = std::max(most.motion.pair_tests, w.motion.pair_tests);
+    sum_pair_tests += w.motion.pair_tests;
     most.motion.capsule_tests = std::max(most.motion.capsule_tests, w.motion.capsule_tests);
     most.motion.exact_tests = std::max(most.motion.exact_tests, w.motion.exact_tests);
     most.motion.gjk_iterations = std::max(most.motion.gjk_iterations, w.motion.gjk_iterations);
@@ -177,8 +178,9 @@ int main(int argc, char** argv) {
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "  that check per sample", d.p50, d.p99, d.max, d.mean);
   std::printf("slowest call: scenario %zu\n", worst_index);
   const double calls = static_cast<double>(all.size());
-  std::printf("mean work per call: motion checks %.2f, samples %.1f, capsule tests %.1f, exact tests %.1f\n",
-              sum_checks / calls, sum_samples / calls, sum_pairs / calls, sum_exact / calls);
+  std::printf(
+      "mean work per call: motion checks %.2f, samples %.1f, pair tests %.1f, capsule tests %.1f, exact tests %.1f\n",
+      sum_checks / calls, sum_samples / calls, sum_pair_tests / calls, sum_pairs / calls, sum_exact / calls);
   std::printf("transitions refused: %zu beyond the joint limits, %zu by the motion check, %zu over its sample budget\n",
               limit_rejections, collision_rejections, budget_rejections);
   std::printf("calls by motion checks:");

@@ -17,19 +17,20 @@
 //            landing {t, p, v, on_cap, angle}, arrival_time, execution_time, margin, in_time, plan_us,
 //            goal {p, normal, joints}, arm_side "right"|"left" (the arm that moves: the plan's; "right" without a
 //            plan), resting_arm (the other arm: the left arm as the table's world holds it, or, for a left plan, the
-//            right arm at the table's home), dt, object [[x,y,z] at t = k dt, k = 0 .. until max(arrival, execution) + 0.3],
-//            arm [[27 numbers: the moving arm's 9 frame origins] at t = k dt over [0, execution_time], last sample at
-//            execution_time], shield [[centre x,y,z, normal x,y,z] per arm sample]}]
+//            right arm at the table's home), dt, object [[x,y,z] at t = k dt, k = 0 .. until max(arrival, execution) +
+//            0.3], arm [[27 numbers: the moving arm's 9 frame origins] at t = k dt over [0, execution_time], last
+//            sample at execution_time], shield [[centre x,y,z, normal x,y,z] per arm sample]}]
 //
 // Closed-loop throws (`pavise simulate --perception stereo --export FILE`: the Blocker's executed chain) are the
 // same throw objects with perception "stereo", policy "blocker", and: landing = the TRUE landing; arrival_time = the
 // true arrival; execution_time = when the executed chain has the shield at its last goal at rest (null: never
 // moved); arm_side "right" (the blocker's chain is the right arm's); goal = that last goal; status/message = the
-// first plan's; plan_us null; object = the true path; arm, shield and joints ([[7 joints]]) sampled from the executed chain (home at rest before its first motion) every dt over
-// [0, execution_time]; blocked, crossing_distance, detection_time; motions [{start, kind "plan"|"transition", goal
-// {p, normal}}] (the shield pose at each motion's end); replans [{k (1-based), t}] (the updates that replanned);
-// estimates [{t (the update), p (predicted landing point), std (larger tangent-plane std), sigma (sqrt trace of the
-// point covariance), axes [6: the two 1-sigma semi-axes of the tangent-plane ellipse], time, time_std}].
+// first plan's; plan_us null; object = the true path; arm, shield and joints ([[7 joints]]) sampled from the executed
+// chain (home at rest before its first motion) every dt over [0, execution_time]; blocked, crossing_distance,
+// detection_time; motions [{start, kind "plan"|"transition", goal {p, normal}}] (the shield pose at each motion's end);
+// replans [{k (1-based), t}] (the updates that replanned); estimates [{t (the update), p (predicted landing point), std
+// (larger tangent-plane std), sigma (sqrt trace of the point covariance), axes [6: the two 1-sigma semi-axes of the
+// tangent-plane ellipse], time, time_std}].
 #include <pavise/planner.hpp>
 #include <pavise/table.hpp>
 

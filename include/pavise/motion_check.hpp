@@ -4,8 +4,8 @@
 //! wrist, gripper, shield disc) against the rest of the robot as the tables' collision world models it, for one
 //! configuration and continuously along a timed trajectory. The world (MotionWorld) holds the left arm tucked, or
 //! the other arm at rest at given joints with its shield; the moving arm is the right one, or the left one checked
-//! in the mirror frame on the exact images of the true primitives. "Free" here implies free in the tables' world (the FCL
-//! primitives of the URDF, the same allowed-collision list); "in collision" may be a false alarm within the margin.
+//! in the mirror frame on the exact images of the true primitives. "Free" here implies free in the tables' world (the
+//! FCL primitives of the URDF, the same allowed-collision list); "in collision" may be a false alarm within the margin.
 //! The geometry is generated from the URDF into gen/pr2_motion_model.hpp (docs/collision.md, "Runtime motion
 //! check"). Heap-free; every loop bounded by a named constant; bad input gets kInvalidInput.
 

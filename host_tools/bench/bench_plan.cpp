@@ -1,6 +1,8 @@
 // Planning latency of plan_block on the default table: p50 / p99 / max over seeded §IV throws, the paper's
-// first-candidate choice side by side with pavise's earliest-arrival choice on the same throws, in one run.
-// Usage: bench_plan [--throws N] [--seed S] [--table NAME] (each also as --flag=VALUE)
+// first-candidate choice side by side with pavise's earliest-arrival choice on the same throws, in one run, with the
+// planner's default options (both arms where the table serves them). --arc full draws the throws' start azimuth on
+// the whole arc [-alpha, alpha] (landings on both halves of the cap) instead of the paper's right half.
+// Usage: bench_plan [--throws N] [--seed S] [--table NAME] [--arc right|full] (each also as --flag=VALUE)
 #include <pavise/planner.hpp>
 #include <pavise/tables.hpp>
 
@@ -19,6 +21,7 @@ int main(int argc, char** argv) {
   std::size_t n = 20000;
   std::uint64_t seed = 1;
   std::string table_name;
+  bool full_arc = false;
   for (int i = 1; i < argc; ++i) {
     std::string v;
     if (pavise_bench::flag_value(argc, argv, i, "--throws", &v)) {
@@ -27,8 +30,12 @@ int main(int argc, char** argv) {
       seed = pavise_bench::parse_count(argv[0], "--seed", v);
     } else if (pavise_bench::flag_value(argc, argv, i, "--table", &v)) {
       table_name = v;
+    } else if (pavise_bench::flag_value(argc, argv, i, "--arc", &v) && (v == "right" || v == "full")) {
+      full_arc = v == "full";
     } else {
-      std::fprintf(stderr, "%s: unknown argument '%s' (usage: bench_plan [--throws N] [--seed S] [--table NAME])\n",
+      std::fprintf(stderr,
+                   "%s: unknown argument '%s' (usage: bench_plan [--throws N] [--seed S] [--table NAME] [--arc "
+                   "right|full])\n",
                    argv[0], argv[i]);
       return 2;
     }
@@ -42,13 +49,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: no table named '%s'\n", argv[0], table_name.c_str());
     return 2;
   }
-  pavise_host::ThrowSampler sampler(seed);
+  pavise_host::ThrowDistribution dist;
+  if (full_arc) dist.azimuth_max = -dist.azimuth_min;  // [-alpha, alpha]
+  pavise_host::ThrowSampler sampler(seed, dist);
   const std::vector<pavise_host::Throw> throws = sampler.take(n);
   static pavise::Plan plan;
   pavise::PlanOptions earliest, first;
   first.choice = pavise::Choice::kFirstCandidate;
   std::vector<double> ta, tb, ta_planned;
-  std::size_t planned = 0;
+  std::size_t planned = 0, left = 0;
   // A real-time host prefaults what the planner reads (as firmware has it in flash): touch every page of the
   // table once, so first-touch page faults are not counted as planning time. Then warm up caches and branch
   // predictors on the same inputs, and interleave the two choices per throw so both see the same machine state.
@@ -67,6 +76,7 @@ int main(int argc, char** argv) {
     pavise::plan_block(*t, th.start, earliest, &plan);
     auto t1 = std::chrono::steady_clock::now();
     const bool ok = plan.has_plan;
+    left += ok && plan.arm == pavise::Arm::kLeft;
     pavise::plan_block(*t, th.start, first, &plan);
     auto t2 = std::chrono::steady_clock::now();
     ta.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -78,8 +88,8 @@ int main(int argc, char** argv) {
   }
   const pavise_bench::LatencyStats a = pavise_bench::summarise(ta), b = pavise_bench::summarise(tb),
                                    c = pavise_bench::summarise(ta_planned);
-  std::printf("table %s, %zu throws of the §IV protocol (seed %llu), %zu with a plan\n", t->name, n,
-              static_cast<unsigned long long>(seed), planned);
+  std::printf("table %s, %zu throws of the §IV protocol (seed %llu, %s arc), %zu with a plan, %zu by the left arm\n",
+              t->name, n, static_cast<unsigned long long>(seed), full_arc ? "full" : "right-half", planned, left);
   std::printf("%-34s %10s %10s %10s %10s\n", "plan_block latency [us]", "p50", "p99", "max", "mean");
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival (pavise), all", a.p50, a.p99, a.max, a.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival, throws planned", c.p50, c.p99, c.max, c.mean);

@@ -27,6 +27,8 @@ Status validate(const BlockerOptions& o) noexcept {
   if (!finite_in(o.replan_sigma, 0.0, 10.0)) return Status::kInvalidInput;
   if (!finite_in(o.stop_before_arrival, 0.0, 1.0)) return Status::kInvalidInput;
   if (!(o.start_time_std > 0.0 && o.start_time_std <= 10.0)) return Status::kInvalidInput;
+  if (!finite_in(o.side_sigma, 0.0, 10.0)) return Status::kInvalidInput;
+  if (!finite_in(o.side_slack, -3.0, 1.0)) return Status::kInvalidInput;
   return Status::kOk;
 }
 
@@ -116,6 +118,19 @@ Status Blocker::start(const LandingEstimate& l, double now, BlockerUpdate& out) 
     out.action = BlockerAction::kPlanFailed;
     return Status::kOk;
   }
+  if (planner_->two_arms()) {
+    // A replan never switches arms: while the estimate cannot tell which half the object lands on, an arm started
+    // now may be the wrong one for good. Wait for a better estimate as long as the plan still leaves slack.
+    // Once the spread is within half the disc radius the planner's arm choice is made on an estimate good enough to
+    // block with (a 2-sigma error still hits the disc): a landing next to the middle must not wait for ever.
+    const bool side_unclear =
+        std::fabs(l.point.y()) < options_.side_sigma * out.side_std && out.side_std > 0.5 * robot::kShieldRadius;
+    const bool slack = t0 + plan_.execution_time + options_.side_slack < l.time;
+    if (side_unclear && slack) {
+      out.action = BlockerAction::kDeferred;
+      return Status::kOk;
+    }
+  }
   plan_start_ = t0;
   previous_ = Motion::kNone;
   current_ = Motion::kPlan;
@@ -192,6 +207,7 @@ Status Blocker::update(const Measurement& m, double now, BlockerUpdate* out_ptr)
   const double to_arrival = l.time - now;
   if (phase_ == BlockerPhase::kWaiting) {
     // The first estimate good enough to move on starts the arm; a poorer one waits for the next measurement.
+    out.side_std = std_along(l, Vec3::UnitY());
     if (l.time_std <= options_.start_time_std && to_arrival > 0.0) start(l, now, out);
   } else {
     // Not sticky: a poor estimate can put the arrival too early for a moment, and a later, better one must still be

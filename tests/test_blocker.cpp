@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <pavise/pavise.hpp>
 #include <pavise/tables.hpp>
+#include <vector>
 
 #include "alloc_trap.hpp"
 #include "cases.hpp"
@@ -55,7 +56,7 @@ pavise::ObjectState truth(const pavise::ObjectState& o, double t, double t_kick,
 }
 
 struct ThrowRun {
-  int updates = 0, starts = 0, replans = 0, failed = 0;
+  int updates = 0, starts = 0, replans = 0, failed = 0, deferred = 0;
   double final_error = 1e9;  // [m] the current goal's landing vs the true landing
   double start_time = -1.0;  // [s] when the blocker started the arm
   bool work_within_bounds = true, continuous = true, heap_free = true;
@@ -111,6 +112,7 @@ ThrowRun run_throw(Fixture& f, const pavise::ObjectState& o, double t_kick, cons
       goal_landing = u.landing.point;
     }
     if (u.action == pavise::BlockerAction::kPlanFailed) ++run.failed;
+    if (u.action == pavise::BlockerAction::kDeferred) ++run.deferred;
     if (u.action == pavise::BlockerAction::kReplanned) {
       ++run.replans;
       goal_landing = u.landing.point;
@@ -140,6 +142,20 @@ TEST(Blocker, SetupRefusesAPlannerNotReadyAndBadOptions) {
   o = pavise::BlockerOptions{};
   o.reaction_latency = std::nan("");
   EXPECT_EQ(b.setup(&f.planner, o), Status::kInvalidInput);
+  for (double bad : {-0.1, 10.5, std::nan("")}) {
+    o = pavise::BlockerOptions{};
+    o.side_sigma = bad;
+    EXPECT_EQ(b.setup(&f.planner, o), Status::kInvalidInput) << bad;
+  }
+  for (double bad : {-3.01, 1.5, std::nan("")}) {
+    o = pavise::BlockerOptions{};
+    o.side_slack = bad;
+    EXPECT_EQ(b.setup(&f.planner, o), Status::kInvalidInput) << bad;
+  }
+  o = pavise::BlockerOptions{};
+  o.side_sigma = 0.0;  // never defers
+  o.side_slack = 1.0;
+  EXPECT_EQ(b.setup(&f.planner, o), Status::kOk);
   o = pavise::BlockerOptions{};
   o.filter.gate_threshold = 0.0;
   EXPECT_EQ(b.setup(&f.planner, o), Status::kInvalidInput);
@@ -178,30 +194,239 @@ TEST(Blocker, StartsOnceAndEndsOnTheTrueLandingOfNoisyThrows) {
 }
 
 TEST(Blocker, TwoArmsKeepTheArmTheyStartedWith) {
-  // On a two-arm table the blocker starts the arm of the first good estimate's plan and replans only that arm (the
-  // table's world rests the other arm at its home). The §IV throws all land on the right half: a start on the left
-  // arm (a noisy early estimate across the middle) cannot follow them; a start on the right arm does as with one arm.
+  // On a two-arm table the blocker starts the arm of a good estimate's plan and replans only that arm (the table's
+  // world rests the other arm at its home). The §IV throws all land on the right half: a start on the left arm (a
+  // noisy early estimate across the middle) cannot follow them; a start on the right arm does as with one arm.
+  // Each throw runs twice on the same noise draws: never deferring (side_sigma = 0, the rule before side_sigma) and
+  // with the default options (a start whose side the estimate cannot tell waits while there is slack).
   Fixture& f = two_arm_fixture();
   if (!pavise::table_serves_both_arms(pavise::default_table())) GTEST_SKIP() << "the default table has one arm";
-  ASSERT_EQ(f.blocker.setup(&f.planner), Status::kOk);
+  pavise::BlockerOptions never;
+  never.side_sigma = 0.0;
   pavise_test::ThrowRng rng{pavise_test::seed() ^ 0xB10CCull};
   const std::size_t n = pavise_test::cases(40);
-  std::size_t runs = 0, started[2] = {0, 0}, on_disc[2] = {0, 0};
+  std::size_t runs = 0, started[2][2] = {}, on_disc[2][2] = {}, deferred_throws = 0;
   for (std::size_t i = 0; i < 20 * n && runs < n; ++i) {
     const pavise::ObjectState o = rng.next_throw();
     if (f.planner.plan(o, &f.oracle) != Status::kOk) continue;
     ++runs;
-    const ThrowRun r = run_throw(f, o, 0.0, pavise::Vec3::Zero(), 1.0, rng);
-    EXPECT_FALSE(r.switched_arms);
-    EXPECT_TRUE(r.continuous);
-    if (r.starts == 0) continue;
-    const int a = r.arm == pavise::Arm::kLeft ? 1 : 0;
-    ++started[a];
-    if (r.final_error <= pavise::robot::kShieldRadius) ++on_disc[a];
+    const pavise_test::ThrowRng draws = rng;
+    for (int rule = 0; rule < 2; ++rule) {
+      ASSERT_EQ(f.blocker.setup(&f.planner, rule == 0 ? never : pavise::BlockerOptions{}), Status::kOk);
+      pavise_test::ThrowRng noise = draws;
+      const ThrowRun r = run_throw(f, o, 0.0, pavise::Vec3::Zero(), 1.0, rule == 0 ? rng : noise);
+      EXPECT_FALSE(r.switched_arms);
+      EXPECT_TRUE(r.continuous);
+      EXPECT_TRUE(r.work_within_bounds);
+      EXPECT_LE(r.starts, 1);
+      if (rule == 0) {
+        EXPECT_EQ(r.deferred, 0);
+      }
+      if (rule == 1 && r.deferred > 0) ++deferred_throws;
+      if (r.starts == 0) continue;
+      const int a = r.arm == pavise::Arm::kLeft ? 1 : 0;
+      ++started[rule][a];
+      if (r.final_error <= pavise::robot::kShieldRadius) ++on_disc[rule][a];
+    }
   }
-  std::printf("two arms: %zu right-half throws; started right %zu (%zu end on the disc), left %zu (%zu)\n", runs,
-              started[0], on_disc[0], started[1], on_disc[1]);
-  EXPECT_GE(on_disc[0], started[0] * 95 / 100);
+  for (int rule = 0; rule < 2; ++rule)
+    std::printf("two arms, %s: %zu right-half throws; started right %zu (%zu end on the disc), left %zu (%zu)\n",
+                rule == 0 ? "never deferring" : "default side_sigma", runs, started[rule][0], on_disc[rule][0],
+                started[rule][1], on_disc[rule][1]);
+  std::printf("two arms: %zu throws deferred their start at least once\n", deferred_throws);
+  for (int rule = 0; rule < 2; ++rule) EXPECT_GE(on_disc[rule][0], started[rule][0] * 95 / 100);
+  // Deferring on an untrusted side starts the wrong (left) arm less often and ends on the disc more often.
+  EXPECT_LT(started[1][1], started[0][1]);
+  EXPECT_GT(on_disc[1][0] + on_disc[1][1], on_disc[0][0] + on_disc[0][1]);
+}
+
+// A §IV-style throw aimed straight at the robot from azimuth `az` [rad] (the law of ThrowRng::next_throw, fixed
+// draws): it lands at y = rho sin(az) (y = 0 for az = 0, where the arms' halves meet).
+pavise::ObjectState throw_from(double az, double speed, double h, double pitch) {
+  const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+  const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+  const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+  const double rho = -b + std::sqrt(b * b - c);
+  const double T = (8.0 - rho) / speed, g = pavise::kGravity;
+  const double vz0 = speed * std::tan(pitch) + g * T;
+  pavise::ObjectState o;
+  o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+  o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+  return o;
+}
+
+// [m] first detection of the side tests: farther than kDetectionRange, so that a plan at the first good estimate can
+// have slack (the stated covariance, 2 mm + 11.7 cm at 12 m, still makes the early estimates uncertain).
+constexpr double kSideRange = 12.0;
+
+// The first throw from azimuth `az` on a small grid of speeds, heights and pitches that the planner blocks in time
+// from its state at first detection with 0.4 s to spare (so that waiting has slack to spend).
+pavise::ObjectState blockable_throw(const pavise::Planner& planner, double az) {
+  for (double speed : {3.0, 3.5, 4.0, 5.0}) {       // bounded: 4 speeds
+    for (double h : {1.0, 0.8, 1.2, 0.6, 1.4}) {    // bounded: 5 heights
+      for (double pitch : {0.0, 0.2, -0.2, 0.4}) {  // bounded: 4 pitches
+        const pavise::ObjectState o = throw_from(az, speed, h, pitch);
+        double t = 0.0;
+        while ((pavise_test::advance(o, t).position - kCamera).norm() > kSideRange) t += 1.0 / kRate;
+        pavise::Plan p;
+        const Status ps = planner.plan(pavise_test::advance(o, t), &p);
+        if (ps == Status::kOk && p.margin > 0.4) return o;
+      }
+    }
+  }
+  ADD_FAILURE() << "no blockable throw from azimuth " << az;
+  return throw_from(az, 4.0, 1.0, 0.0);
+}
+
+// [rad] an azimuth whose throws land 1-2 cm right of the middle (y = 0 itself is not covered by the default table):
+// the side stays untrusted until the estimate's y spread is below about 1 cm.
+constexpr double kNearMiddle = -0.015;
+
+// What one update of a side test saw, with the decision recomputed from outside: the side's spread from the landing
+// covariance's yy entry, the slack from a plan of the blocker's own filter state at the moment the arm would start.
+struct SideStep {
+  pavise::BlockerAction action = pavise::BlockerAction::kNone;
+  bool unclear = false, slack = false, planned = false;
+};
+
+// Exact measurements (the stated covariance still makes the early estimates uncertain) of `o` from first
+// detection at kSideRange to the arrival, fed to f.blocker; one SideStep per update that planned.
+std::vector<SideStep> run_exact(Fixture& f, const pavise::ObjectState& o, const pavise::BlockerOptions& bo,
+                                double* arrival_out) {
+  std::vector<SideStep> steps;
+  EXPECT_EQ(f.blocker.setup(&f.planner, bo), Status::kOk);
+  const pavise::LandingPrediction land = pavise::predict_landing(o, f.planner.goal().cap.params.surface);
+  EXPECT_TRUE(land.has_landing);
+  *arrival_out = land.time;
+  double t = 0.0;
+  while ((pavise_test::advance(o, t).position - kCamera).norm() > kSideRange) t += 1.0 / kRate;
+  for (; t + kLatency < land.time; t += 1.0 / kRate) {
+    const pavise::Vec3 p = pavise_test::advance(o, t).position;
+    const double sigma = noise_std((p - kCamera).norm());
+    pavise::Measurement m;
+    m.time = t;
+    m.position = p;
+    m.covariance = pavise::Mat3::Identity() * sigma * sigma;
+    const double now = t + kLatency;
+    Status st;
+    {
+      pavise_test::NoHeapScope no_heap;
+      st = f.blocker.update(m, now, &f.update);
+    }
+    EXPECT_EQ(st, Status::kOk);
+    const pavise::BlockerUpdate& u = f.update;
+    EXPECT_LE(u.work.plans + u.work.replans, 1u);
+    if (u.work.plans == 0) continue;
+    SideStep s;
+    s.action = u.action;
+    const double side_std = std::sqrt(u.landing.point_covariance(1, 1));
+    EXPECT_NEAR(u.side_std, side_std, 1e-12);
+    s.unclear =
+        std::fabs(u.landing.point.y()) < bo.side_sigma * side_std && side_std > pavise::robot::kShieldRadius / 2;
+    const double t0 = now + bo.reaction_latency;
+    pavise::ObjectState x;
+    pavise::Mat6 cov;
+    pavise::Plan plan;
+    EXPECT_EQ(f.blocker.filter().state(t0, &x, &cov), Status::kOk);
+    f.planner.plan(x, &plan);
+    s.planned = plan.has_plan;
+    s.slack = t0 + plan.execution_time + bo.side_slack < u.landing.time;
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+TEST(Blocker, AnUntrustedSideWaitsWhileThereIsSlackThenStarts) {
+  // Landing next to the middle: the side is not trusted until late, so the blocker defers while the plan leaves
+  // slack and starts once it no longer does. With a slack of 0.1 s the arm it starts is still at its goal before the
+  // object arrives; with the default (negative: a late plan is deferred too) the start comes later but still comes.
+  Fixture& f = two_arm_fixture();
+  if (!f.planner.two_arms()) GTEST_SKIP() << "the default table has one arm";
+  const pavise::ObjectState o = blockable_throw(f.planner, kNearMiddle);
+  double arrival = 0.0;
+  // Counts the deferred updates and the starts; `forced`: the start came while the side was still untrusted.
+  auto count = [&](const pavise::BlockerOptions& bo, int* deferred, int* started, bool* forced) {
+    *deferred = *started = 0;
+    *forced = false;
+    for (const SideStep& s : run_exact(f, o, bo, &arrival)) {
+      if (s.action == pavise::BlockerAction::kDeferred) {
+        ++*deferred;
+        EXPECT_EQ(*started, 0);
+        EXPECT_TRUE(s.planned);
+        EXPECT_TRUE(s.unclear && s.slack);  // deferred only on an untrusted side with slack
+      } else if (s.action == pavise::BlockerAction::kStarted) {
+        ++*started;
+        EXPECT_TRUE(s.planned);
+        EXPECT_TRUE(!s.unclear || !s.slack);  // a clear side, or the slack ran out
+        *forced = s.unclear;
+      } else if (*started == 0 && s.planned) {
+        ADD_FAILURE() << "a plan neither deferred nor started";
+      }
+    }
+  };
+  pavise::BlockerOptions in_time;
+  in_time.side_slack = 0.1;
+  int deferred = 0, started = 0;
+  bool forced = false;
+  count(in_time, &deferred, &started, &forced);
+  EXPECT_GT(deferred, 0);
+  EXPECT_EQ(started, 1);
+  EXPECT_EQ(f.blocker.phase(), pavise::BlockerPhase::kFinal);
+  EXPECT_LE(f.blocker.execution_time(), arrival);
+  // A larger slack runs out sooner: the start is forced while the side is still untrusted, after fewer deferrals.
+  pavise::BlockerOptions more = in_time;
+  more.side_slack = 0.3;
+  int deferred_more = 0, started_more = 0;
+  bool forced_more = false;
+  count(more, &deferred_more, &started_more, &forced_more);
+  EXPECT_EQ(started_more, 1);
+  EXPECT_TRUE(forced_more);
+  EXPECT_LT(deferred_more, deferred);
+  EXPECT_GT(deferred_more, 0);
+  EXPECT_LE(f.blocker.execution_time(), arrival);
+  // The default defers at least as long, and still starts (at the latest once the spread is within half the disc).
+  int deferred_default = 0, started_default = 0;
+  bool forced_default = false;
+  count(pavise::BlockerOptions{}, &deferred_default, &started_default, &forced_default);
+  std::printf(
+      "near the middle: deferred updates %d (slack 0.3 s, forced %d), %d (0.1 s, forced %d), %d (default "
+      "%.2f s, forced %d)\n",
+      deferred_more, forced_more, deferred, forced, deferred_default, pavise::BlockerOptions{}.side_slack,
+      forced_default);
+  EXPECT_EQ(started_default, 1);
+  EXPECT_GE(deferred_default, deferred);
+}
+
+TEST(Blocker, AClearSideStartsAsWithoutTheSideRule) {
+  // Landing well inside the right half: the first estimates' spread still spans both halves (deferred), and the
+  // blocker starts the right arm on the first estimate whose side is clear; a blocker that never defers starts on the
+  // first plan. With one arm nothing is deferred, whatever the side.
+  Fixture& f = two_arm_fixture();
+  if (!f.planner.two_arms()) GTEST_SKIP() << "the default table has one arm";
+  pavise::BlockerOptions never;
+  never.side_sigma = 0.0;
+  double arrival = 0.0;
+  const pavise::ObjectState right = blockable_throw(f.planner, -0.35);
+  const std::vector<SideStep> a = run_exact(f, right, pavise::BlockerOptions{}, &arrival);
+  const pavise::Arm arm = f.blocker.current().motion.arm;
+  const std::vector<SideStep> b = run_exact(f, right, never, &arrival);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(b.front().action, pavise::BlockerAction::kStarted);
+  std::size_t clear = 0;
+  while (clear < a.size() && a[clear].unclear) ++clear;
+  ASSERT_LT(clear, a.size());
+  for (std::size_t k = 0; k < clear; ++k) EXPECT_EQ(a[k].action, pavise::BlockerAction::kDeferred) << k;
+  EXPECT_EQ(a[clear].action, pavise::BlockerAction::kStarted);
+  EXPECT_EQ(arm, pavise::Arm::kRight);
+  EXPECT_LE(clear + 1, a.size());
+  std::printf("clear side: deferred %zu updates, then started the right arm\n", clear);
+
+  Fixture& one = fixture();
+  const std::vector<SideStep> c = run_exact(one, right, pavise::BlockerOptions{}, &arrival);
+  ASSERT_FALSE(c.empty());
+  EXPECT_TRUE(c.front().unclear);
+  EXPECT_EQ(c.front().action, pavise::BlockerAction::kStarted);
 }
 
 TEST(Blocker, ExactMeasurementsNeverReplan) {

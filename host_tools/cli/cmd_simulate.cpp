@@ -63,6 +63,9 @@ int run_simulate(SimulateOptions o) {
     s.loop.throws = o.eval.throws;
     s.loop.seed = o.eval.seed;
     s.loop.verify = !o.no_verify;
+    // --arc full: the whole arc of starts [-alpha, alpha] (both halves), as without perception.
+    if (o.eval.full_arc) s.loop.distribution.azimuth_max = -s.loop.distribution.azimuth_min;
+    if (o.landings == "cap") throw std::runtime_error("--perception stereo runs the straight §IV throws only");
     s.table = o.tables.empty() ? std::string() : o.tables.front();
     s.markdown_path = o.markdown_path;
     s.json_path = o.json_path;
@@ -269,6 +272,14 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--replan-sigma", bo.replan_sigma,
                 "stereo: ... and beyond this many std of the estimate along the change")
       ->check(CLI::Range(0.0, 10.0));
+  c->add_option("--side-sigma", bo.side_sigma,
+                "stereo: with two arms, the blocker defers a start while the landing's y is within this many std of "
+                "the middle (0: never)")
+      ->check(CLI::Range(0.0, 10.0));
+  c->add_option("--side-slack", bo.side_slack,
+                "stereo: ... as long as the plan is at rest this long before the estimated arrival [s] (negative: "
+                "late by less)")
+      ->check(CLI::Range(-3.0, 1.0));
   c->add_option("--reaction-latency", bo.reaction_latency, "stereo: the blocker's reaction latency [s]")
       ->check(CLI::Range(0.0, 1.0));
   c->add_option("--export-measurements", o->stereo.export_measurements,

@@ -43,6 +43,8 @@ const char* action_name(pavise::BlockerAction a) {
       return "replanned";
     case pavise::BlockerAction::kPlanFailed:
       return "plan_failed";
+    case pavise::BlockerAction::kDeferred:
+      return "deferred";
   }
   return "unknown";
 }

@@ -36,6 +36,7 @@ nlohmann::json outcomes_json(const std::vector<pavise_host::ClosedLoopThrow>& r)
         const pavise_host::PolicyOutcome& o = t.policy[p];
         j[pavise_host::policy_name(static_cast<pavise_host::Policy>(p))] = {
             {"moved", o.moved},
+            {"arm", o.arm == pavise::Arm::kLeft ? "left" : "right"},
             {"blocked", o.blocked},
             {"in_time", o.in_time},
             {"replans", o.replans},

@@ -158,6 +158,7 @@ double larger_tangent_std(const pavise::LandingEstimate& l) {
 void finish(const ExecutedChain& chain, const CollisionWorld* world, const ClosedLoopThrow& r,
             const ClosedLoopOptions& o, PolicyOutcome& out) {
   out.moved = chain.moved();
+  out.arm = chain.arm;
   if (out.moved) {
     out.start_time = chain.motions.front().start;
     out.end_time = chain.end_time();
@@ -303,7 +304,7 @@ std::vector<ClosedLoopThrow> run_closed_loop(const pavise::Table& table, const C
   if (planner.setup(table) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
   std::unique_ptr<CollisionWorld> world;
   if (o.verify) world = std::make_unique<CollisionWorld>(verification_world_options(table));
-  ThrowSampler sampler(o.seed);
+  ThrowSampler sampler(o.seed, o.distribution);
   std::vector<ClosedLoopThrow> out;
   ProgressBar bar("closed loop", o.throws, o.progress);
   for (std::size_t i = 0; i < o.throws; ++i) {
@@ -325,6 +326,12 @@ std::array<PolicySummary, kPolicyCount> summarise(const std::vector<ClosedLoopTh
       s[p].blocked += o.blocked;
       s[p].in_time += o.in_time;
       s[p].verify_failures += o.moved && !o.verified;
+      const bool left = o.moved && o.arm == pavise::Arm::kLeft;
+      const bool wrong = o.moved && left != (t.landing.y() > 0.0);
+      s[p].left += left;
+      s[p].left_blocked += left && o.blocked;
+      s[p].wrong_half += wrong;
+      s[p].wrong_half_blocked += wrong && o.blocked;
       s[p].mean_replans += o.replans;
     }
   }
@@ -350,6 +357,14 @@ std::string closed_loop_markdown(const std::vector<ClosedLoopThrow>& r, const Cl
     std::snprintf(buf, sizeof buf, "| %s | %zu | %.1f %% (%zu) | %.1f %% (%zu) | %.2f | %zu |\n",
                   policy_label(static_cast<Policy>(p)), s[p].moved, 100.0 * s[p].blocked_share(), s[p].blocked,
                   100.0 * s[p].in_time_share(), s[p].in_time, s[p].mean_replans, s[p].verify_failures);
+    md << buf;
+  }
+  md << "\n| policy | right-arm starts (blocked) | left-arm starts (blocked) | starts on the other half than the true "
+        "landing's (blocked) |\n|---|---|---|---|\n";
+  for (int p = 0; p < kPolicyCount; ++p) {
+    std::snprintf(buf, sizeof buf, "| %s | %zu (%zu) | %zu (%zu) | %zu (%zu) |\n", policy_label(static_cast<Policy>(p)),
+                  s[p].moved - s[p].left, s[p].blocked - s[p].left_blocked, s[p].left, s[p].left_blocked,
+                  s[p].wrong_half, s[p].wrong_half_blocked);
     md << buf;
   }
   const double a = s[0].blocked_share(), b = s[1].blocked_share(), d = s[3].blocked_share();

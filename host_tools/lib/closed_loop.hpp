@@ -76,7 +76,8 @@ BlockScore score_block(const ExecutedChain& chain, const pavise::ObjectState& st
 
 //! What one policy did with one throw.
 struct PolicyOutcome {
-  bool moved = false;  //!< the arm got a motion
+  bool moved = false;                     //!< the arm got a motion
+  pavise::Arm arm = pavise::Arm::kRight;  //!< the arm of its first motion (when moved)
   bool blocked = false, in_time = false;
   std::uint32_t replans = 0;
   bool verified = true;  //!< verify_chain passed (true when it never moved: nothing to verify)
@@ -115,8 +116,9 @@ struct ClosedLoopThrow {
 
 struct ClosedLoopOptions {
   std::size_t throws = 200;
-  std::uint64_t seed = 1;        //!< of the throw sequence (the same throws as `pavise simulate`)
-  StereoSensorOptions sensor{};  //!< its seed is replaced per throw by a mix of `seed` and the throw index
+  std::uint64_t seed = 1;            //!< of the throw sequence (the same throws as `pavise simulate`)
+  ThrowDistribution distribution{};  //!< the §IV protocol (default: the right half of the arc)
+  StereoSensorOptions sensor{};      //!< its seed is replaced per throw by a mix of `seed` and the throw index
   pavise::BlockerOptions blocker{};
   //! [m] policy (c) plans once the larger tangent-plane standard deviation of the landing is at most this: half the
   //! disc radius, so that a 2-sigma error still hits the disc.
@@ -145,6 +147,9 @@ ClosedLoopThrow run_closed_loop_throw(const pavise::Planner& planner, const Coll
 struct PolicySummary {
   std::size_t throws = 0;  //!< on-cap throws (the denominator)
   std::size_t moved = 0, blocked = 0, in_time = 0, verify_failures = 0;
+  //! Moved with the left arm / of them blocked; moved with the arm of the other half than the true landing's (y < 0:
+  //! the right arm's half) / of them blocked.
+  std::size_t left = 0, left_blocked = 0, wrong_half = 0, wrong_half_blocked = 0;
   double mean_replans = 0.0;
   double blocked_share() const { return throws ? static_cast<double>(blocked) / static_cast<double>(throws) : 0.0; }
   double in_time_share() const { return throws ? static_cast<double>(in_time) / static_cast<double>(throws) : 0.0; }

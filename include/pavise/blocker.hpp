@@ -3,7 +3,9 @@
 //! The streaming blocker: measurements of a thrown object in, the motion the arm should follow out (docs/blocker.md).
 //!
 //! Each update() feeds one measurement to a BallisticFilter and estimates the landing with its uncertainty. Before
-//! the arm moves, the first estimate whose landing the table covers starts it (Planner::plan). While it moves, the
+//! the arm moves, the first estimate whose landing the table covers starts it (Planner::plan); with two arms, a start
+//! whose landing side (left or right of y = 0) the estimate cannot yet tell apart is deferred while waiting leaves
+//! slack (`side_sigma`, `side_slack`), since a replan never switches arms. While it moves, the
 //! blocker replans from the moving arm (Planner::replan) when the new estimate means the current goal would no
 //! longer block: the estimated landing has moved from the landing the current goal was chosen for by more than
 //! `replan_radius_fraction` of the disc radius AND by more than `replan_sigma` standard deviations of the estimate
@@ -45,6 +47,16 @@ struct BlockerOptions {
   //! first estimates of a track can be too poor to be worth a motion. In (0, 10]. 1 s (measured best of {0.1, 0.25,
   //! 0.5, 1, 10} with the replan rule above): starting early on a rough estimate and replanning wins.
   double start_time_std = 1.0;
+  //! With two arms (Planner::two_arms), the landing's side is trusted once its lateral position y is more than this
+  //! many standard deviations of the estimate's y from the middle (y = 0, where the arms' halves meet). Until then a
+  //! start is deferred while waiting leaves slack (side_slack): a replan never switches arms, so an arm started on
+  //! the wrong half rarely recovers. 0 never defers. In [0, 10]. Measured choice: docs/blocker.md ("Two arms").
+  double side_sigma = 1.5;
+  //! [s] a start on an untrusted side is deferred only while the plan has the shield at its goal at rest more than
+  //! this before the estimated arrival (start + execution time + side_slack < estimated landing time); with less
+  //! slack the arm starts on the best plan it has. Negative: a plan late by less than -side_slack is deferred too
+  //! (a late shield still blocks while it crosses the path; the wrong arm rarely does). In [-3, 1].
+  double side_slack = -1.5;
 };
 
 //! kOk, or kInvalidInput for a field outside its documented range (the filter's options: validate()).
@@ -64,6 +76,9 @@ enum class BlockerAction : std::uint8_t {
   kStarted = 1,     //!< a plan started the arm
   kReplanned = 2,   //!< a replan replaced the motion
   kPlanFailed = 3,  //!< a plan or replan was tried and gave no motion (plan_status says why): motion unchanged
+  //! a plan was made but not started: two arms, the landing's side not yet trusted (side_sigma) and waiting still
+  //! leaves slack (side_slack). The arm rests at home; the next estimate decides again.
+  kDeferred = 4,
 };
 
 //! Work of one update: what its worst case counts.
@@ -91,6 +106,8 @@ struct BlockerUpdate {
   double landing_change = 0.0;
   //! [m] the estimate's standard deviation along that change
   double change_std = 0.0;
+  //! [m] the estimate's standard deviation of the landing's lateral position y (set while waiting with two arms)
+  double side_std = 0.0;
   bool plan_changed = false;  //!< action is kStarted or kReplanned
   BlockerWork work{};
 };

@@ -48,15 +48,19 @@ struct BlockerOptions {
   //! 0.5, 1, 10} with the replan rule above): starting early on a rough estimate and replanning wins.
   double start_time_std = 1.0;
   //! With two arms (Planner::two_arms), the landing's side is trusted once its lateral position y is more than this
-  //! many standard deviations of the estimate's y from the middle (y = 0, where the arms' halves meet). Until then a
-  //! start is deferred while waiting leaves slack (side_slack): a replan never switches arms, so an arm started on
-  //! the wrong half rarely recovers. 0 never defers. In [0, 10]. Measured choice: docs/blocker.md ("Two arms").
+  //! many standard deviations of the estimate's y from the middle (y = 0, where the arms' halves meet), or once that
+  //! standard deviation is within half the disc radius (the plan's arm is then chosen on a landing good enough to
+  //! block). Until then a start is deferred while waiting leaves slack (side_slack): a replan never switches arms, so
+  //! an arm started on the wrong half rarely recovers. 0 never defers. In [0, 10]. 1.5 measured best of {0.5, 1,
+  //! 1.5, 2} with side_slack in {0.1 .. -2} s (docs/blocker.md, "Two arms").
   double side_sigma = 1.5;
   //! [s] a start on an untrusted side is deferred only while the plan has the shield at its goal at rest more than
   //! this before the estimated arrival (start + execution time + side_slack < estimated landing time); with less
   //! slack the arm starts on the best plan it has. Negative: a plan late by less than -side_slack is deferred too
-  //! (a late shield still blocks while it crosses the path; the wrong arm rarely does). In [-3, 1].
-  double side_slack = -1.5;
+  //! (a late shield still blocks while it crosses the path; the wrong arm rarely does). In [-3, 1]. -2 s measured
+  //! best (with a first detection at 6 m or 30 m every plan of an early estimate is already late: a positive slack
+  //! almost never defers); it defers nearly until the side is trusted.
+  double side_slack = -2.0;
 };
 
 //! kOk, or kInvalidInput for a field outside its documented range (the filter's options: validate()).

@@ -201,11 +201,13 @@ TEST(HomeOptimizer, SameResultForOneAndTwoThreads) {
 }
 
 TEST(HomeOptimizer, AHomeWithItsShieldAtTheMirrorPlaneIsRefused) {
-  // The committed paper homes put the shield at y = 0: its mirror image overlaps it.
-  const pavise::JointVector h = pavise::table_home(pavise::default_table());
+  // The committed paper homes put the shield at y = 0: its mirror image overlaps it. (Not the default table: its
+  // optimised home has the shield off the plane.)
+  const pavise::Table& paper = *pavise::find_table("home_070");
+  const pavise::JointVector h = pavise::table_home(paper);
   EXPECT_LT(reference_mirror_distance(h, h), 0.0);
   pavise_host::HomeOptimizerOptions o = tiny_options(1);
-  const pavise_host::ThrowGoals g = pavise_host::precompute_throw_goals(pavise::default_table(), world(), 1, 50, 1);
+  const pavise_host::ThrowGoals g = pavise_host::precompute_throw_goals(paper, world(), 1, 50, 1);
   const pavise_host::HomeScore s = pavise_host::score_home(g, world(), h, o);
   EXPECT_FALSE(s.feasible);
   EXPECT_LT(s.score, -1.0);

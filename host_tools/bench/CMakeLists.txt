@@ -37,12 +37,14 @@ target_include_directories(bench_ik PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_
 # Both spellings of its flags work (the README writes --throws=20000); the smoke runs check the count was taken.
 pavise_add_benchmark(NAME bench_plan SOURCES bench_plan.cpp SMOKE_ARGS --throws 200)
 if(PAVISE_BUILD_TESTS)
-  add_test(NAME smoke_bench_plan_equals COMMAND bench_plan --throws=150 --seed=2)
-  set_tests_properties(smoke_bench_plan PROPERTIES PASS_REGULAR_EXPRESSION "200 throws of the")
+  add_test(NAME smoke_bench_plan_equals COMMAND bench_plan --throws=150 --seed=2 --arc=full)
+  set_tests_properties(smoke_bench_plan PROPERTIES PASS_REGULAR_EXPRESSION "200 throws of the .*right-half arc")
   set_tests_properties(smoke_bench_plan_equals PROPERTIES LABELS bench_smoke
-                       PASS_REGULAR_EXPRESSION "150 throws of the .* \\(seed 2\\)")
+                       PASS_REGULAR_EXPRESSION "150 throws of the .* \\(seed 2, full arc\\)")
   add_test(NAME bench_plan_refuses_unknown_flags COMMAND bench_plan --thrown=5)
-  set_tests_properties(bench_plan_refuses_unknown_flags PROPERTIES LABELS bench_smoke WILL_FAIL TRUE)
+  add_test(NAME bench_plan_refuses_unknown_arc COMMAND bench_plan --throws=5 --arc=left)
+  set_tests_properties(bench_plan_refuses_unknown_flags bench_plan_refuses_unknown_arc PROPERTIES LABELS bench_smoke
+                       WILL_FAIL TRUE)
 endif()
 # Retiming from a moving state: per-call p50/p99/max pass + Google Benchmarks (bar: <= 2 us per 7-joint retime).
 pavise_add_benchmark(NAME bench_retiming SOURCES bench_retiming.cpp

@@ -69,8 +69,10 @@ set(_batch ${_ref_dir}/host_tools/firmware/reference/batch_data.cpp)
 ExternalProject_Add(pavise_fw_host_reference
   SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${_ref_dir}
-  # Same sources and build type, host compiler (no toolchain file is passed on), only what the reference needs.
-  CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
+  # Same sources, build type and default table (a cached default of its own could differ from the image's after
+  # the project's default changes), host compiler (no toolchain file is passed on), only what the reference needs.
+  CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
+             -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
              -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_BUILD_FIRMWARE=OFF -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
              -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=OFF -DPython3_EXECUTABLE=${Python3_EXECUTABLE}
   BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target pavise_fw_reference

@@ -259,8 +259,12 @@ bool startup_checks() {
   c.text("startup check_table_integrity(").text(table.name).text(")=").text(pavise::status_name(integrity));
   c.text(" crc=0x").hex(crc, 8).text(" stored=0x").hex(table.data_crc32, 8);
   print(c.c_str());
-  pavise_fw::Line b;  // the work bound's parameters, for the counted worst case (run_qemu_batch.py)
-  b.text("bounds candidates=").dec(pavise::kMaxCandidates).text(" max_chain=").dec(pavise::default_table().max_chain);
+  // The work bound's parameters, for the counted worst case (run_qemu_batch.py): the batch plans with both arms on
+  // a table that serves them, so up to kMaxArmCandidates candidates.
+  pavise_fw::Line b;
+  const std::size_t candidates =
+      pavise::table_serves_both_arms(pavise::default_table()) ? pavise::kMaxArmCandidates : pavise::kMaxCandidates;
+  b.text("bounds candidates=").dec(candidates).text(" max_chain=").dec(pavise::default_table().max_chain);
   print(b.c_str());
   return st == pavise::Status::kOk && integrity == pavise::Status::kOk;
 }

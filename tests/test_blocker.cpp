@@ -240,21 +240,6 @@ TEST(Blocker, TwoArmsKeepTheArmTheyStartedWith) {
   EXPECT_GT(on_disc[1][0] + on_disc[1][1], on_disc[0][0] + on_disc[0][1]);
 }
 
-// A §IV-style throw aimed straight at the robot from azimuth `az` [rad] (the law of ThrowRng::next_throw, fixed
-// draws): it lands at y = rho sin(az) (y = 0 for az = 0, where the arms' halves meet).
-pavise::ObjectState throw_from(double az, double speed, double h, double pitch) {
-  const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
-  const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
-  const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
-  const double rho = -b + std::sqrt(b * b - c);
-  const double T = (8.0 - rho) / speed, g = pavise::kGravity;
-  const double vz0 = speed * std::tan(pitch) + g * T;
-  pavise::ObjectState o;
-  o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
-  o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
-  return o;
-}
-
 // [m] first detection of the side tests: farther than kDetectionRange, so that a plan at the first good estimate can
 // have slack (the stated covariance, 2 mm + 11.7 cm at 12 m, still makes the early estimates uncertain).
 constexpr double kSideRange = 12.0;
@@ -265,7 +250,7 @@ pavise::ObjectState blockable_throw(const pavise::Planner& planner, double az) {
   for (double speed : {3.0, 3.5, 4.0, 5.0}) {       // bounded: 4 speeds
     for (double h : {1.0, 0.8, 1.2, 0.6, 1.4}) {    // bounded: 5 heights
       for (double pitch : {0.0, 0.2, -0.2, 0.4}) {  // bounded: 4 pitches
-        const pavise::ObjectState o = throw_from(az, speed, h, pitch);
+        const pavise::ObjectState o = pavise_test::protocol_throw(az, speed, h, pitch);
         double t = 0.0;
         while ((pavise_test::advance(o, t).position - kCamera).norm() > kSideRange) t += 1.0 / kRate;
         pavise::Plan p;
@@ -275,7 +260,7 @@ pavise::ObjectState blockable_throw(const pavise::Planner& planner, double az) {
     }
   }
   ADD_FAILURE() << "no blockable throw from azimuth " << az;
-  return throw_from(az, 4.0, 1.0, 0.0);
+  return pavise_test::protocol_throw(az, 4.0, 1.0, 0.0);
 }
 
 // [rad] an azimuth whose throws land 1-2 cm right of the middle (y = 0 itself is not covered by the default table):

@@ -9,6 +9,22 @@
 
 namespace pavise_test {
 
+//! A §IV throw aimed straight at the robot from azimuth `az` [rad] at `speed` [m/s], crossing the cap's sphere at
+//! height `h` [m] with flight-path angle `pitch` [rad] there, started 8 m out: it lands at y = rho sin(az) (y = 0
+//! for az = 0, where the arms' halves meet). ThrowRng::next_throw draws its four arguments.
+inline pavise::ObjectState protocol_throw(double az, double speed, double h, double pitch) {
+  const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
+  const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
+  const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
+  const double rho = -b + std::sqrt(b * b - c);
+  const double T = (8.0 - rho) / speed, g = pavise::kGravity;
+  const double vz0 = speed * std::tan(pitch) + g * T;
+  pavise::ObjectState o;
+  o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
+  o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
+  return o;
+}
+
 struct ThrowRng {
   std::uint64_t s;
   //! Uniform in [lo, hi).
@@ -26,16 +42,7 @@ struct ThrowRng {
   }
   pavise::ObjectState next_throw() {
     const double az = u(-0.4, 0.0), speed = u(3.0, 8.0), h = u(0.4, 1.6), pitch = u(-50.0, 50.0) * M_PI / 180.0;
-    const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
-    const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
-    const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
-    const double rho = -b + std::sqrt(b * b - c);
-    const double T = (8.0 - rho) / speed, g = pavise::kGravity;
-    const double vz0 = speed * std::tan(pitch) + g * T;
-    pavise::ObjectState o;
-    o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
-    o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
-    return o;
+    return protocol_throw(az, speed, h, pitch);
   }
 };
 

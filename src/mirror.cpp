@@ -5,6 +5,7 @@
 #include <pavise/robot.hpp>
 
 #include "detail/fixed_order.hpp"
+#include "detail/reflection.hpp"
 
 #include <cmath>
 
@@ -21,17 +22,7 @@ bool bounded3(const Vec3& v, double limit) noexcept {
   return true;
 }
 
-Vec3 reflected(const Vec3& v) noexcept { return Vec3(v(0), -v(1), v(2)); }
-
-// S R S: entry (r, c) changes sign iff exactly one of r, c is the y index.
-Mat3 reflected(const Mat3& m) noexcept {
-  Mat3 out = m;
-  out(0, 1) = -m(0, 1);
-  out(1, 0) = -m(1, 0);
-  out(1, 2) = -m(1, 2);
-  out(2, 1) = -m(2, 1);
-  return out;
-}
+using detail::reflected;  // vectors and rotations (detail/reflection.hpp)
 
 Pose reflected(const Pose& p) noexcept {
   Pose out;

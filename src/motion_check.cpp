@@ -14,6 +14,7 @@
 #include <pavise/gen/pr2_motion_model.hpp>
 
 #include "detail/fixed_order.hpp"
+#include "detail/reflection.hpp"
 
 namespace pavise {
 namespace {
@@ -432,16 +433,6 @@ void set_pose(const Vec3& centre, const Vec3& half_axis, const Mat3& rotation, S
   p.rotation = rotation;
 }
 
-//! S R S with S = diag(1, -1, 1): negates the entries that mix y with x or z (exact).
-Mat3 mirror_rotation(const Mat3& r) noexcept {
-  Mat3 m = r;
-  m(0, 1) = -m(0, 1);
-  m(1, 0) = -m(1, 0);
-  m(1, 2) = -m(1, 2);
-  m(2, 1) = -m(2, 1);
-  return m;
-}
-
 //! Poses the world's static elements. kInvalidInput for a world the model cannot represent (mirrored with the other
 //! arm tucked) or resting joints that are not finite or beyond robot::kMaxJointMagnitude.
 Status make_world(const MotionWorld& world, WorldPoses* w) noexcept {
@@ -475,8 +466,8 @@ Status make_world(const MotionWorld& world, WorldPoses* w) noexcept {
     const Vec3 local = v3(world.mirrored ? e.position : e.mirror_position);
     const Vec3 c = detail::mul(f.rotation, local) + f.position;
     const Vec3 h = detail::mul(f.rotation, v3(e.capsule_axis));
-    const Mat3 rot = detail::mul(f.rotation, world.mirrored ? r : mirror_rotation(r));
-    set_pose(Vec3(c.x(), -c.y(), c.z()), Vec3(h.x(), -h.y(), h.z()), mirror_rotation(rot), w->statics[s]);
+    const Mat3 rot = detail::mul(f.rotation, world.mirrored ? r : detail::reflected(r));
+    set_pose(detail::reflected(c), detail::reflected(h), detail::reflected(rot), w->statics[s]);
   }
   return Status::kOk;
 }

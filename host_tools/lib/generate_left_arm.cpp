@@ -75,16 +75,7 @@ Status arm_state_joints(const pavise::LatticeSpec& spec, bool left, const Lattic
   return Status::kOk;
 }
 
-std::array<double, 6> left_shield_pose_xyzrpy(const JointVector& q) {
-  const pavise::Pose p = left_fk().forward(q);
-  const pavise::Mat3& r = p.rotation;
-  return {p.position(0),
-          p.position(1),
-          p.position(2),
-          std::atan2(r(2, 1), r(2, 2)),
-          std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0))),
-          std::atan2(r(1, 0), r(0, 0))};
-}
+std::array<double, 6> left_shield_pose_xyzrpy(const JointVector& q) { return pose_xyzrpy(left_fk().forward(q)); }
 
 std::size_t prove_left_half(const pavise::LatticeSpec& spec, const pavise::CapGoalParams& goal,
                             const std::vector<LatticeState>& goal_states) {

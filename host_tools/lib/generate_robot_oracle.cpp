@@ -174,9 +174,7 @@ JointVector explicit_home(const GeneratorConfig& c, const CollisionWorld& world,
   return q;
 }
 
-std::array<double, 6> shield_pose_xyzrpy(const JointVector& q) {
-  pavise::Pose p;
-  if (pavise::shield_pose(q, &p) != Status::kOk) throw std::runtime_error("shield pose of the home failed");
+std::array<double, 6> pose_xyzrpy(const pavise::Pose& p) {
   const pavise::Mat3& r = p.rotation;
   return {p.position(0),
           p.position(1),
@@ -184,6 +182,12 @@ std::array<double, 6> shield_pose_xyzrpy(const JointVector& q) {
           std::atan2(r(2, 1), r(2, 2)),
           std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0))),
           std::atan2(r(1, 0), r(0, 0))};
+}
+
+std::array<double, 6> shield_pose_xyzrpy(const JointVector& q) {
+  pavise::Pose p;
+  if (pavise::shield_pose(q, &p) != Status::kOk) throw std::runtime_error("shield pose of the home failed");
+  return pose_xyzrpy(p);
 }
 
 std::array<double, 7> mirror_arm_joints(const JointVector& q) { return {-q(0), q(1), -q(2), q(3), -q(4), q(5), -q(6)}; }

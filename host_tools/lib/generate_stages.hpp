@@ -177,8 +177,9 @@ pavise::JointVector choose_home(const GeneratorConfig& c, const pavise::LatticeS
 //! least the home clearance (std::runtime_error otherwise; nothing is clamped). `clearance` [m] is reported.
 pavise::JointVector explicit_home(const GeneratorConfig& c, const CollisionWorld& world, double* clearance);
 
-//! The shield pose of q as x, y, z [m], roll, pitch, yaw [rad] (rotation = Rz(yaw) Ry(pitch) Rx(roll), the
-//! lattice's convention).
+//! A pose as x, y, z [m], roll, pitch, yaw [rad] (rotation = Rz(yaw) Ry(pitch) Rx(roll), the lattice's convention).
+std::array<double, 6> pose_xyzrpy(const pavise::Pose& p);
+//! The shield pose of q as pose_xyzrpy.
 std::array<double, 6> shield_pose_xyzrpy(const pavise::JointVector& q);
 
 //! The mirror image of a right-arm configuration through the x-z plane as left-arm joint values: the pan, the

@@ -79,6 +79,31 @@ set(PAVISE_DEFAULT_TABLE "home_opt" CACHE STRING "The table pavise::default_tabl
 if(NOT PAVISE_DEFAULT_TABLE IN_LIST PAVISE_TABLE_NAMES)
   message(FATAL_ERROR "PAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE} names no table in gen/ (${PAVISE_TABLE_NAMES})")
 endif()
+# Direct goal states (gen/direct_<table>.cpp, docs/tables.md "Direct goal states"): extensions of the tables above.
+file(GLOB PAVISE_DIRECT_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/gen/direct_*.cpp")
+set(PAVISE_DIRECT_NAMES)
+foreach(src ${PAVISE_DIRECT_SOURCES})
+  get_filename_component(_n ${src} NAME_WE)
+  string(REGEX REPLACE "^direct_" "" _n ${_n})
+  list(APPEND PAVISE_DIRECT_NAMES ${_n})
+endforeach()
+list(SORT PAVISE_DIRECT_NAMES)
+set(PAVISE_DIRECT_DECLARATIONS "")
+set(PAVISE_DIRECT_POINTERS "")
+foreach(n ${PAVISE_DIRECT_NAMES})
+  string(APPEND PAVISE_DIRECT_DECLARATIONS "extern const DirectGoals direct_${n};\n")
+  string(APPEND PAVISE_DIRECT_POINTERS "    &tables::direct_${n},\n")
+endforeach()
+if(PAVISE_DIRECT_POINTERS STREQUAL "")
+  set(PAVISE_DIRECT_POINTERS "    nullptr,\n")  # a zero-length array is ill-formed; find_direct_goals skips it
+endif()
+if(PAVISE_DEFAULT_TABLE IN_LIST PAVISE_DIRECT_NAMES)
+  set(PAVISE_DEFAULT_DIRECT_DECLARATION "extern const DirectGoals direct_${PAVISE_DEFAULT_TABLE};")
+  set(PAVISE_DEFAULT_DIRECT "&tables::direct_${PAVISE_DEFAULT_TABLE}")
+else()
+  set(PAVISE_DEFAULT_DIRECT_DECLARATION "")
+  set(PAVISE_DEFAULT_DIRECT "nullptr")
+endif()
 # The registry and the default table, written from the list above (two files, so that an image that asks only for
 # default_table() links only that table).
 set(PAVISE_TABLE_DECLARATIONS "")
@@ -91,7 +116,7 @@ set(_registry_dir ${PROJECT_BINARY_DIR}/generated/src)
 configure_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/table_registry.cpp.in ${_registry_dir}/table_registry.cpp @ONLY)
 configure_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/table_default.cpp.in ${_registry_dir}/table_default.cpp @ONLY)
 
-add_library(pavise_tables STATIC ${PAVISE_TABLE_SOURCES} ${_registry_dir}/table_registry.cpp
+add_library(pavise_tables STATIC ${PAVISE_TABLE_SOURCES} ${PAVISE_DIRECT_SOURCES} ${_registry_dir}/table_registry.cpp
             ${_registry_dir}/table_default.cpp)
 add_library(pavise::tables ALIAS pavise_tables)
 set_target_properties(pavise_tables PROPERTIES EXPORT_NAME tables OUTPUT_NAME pavise_tables)

@@ -1,6 +1,7 @@
 // Goal candidates of a landing (docs/planner.md): the shield centred on the landing point, its normal against the
 // incoming velocity snapped to the lattice and its +-1 neighbours in yaw and pitch (closest normal first), each with
-// the table's rolls x free angles, then that orientation's extra goal states.
+// the table's rolls x free angles (with direct goal states: their wider free-angle window, the table's own angles
+// first), then that orientation's extra goal states.
 #include <pavise/planner.hpp>
 #include <pavise/portable_math.hpp>
 
@@ -47,8 +48,8 @@ std::size_t orientations(const LatticeSpec& spec, const LatticeState& base, cons
 
 }  // namespace
 
-std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, LatticeState* out,
-                            std::size_t capacity) noexcept {
+std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, LatticeState* out, std::size_t capacity,
+                            const DirectGoals* dg) noexcept {
   if (out == nullptr || !landing.has_landing) return 0;
   const double speed = detail::norm3(landing.velocity);
   if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
@@ -78,13 +79,34 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
         if (count >= capacity) return count;
         out[count++] = s;
       }
+      if (dg == nullptr) continue;
+      // The direct goal states' wider window, nearest the table's window first (below before above at equal
+      // distance), so that a capacity cut would drop the farthest free angles.
+      const std::int32_t reach = (t.goal.free_min - dg->free_min) > (dg->free_max - t.goal.free_max)
+                                     ? t.goal.free_min - dg->free_min
+                                     : dg->free_max - t.goal.free_max;
+      for (std::int32_t d = 1; d <= reach; ++d) {  // bounded: the free axis count
+        for (const std::int32_t fa : {t.goal.free_min - d, t.goal.free_max + d}) {
+          if (fa < dg->free_min || fa > dg->free_max) continue;
+          LatticeState s = pose_state;
+          s.i[kAxisRoll] = static_cast<std::int16_t>(roll);
+          s.i[kAxisFree] = static_cast<std::int16_t>(fa);
+          if (count >= capacity) return count;
+          out[count++] = s;
+        }
+      }
     }
-    // Then this orientation's extra goal states (free angles outside the window), in key order.
+    // Then this orientation's extra goal states (free angles outside the window), in key order; those inside the
+    // direct goal states' window are candidates already.
     std::uint32_t first = 0;
     const std::uint32_t n_extra = table_extra_states(t, pose_state, &first);
     for (std::uint32_t e = 0; e < n_extra; ++e) {  // bounded: kMaxExtraPerPose
-      if (count >= capacity) return count;
       const LatticeState extra = extra_key_state(t.extra_key[first + e]);
+      if (dg != nullptr && extra.i[kAxisFree] >= dg->free_min && extra.i[kAxisFree] <= dg->free_max &&
+          roll_mask_has(t.goal.roll_mask, extra.i[kAxisRoll])) {
+        continue;
+      }
+      if (count >= capacity) return count;
       LatticeState s = pose_state;
       s.i[kAxisRoll] = extra.i[kAxisRoll];
       s.i[kAxisFree] = extra.i[kAxisFree];
@@ -96,7 +118,7 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
 
 std::size_t Planner::goal_candidates(const LandingPrediction& landing, LatticeState* out,
                                      std::size_t capacity) const noexcept {
-  return ready() ? pavise::goal_candidates(*table_, landing, out, capacity) : 0;
+  return ready() ? pavise::goal_candidates(*table_, landing, out, capacity, direct_goals_) : 0;
 }
 
 }  // namespace pavise

@@ -37,6 +37,8 @@ inline bool within(int joint, double v) noexcept {
 
 //! Roots of the elbow quadratic closer than this (in cos q4) trigger the Newton polish [-].
 constexpr double kFoldRootGap = 1e-2;
+//! Absolute slack of ik_arm_distance_bounds [rad]: far above the rounding of a cosine-sine pair (1e-16).
+constexpr double kScreenMargin = 1e-9;
 //! Newton steps of the polish: one already takes a 1e-9 rad error to rounding level (quadratic convergence).
 constexpr int kFoldPolishSteps = 1;
 
@@ -223,26 +225,34 @@ bool wrist_solutions(const ArmAngles& a, double free_angle, double c3, double s3
   return true;
 }
 
-Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) noexcept {
-  out.solutions.clear();
-  out.selected = 0;
-  if (!within(2, free_angle)) return out.status = Status::kOutsideJointLimits;
+// Stages 1 and 2 for every branch: the (q1, q2, q4) triples whose wrist stage runs, in branch order, with the
+// flags solve_validated reports. One code path for solve_ik and ik_arm_angles, so that their triples agree bit for
+// bit.
+struct ArmBranches {
+  ArmAngles angles[kElbowRoots * kElbowSigns];
+  int code[kElbowRoots * kElbowSigns] = {0, 0, 0, 0};  // (ri << 2) | (es << 1)
+  int count = 0;
+  double c3 = 1.0, s3 = 0.0;
+  bool exact_exists = false;   // an exact solution ignoring limits exists (=> kOutsideJointLimits, not kUnreachable)
+  Status early = Status::kOk;  // kDegenerate / kUnreachable: the wrist centre on the pan axis
+};
 
+void arm_branches(const Pose& target, double free_angle, ArmBranches* out) noexcept {
+  ArmBranches& b = *out;
   const Vec3 w = target.position - detail::vec3(pr2::kJointOrigins[0]);
   const double wxy2 = w.x() * w.x() + w.y() * w.y();
-  double s3 = 0.0, c3 = 1.0;
-  pm::sincos(free_angle, &s3, &c3);
+  pm::sincos(free_angle, &b.s3, &b.c3);
+  const double c3 = b.c3, s3 = b.s3;
   const ElbowRoots elbow = elbow_roots(w, c3, s3);
 
   // Wrist centre on the pan axis: every q1 fits equally, so the configuration is undetermined.
   if (wxy2 < kIkPanAxisTolerance * kIkPanAxisTolerance) {
+    b.early = Status::kUnreachable;
     for (int ri = 0; ri < elbow.count; ++ri)  // bounded: kElbowRoots
-      if (elbow.roots[ri] >= -1.0 && elbow.roots[ri] <= 1.0) return out.status = Status::kDegenerate;
-    return out.status = Status::kUnreachable;
+      if (elbow.roots[ri] >= -1.0 && elbow.roots[ri] <= 1.0) b.early = Status::kDegenerate;
+    return;
   }
 
-  bool exact_exists = false;  // an exact solution ignoring limits exists (=> kOutsideJointLimits, not kUnreachable)
-  bool degenerate = false;
   // Two close elbow roots mean the target is near a fold of the position map (its Jacobian is nearly singular), where
   // rounding in the closed form is amplified; those candidates get Newton steps on the exact position equations.
   const bool near_fold = elbow.count == 2 && elbow.roots[0] - elbow.roots[1] < kFoldRootGap;
@@ -259,7 +269,7 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
       a.q4 = sign4 * acos4;
       a.c4 = c4_root;
       a.s4 = sign4 * abs_s4;
-      exact_exists = true;
+      b.exact_exists = true;
       if (!within(3, a.q4)) continue;
       if (!shoulder_angles(w, h, c3, s3, &a)) continue;
       if (near_fold) {
@@ -269,16 +279,30 @@ Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) 
       if (!within(0, a.q1)) continue;
       // Cheap verification of the position part: the wrist centre from (q1, q2, q4).
       if (!(detail::squared_norm3(wrist_centre(a, c3, s3) - w) <= kIkVerifyTolerance * kIkVerifyTolerance)) continue;
-      if (!wrist_solutions(a, free_angle, c3, s3, target.rotation, (ri << 2) | (es << 1), out)) degenerate = true;
+      b.angles[b.count] = a;
+      b.code[b.count] = (ri << 2) | (es << 1);
+      ++b.count;
     }
   }
+}
 
+Status solve_validated(const Pose& target, double free_angle, IkSolutions& out) noexcept {
+  out.solutions.clear();
+  out.selected = 0;
+  if (!within(2, free_angle)) return out.status = Status::kOutsideJointLimits;
+  ArmBranches b;
+  arm_branches(target, free_angle, &b);
+  if (b.early != Status::kOk) return out.status = b.early;
+  bool degenerate = false;
+  for (int k = 0; k < b.count; ++k) {  // bounded: kElbowRoots * kElbowSigns
+    if (!wrist_solutions(b.angles[k], free_angle, b.c3, b.s3, target.rotation, b.code[k], out)) degenerate = true;
+  }
   if (!out.solutions.empty()) {
     out.selected = select_ik_solution(out.solutions);
     return out.status = Status::kOk;
   }
   if (degenerate) return out.status = Status::kDegenerate;
-  return out.status = exact_exists ? Status::kOutsideJointLimits : Status::kUnreachable;
+  return out.status = b.exact_exists ? Status::kOutsideJointLimits : Status::kUnreachable;
 }
 
 Status invalid(IkSolutions& out) noexcept {
@@ -302,6 +326,69 @@ Status solve_ik(const Pose& shield, double free_angle, IkSolutions* out_ptr) noe
   // Validated before the frame change so a bad rotation is reported, not propagated.
   if (!std::isfinite(free_angle) || !valid_pose(shield)) return invalid(out);
   return solve_validated(wrist_in_torso_from_shield(shield), free_angle, out);
+}
+
+IkReference ik_reference(const double (&q)[4]) noexcept {
+  IkReference r;
+  for (int j = 0; j < 4; ++j) {  // bounded: 4
+    r.finite = r.finite && std::isfinite(q[j]);
+    pm::sincos(q[j], &r.s[j], &r.c[j]);
+  }
+  return r;
+}
+
+Status ik_arm_distance_bounds(const Pose& wrist_in_torso, double free_angle, const IkReference& reference,
+                              IkArmDistanceBounds* out) noexcept {
+  if (out == nullptr) return Status::kInvalidInput;
+  *out = IkArmDistanceBounds{};
+  if (!std::isfinite(free_angle) || !valid_pose(wrist_in_torso)) return Status::kInvalidInput;
+  if (!reference.finite) return Status::kInvalidInput;
+  if (!within(2, free_angle)) return Status::kOutsideJointLimits;
+  // The first stages of arm_branches, value for value up to the angles' cosines and sines; no arc function.
+  const Vec3 w = wrist_in_torso.position - detail::vec3(pr2::kJointOrigins[0]);
+  const double wxy2 = w.x() * w.x() + w.y() * w.y();
+  if (wxy2 < kIkPanAxisTolerance * kIkPanAxisTolerance) return Status::kOk;  // no solution there
+  double s3 = 0.0, c3 = 1.0;
+  pm::sincos(free_angle, &s3, &c3);
+  const ElbowRoots elbow = elbow_roots(w, c3, s3);
+  out->exact = !(elbow.count == 2 && elbow.roots[0] - elbow.roots[1] < kFoldRootGap);
+  const double* rc = reference.c;
+  const double* rs = reference.s;
+  // |q - r| from below by the cosine and sine of the angle q: with y = |sin(q - r)|, |q - r| >= asin(y) >=
+  // y + y^3/6 + 3 y^5 / 40 (the arc sine's series has no negative term) when cos(q - r) >= 0, else >= pi/2; q and
+  // r within (-pi, pi] apart by less than 2 pi. kScreenMargin covers the rounding of y.
+  auto distance = [](double c, double s, double cr, double sr) noexcept {
+    const double cd = c * cr + s * sr;
+    const double y = std::fabs(s * cr - c * sr);
+    const double d = cd < 0.0 ? 0.5 * robot::kPi : y + y * y * y / 6.0 + 0.075 * y * y * y * y * y;
+    return d > kScreenMargin ? d - kScreenMargin : 0.0;
+  };
+  for (int ri = 0; ri < elbow.count; ++ri) {  // bounded: kElbowRoots
+    const double c4 = elbow.roots[ri];
+    if (!(c4 >= -1.0 && c4 <= 1.0)) continue;
+    const double h = elbow.k + elbow.l * c4;
+    const double abs_s4 = std::sqrt((1.0 - c4) * (1.0 + c4));
+    for (int es = 0; es < kElbowSigns; ++es) {  // bounded: kElbowSigns
+      ArmAngles a;
+      a.c4 = c4;
+      a.s4 = (es == 0 ? -1.0 : 1.0) * abs_s4;
+      // shoulder_angles without its arc tangents: the normalised (c2, s2) and (c1, s1) of q2 and q1.
+      const double vx = kD3 + kD5 * a.c4, vy = kD5 * s3 * a.s4, vz = -kD5 * c3 * a.s4;
+      const double n2 = vx * vx + vz * vz;
+      const double c2 = (h * vx + w.z() * vz) / n2, s2 = (h * vz - w.z() * vx) / n2;
+      const double m2 = std::sqrt(c2 * c2 + s2 * s2);
+      if (!(m2 > 0.0)) continue;
+      const double hx = kA1 + (c2 / m2) * vx + (s2 / m2) * vz;
+      const double u = w.x() * hx + w.y() * vy, t = w.y() * hx - w.x() * vy;
+      const double m1 = std::sqrt(u * u + t * t);
+      if (!(m1 > 0.0)) continue;
+      const std::size_t k = out->count++;
+      out->d[k][0] = distance(u / m1, t / m1, rc[0], rs[0]);
+      out->d[k][1] = distance(c2 / m2, s2 / m2, rc[1], rs[1]);
+      out->d[k][2] = distance(a.c4, a.s4, rc[3], rs[3]);
+    }
+  }
+  return Status::kOk;
 }
 
 Status ik_selected(const Pose& shield, double free_angle, JointVector* q_ptr) noexcept {

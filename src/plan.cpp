@@ -19,12 +19,14 @@
 namespace pavise {
 namespace {
 
+// Members ordered by size: 32 bytes, kMaxArmCandidates of them on the stack.
 struct Candidate {
-  LatticeState state{};  // a state of the table (for the left arm: of the mirror image)
-  std::uint32_t region = 0;
-  bool direct = false;     // the straight segment home -> goal is verified: the plan is that segment
-  double bound = 0.0;      // [s] lower bound on the execution time
-  std::uint8_t index = 0;  // position in its arm's candidate order
+  double bound = 0.0;        // [s] lower bound on the execution time
+  std::uint32_t region = 0;  // kNoRegion for a direct goal state
+  LatticeState state{};      // a state of the table (for the left arm: of the mirror image)
+  bool direct = false;       // the straight segment home -> goal is verified: the plan is that segment
+  bool exact = false;        // bound is lower_bound() of the goal IK (else the cheap screen_bound)
+  std::uint8_t index = 0;    // position in its arm's candidate order
   Arm arm = Arm::kRight;
   // Tie-break rank across arms: the right arm's candidates first, each arm's in candidate order.
   std::uint8_t rank() const noexcept {
@@ -35,6 +37,7 @@ struct Candidate {
 //! Marks "no plan yet" in the best candidate rank (ranks are < kMaxArmCandidates).
 constexpr std::uint8_t kNoCandidate = 0xFF;
 static_assert(kMaxArmCandidates < kNoCandidate, "candidate ranks must fit below the sentinel");
+static_assert(sizeof(Candidate) <= 32, "the candidate array is sized for 32-byte entries");
 
 // Resets a plan in place: assigning Plan{} would put a ~6 KiB temporary on the stack.
 void reset(Plan& p) noexcept {
@@ -130,7 +133,84 @@ std::size_t build_path(const Table& t, const JointVector& home, const TableRegio
   return n;
 }
 
-// Stage 1: the candidates' subregions and, for the earliest-arrival choice, their goal IK and lower bounds.
+// The cheap lower bound of a candidate's motion time (the earliest-arrival screen): the free angle is joint 2 of
+// the goal exactly, and ik_arm_distance_bounds bounds joints 0, 1 and 3 from below per arm branch without any arc
+// function; none of the four is continuous (no unwrapping). So the least over the branches of max(T_0, T_1, T_2,
+// T_3) <= lower_bound() over all seven joints, each T_j being the same monotone rest_to_rest. Near a fold (where
+// the IK polishes its angles) only T_2 is used. False if the IK has no solution (the exact bound would fail too).
+//
+// The candidates of one shield pose differ only in free angle and come one after the other: their wrist pose is
+// computed once.
+struct PoseCache {
+  IkReference reference{};  // the home's joints 0..3 (set by covered_candidates)
+  bool valid = false;
+  LatticeState key{};  // the state with its free angle index zeroed
+  Pose wrist{};        // wrist_in_torso_from_shield of its shield pose
+};
+
+bool screen_bound(const Planner& planner, Arm arm, const LatticeState& s, double* bound, PlanWork* work,
+                  PoseCache* cache) noexcept {
+  const LatticeSpec& spec = planner.table()->spec;
+  LatticeState key = s;
+  key.i[kAxisFree] = 0;
+  if (!cache->valid || !(cache->key == key)) {
+    Pose pose;
+    double unused = 0.0;
+    cache->valid = state_to_pose(spec, s, &pose, &unused) == Status::kOk;
+    cache->key = key;
+    if (!cache->valid) return false;
+    cache->wrist = wrist_in_torso_from_shield(pose);
+  }
+  const double fa = axis_value(spec.axis[kAxisFree], s.i[kAxisFree]);  // as state_to_pose gives it
+  const JointVector& h = planner.home();
+  ++work->arm_screens;
+  IkArmDistanceBounds b;
+  if (ik_arm_distance_bounds(cache->wrist, fa, cache->reference, &b) != Status::kOk || b.count == 0) return false;
+  const JointLimits& l = planner.limits(arm);
+  const double t2 = rest_to_rest(fa - h(2), l.max_velocity(2), l.max_acceleration(2));
+  if (!b.exact) {
+    *bound = t2;
+    return true;
+  }
+  double best = INFINITY;
+  for (std::size_t k = 0; k < b.count; ++k) {  // bounded: kMaxArmBranches
+    double t = std::fmax(t2, rest_to_rest(b.d[k][0], l.max_velocity(0), l.max_acceleration(0)));
+    t = std::fmax(t, rest_to_rest(b.d[k][1], l.max_velocity(1), l.max_acceleration(1)));
+    t = std::fmax(t, rest_to_rest(b.d[k][2], l.max_velocity(3), l.max_acceleration(3)));
+    best = std::fmin(best, t);
+  }
+  *bound = best;
+  return true;
+}
+
+// The exact lower bound of a screened candidate (its goal IK). False if the IK fails (not for a valid table).
+bool exact_bound(const Planner& planner, Candidate* c, PlanWork* work) noexcept {
+  JointVector goal_q;
+  if (joints_of(planner.table()->spec, c->state, &goal_q, work) != Status::kOk) return false;
+  // In the table's frame both arms start at the table's home; the left arm's limits are its own.
+  c->bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits(c->arm));
+  c->exact = true;
+  return true;
+}
+
+// Whether the landing's position cell (the position of all its goal candidates) is one of G_S's positions: the
+// cap-window test of one state at that cell with an orientation and free angle of the window (G_S's position test
+// does not depend on them).
+bool landing_cell_in_goal(const Planner& planner, const LandingPrediction& landing) noexcept {
+  const Table& t = *planner.table();
+  if (!landing.has_landing) return false;
+  LatticeState cell;
+  if (snap_euler(t.spec, landing.point, 0.0, 0.0, 0.0, 0.0, &cell) != Status::kOk) return false;
+  std::int32_t roll = 0;
+  while (roll < kRollMaskBits && !roll_mask_has(t.goal.roll_mask, roll)) ++roll;  // bounded: kRollMaskBits
+  cell.i[kAxisYaw] = static_cast<std::int16_t>(t.goal.yaw_first);
+  cell.i[kAxisPitch] = static_cast<std::int16_t>(t.goal.pitch_min);
+  cell.i[kAxisRoll] = static_cast<std::int16_t>(roll);
+  cell.i[kAxisFree] = static_cast<std::int16_t>(t.goal.free_min);
+  return cap_goal_contains(planner.goal().cap, cell);
+}
+
+// Stage 1: the candidates' subregions and, for the earliest-arrival choice, their screening lower bounds.
 // Returns the number of covered candidates, or sets *status to kTableCorrupt.
 // The candidates are those of one arm (states in the table's frame: the landing's mirror image for the left arm);
 // they are appended to cands[n0 ..). Returns the new count.
@@ -140,12 +220,18 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
   const bool earliest = planner.options().choice == Choice::kEarliestArrival;
   std::size_t n = n0;
   *status = Status::kOk;
+  PoseCache cache;
+  if (earliest) {
+    const JointVector& h = planner.home();
+    const double home[4] = {h(0), h(1), h(2), h(3)};
+    cache.reference = ik_reference(home);
+  }
   for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
     ++work->lookups;
     std::uint32_t r = 0;
     bool direct = false;
-    if (table_lookup(table, states[k], &r, &direct) != Status::kOk) continue;
-    if (r >= table.region_count) {
+    if (planner.lookup(states[k], &r, &direct) != Status::kOk) continue;
+    if (r >= table.region_count && r != kNoRegion) {
       *status = Status::kTableCorrupt;
       return 0;
     }
@@ -157,28 +243,63 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
     c.index = static_cast<std::uint8_t>(k);
     c.arm = arm;
     // The bound orders the earliest-arrival search; the paper's rule takes candidates in their own order and
-    // needs no goal IK before it plans one.
-    if (earliest) {
-      JointVector goal_q;
-      if (joints_of(table.spec, c.state, &goal_q, work) != Status::kOk) continue;  // not for a valid table
-      // In the table's frame both arms start at the table's home; the left arm's limits are its own.
-      c.bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits(arm));
-    }
+    // needs no goal IK before it plans one. Here only the cheap bound (no wrist stage): the search makes it exact
+    // when the candidate comes up (screen_bound, exact_bound). No IK solution: not for a valid table.
+    if (earliest && !screen_bound(planner, arm, c.state, &c.bound, work, &cache)) continue;
+    c.exact = !earliest;
     cands[n++] = c;
   }
   return n;
 }
 
-// Stage 2: ascending lower bound, ties in candidate order (a stable insertion sort).
-void order_by_bound(Candidate* cands, std::size_t n) noexcept {
-  for (std::size_t a = 1; a < n; ++a) {  // bounded: kMaxArmCandidates
-    for (std::size_t b = a; b > 0 && cands[b].bound < cands[b - 1].bound; --b) {
-      const Candidate tmp = cands[b];
-      cands[b] = cands[b - 1];
-      cands[b - 1] = tmp;
+// Stage 2: the examination order, a binary min-heap of candidate indices by (bound, rank) (ties: the lower rank,
+// i.e. candidate order with the right arm's first). Pops and pushes cost O(log n): the search pops each candidate at
+// most twice (screened, then exact) and usually stops after a handful.
+class CandidateHeap {
+ public:
+  CandidateHeap(const Candidate* cands, std::size_t n) noexcept : c_(cands) {
+    for (std::size_t i = 0; i < n; ++i) push(static_cast<std::uint16_t>(i));  // bounded: kMaxArmCandidates
+  }
+  bool empty() const noexcept { return n_ == 0; }
+  std::uint16_t top() const noexcept { return h_[0]; }
+  void push(std::uint16_t i) noexcept {
+    if (n_ >= kMaxArmCandidates) return;  // cannot happen: at most n live entries
+    std::size_t at = n_++;
+    h_[at] = i;
+    while (at > 0) {  // bounded: log2(kMaxArmCandidates) levels
+      const std::size_t up = (at - 1) / 2;
+      if (!less(h_[at], h_[up])) break;
+      swap(at, up);
+      at = up;
     }
   }
-}
+  void pop() noexcept {
+    h_[0] = h_[--n_];
+    std::size_t at = 0;
+    for (;;) {  // bounded: log2(kMaxArmCandidates) levels
+      const std::size_t l = 2 * at + 1, r = l + 1;
+      std::size_t m = at;
+      if (l < n_ && less(h_[l], h_[m])) m = l;
+      if (r < n_ && less(h_[r], h_[m])) m = r;
+      if (m == at) break;
+      swap(at, m);
+      at = m;
+    }
+  }
+
+ private:
+  bool less(std::uint16_t a, std::uint16_t b) const noexcept {
+    return c_[a].bound < c_[b].bound || (c_[a].bound == c_[b].bound && c_[a].rank() < c_[b].rank());
+  }
+  void swap(std::size_t a, std::size_t b) noexcept {
+    const std::uint16_t t = h_[a];
+    h_[a] = h_[b];
+    h_[b] = t;
+  }
+  const Candidate* c_;
+  std::uint16_t h_[kMaxArmCandidates] = {};
+  std::size_t n_ = 0;
+};
 
 // Stage 3 for one candidate: its waypoints home ... goal and its chain. Returns the waypoint count (0 with
 // *status set on failure).
@@ -300,8 +421,30 @@ Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
   home_ = table_home(table);
   goal_ = goal;
   heuristic_ = table_heuristic(table);
+  direct_goals_ = nullptr;
+  if (options.direct_goals != nullptr) {
+    if (validate_direct_goals(table, *options.direct_goals) != Status::kOk) return Status::kTableMismatch;
+    // Direct goal states are direct plans by construction: without direct segments (the paper's path) they have
+    // no path to plan.
+    if (options.direct_segments) direct_goals_ = options.direct_goals;
+  }
   table_ = &table;
   return Status::kOk;
+}
+
+Status Planner::lookup(const LatticeState& s, std::uint32_t* region, bool* direct) const noexcept {
+  if (!ready() || region == nullptr) return Status::kInvalidInput;
+  // A state of the direct goal states' own free angles: their one-bit lookup first (most candidates of a widened
+  // window are there), then the table (for such a state: one of its extra goal states). A state that is both has a
+  // verified direct segment either way (the generator checked both the same way): the same plan.
+  if (direct_goals_ != nullptr && state_in_spec(table_->spec, s) &&
+      direct_goal_slot(*table_, *direct_goals_, s.i[kAxisFree]) >= 0 &&
+      direct_goal_covered(*table_, *direct_goals_, s)) {
+    *region = kNoRegion;
+    if (direct != nullptr) *direct = true;
+    return Status::kOk;
+  }
+  return table_lookup(*table_, s, region, direct);
 }
 
 Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
@@ -324,6 +467,9 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
     const Arm arm = a == 0 ? Arm::kRight : Arm::kLeft;
     LandingPrediction landing = plan.landing;
     if (arm == Arm::kLeft && mirror_landing(plan.landing, &landing) != Status::kOk) break;  // not for a landing
+    // Every candidate of an arm sits at the landing's one position cell, and every covered state (window, extra or
+    // direct goal state) lies in G_S: a cell outside G_S's positions (e.g. the other half of the cap) has none.
+    if (!landing_cell_in_goal(*this, landing)) continue;
     const std::size_t n_states = goal_candidates(landing, states, kMaxCandidates);
     plan.work.candidates += static_cast<std::uint32_t>(n_states);
     Status covered_status = Status::kOk;
@@ -337,8 +483,7 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   }
 
   // 2. Examination order: the paper's candidate order (the right arm's first), or ascending lower bound (ties:
-  // that order).
-  if (options_.choice == Choice::kEarliestArrival) order_by_bound(cands, n);
+  // that order), kept by the heap below as bounds become exact.
 
   // 3. Plan candidates until none can beat the best.
   JointVector waypoints[kMaxTrajectoryWaypoints];
@@ -347,9 +492,20 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   Status failure = Status::kNotCovered;
   double best = INFINITY;
   std::uint8_t best_rank = kNoCandidate;
-  for (std::size_t k = 0; k < n; ++k) {  // bounded: kMaxArmCandidates
-    const Candidate& c = cands[k];
-    if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // sorted: no later one can win
+  // Best first with lazy bounds: the candidate with the least bound comes up; a screened one gets its exact bound
+  // (the goal IK) and goes back, an exact one is planned. Since screen <= exact, the candidates are planned in the
+  // order of their exact bounds, as if all had been solved first, and the search stops when the least remaining
+  // bound cannot beat the best plan: every candidate comes up at most twice.
+  CandidateHeap heap(cands, n);  // the paper's choice: all bounds 0, so candidate order
+  for (std::size_t step = 0; step < 2 * kMaxArmCandidates && !heap.empty(); ++step) {  // bounded: 2 kMaxArmCandidates
+    const std::uint16_t top = heap.top();
+    Candidate& c = cands[top];
+    if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // least first: no later one can win
+    heap.pop();
+    if (!c.exact) {
+      if (exact_bound(*this, &c, &plan.work)) heap.push(top);  // else: not for a valid table, dropped
+      continue;
+    }
     Status built = Status::kOk;
     const std::size_t count = candidate_path(*this, c, waypoints, &chain, &plan.work, &built);
     if (built != Status::kOk) {

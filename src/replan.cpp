@@ -86,7 +86,7 @@ std::size_t timed_candidates(const Planner& planner, const LandingPrediction& la
   for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
     ++work->lookups;
     std::uint32_t region = 0;
-    if (table_lookup(table, states[k], &region) != Status::kOk) continue;
+    if (planner.lookup(states[k], &region) != Status::kOk) continue;
     ++work->covered;
     JointVector goal;
     if (goal_joints(table, states[k], start.position, &goal, work) != Status::kOk) continue;

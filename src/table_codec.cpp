@@ -81,20 +81,24 @@ bool roll_mask_has(std::uint64_t mask, std::int32_t roll) noexcept {
   return roll >= 0 && roll < kRollMaskBits && ((mask >> roll) & 1u) != 0;
 }
 
+namespace {
+// Set bits of a 64-bit word in a fixed number of steps (SWAR): the planner asks it for every candidate, so it must
+// not loop over the 64 bits.
+std::int32_t popcount64(std::uint64_t v) noexcept {
+  v = v - ((v >> 1) & 0x5555555555555555ull);
+  v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
+  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return static_cast<std::int32_t>((v * 0x0101010101010101ull) >> 56);
+}
+}  // namespace
+
 std::int32_t roll_mask_rank(std::uint64_t mask, std::int32_t roll) noexcept {
   if (!roll_mask_has(mask, roll)) return -1;
-  std::int32_t rank = 0;
-  for (std::int32_t k = 0; k < roll; ++k)
-    rank += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
-  return rank;
+  // The allowed rolls below `roll` (roll < kRollMaskBits, so the shift is defined).
+  return popcount64(mask & ((std::uint64_t{1} << roll) - 1u));
 }
 
-std::int32_t roll_mask_count(std::uint64_t mask) noexcept {
-  std::int32_t n = 0;
-  for (std::int32_t k = 0; k < kRollMaskBits; ++k)
-    n += static_cast<std::int32_t>((mask >> k) & 1u);  // bounded: kRollMaskBits
-  return n;
-}
+std::int32_t roll_mask_count(std::uint64_t mask) noexcept { return popcount64(mask); }
 
 Status state_joints(const LatticeSpec& spec, const LatticeState& s, JointVector* q) noexcept {
   if (q == nullptr) return Status::kInvalidInput;

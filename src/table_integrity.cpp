@@ -1,6 +1,7 @@
 // The start-up integrity check: a CRC-32 of a table's constant data against the one the generator computed.
 // The data is fed through the CRC value by value in the serialisation docs/tables.md ("Integrity") defines, each
 // value little-endian, so the result depends neither on the target's byte order nor on struct padding.
+#include <pavise/direct_goals.hpp>
 #include <pavise/table.hpp>
 
 #include <array>
@@ -154,6 +155,27 @@ Status check_table_integrity(const Table& table, std::uint32_t* computed) noexce
   add_arrays(table, c);
   if (computed != nullptr) *computed = c.value();
   return c.value() == table.data_crc32 ? Status::kOk : Status::kTableCorrupt;
+}
+
+Status check_direct_goals_integrity(const Table& table, const DirectGoals& dg, std::uint32_t* computed) noexcept {
+  if (computed != nullptr) *computed = 0;
+  if (validate_direct_goals(table, dg) != Status::kOk || !direct_positions_ascending(table, dg)) {
+    return Status::kTableMismatch;
+  }
+  // docs/tables.md, "Direct goal states": the scalars (everything but table_name, the pointers and data_crc32),
+  // then the position codes and the bitset bytes in index order.
+  Crc c;
+  c.u32(dg.schema_version);
+  c.u32(dg.table_crc32);
+  c.i32(dg.free_min);
+  c.i32(dg.free_max);
+  c.u32(dg.position_count);
+  c.u32(dg.bit_bytes);
+  c.u32(dg.state_count);
+  for (std::uint32_t i = 0; i < dg.position_count; ++i) c.u16(dg.position_code[i]);  // bounded: kMaxDirectPositions
+  for (std::uint32_t i = 0; i < dg.bit_bytes; ++i) c.u8(dg.bits[i]);                 // bounded: kMaxDirectBitBytes
+  if (computed != nullptr) *computed = c.value();
+  return c.value() == dg.data_crc32 ? Status::kOk : Status::kTableCorrupt;
 }
 
 }  // namespace pavise

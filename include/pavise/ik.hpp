@@ -59,6 +59,37 @@ Status solve_ik_wrist(const Pose& wrist_in_torso, double free_angle, IkSolutions
 //! kIkSelectionTieTolerance go to the earlier branch. Returns the index into `solutions` (0 if empty).
 std::size_t select_ik_solution(const FixedVector<JointVector, kMaxIkSolutions>& solutions) noexcept;
 
+//! Arm branches (elbow root x elbow sign) of the closed form.
+inline constexpr std::size_t kMaxArmBranches = 4;
+
+//! Lower bounds on how far joints 0, 1 and 3 of each solution of solve_ik are from reference angles, per arm
+//! branch (elbow root x elbow sign), from the closed form's first stages without any arc function: the planner's
+//! cheap lower bound on a goal's motion time (docs/planner.md, "Earliest arrival").
+struct IkArmDistanceBounds {
+  //! [rad] d[k][0], d[k][1], d[k][2] <= |q_j - reference_j| for j = 0, 1, 3 of branch k; every solution of
+  //! solve_ik belongs to one branch (branches outside the joint limits are kept: the set only has to contain them)
+  double d[kMaxArmBranches][3] = {};
+  std::size_t count = 0;  //!< 0: solve_ik has no solution for this pose and free angle
+  //! false near a fold of the position map, where solve_ik polishes the angles with a Newton step: the bounds then
+  //! hold only for the unpolished angles (a caller must not use them)
+  bool exact = true;
+};
+
+//! Reference angles of ik_arm_distance_bounds (joints 0..3; entry 2 unused) with their cosines and sines, computed
+//! once for many calls.
+struct IkReference {
+  double c[4] = {1.0, 1.0, 1.0, 1.0};
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
+  bool finite = true;  //!< false if an angle was NaN or Inf
+};
+IkReference ik_reference(const double (&q)[4]) noexcept;
+
+//! Fills *out for the r_wrist_roll_link pose in torso_lift_link `wrist_in_torso` (wrist_in_torso_from_shield) and
+//! free_angle [rad], against `reference`. kOk; kInvalidInput (NaN/Inf, a bad rotation, a non-finite reference,
+//! null out); kOutsideJointLimits (the free angle outside its soft limits; count 0).
+Status ik_arm_distance_bounds(const Pose& wrist_in_torso, double free_angle, const IkReference& reference,
+                              IkArmDistanceBounds* out) noexcept;
+
 //! Convenience: solve_ik and return only the selected configuration in q (left untouched unless kOk).
 //! A lattice state (pose, free angle) therefore means exactly one joint vector.
 Status ik_selected(const Pose& shield, double free_angle, JointVector* q) noexcept;

@@ -5,6 +5,7 @@
 
 #include <pavise/assert.hpp>
 #include <pavise/blocker.hpp>
+#include <pavise/direct_goals.hpp>
 #include <pavise/estimator.hpp>
 #include <pavise/fixed_vector.hpp>
 #include <pavise/ik.hpp>

@@ -11,6 +11,7 @@
 #include <pavise/ctmp/greedy_search.hpp>
 #include <pavise/ctmp/lattice.hpp>
 #include <pavise/ctmp/table_index.hpp>
+#include <pavise/direct_goals.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/mirror.hpp>
 #include <pavise/replan.hpp>
@@ -26,9 +27,12 @@ namespace pavise {
 
 //! Orientation candidates per landing: the snapped best orientation and its +-1 lattice neighbours in yaw and pitch.
 inline constexpr std::size_t kOrientationCandidates = 9;
-//! Goal candidates examined per call (orientations x (the table's rolls x its free angles + its extra goal states
-//! per orientation, <= max_extra_per_pose)); validate_table and plan_block refuse tables that would exceed it.
-inline constexpr std::size_t kMaxCandidates = 54;
+//! Goal candidates examined per call (orientations x (the table's rolls x its free angles, or those of its direct
+//! goal states' wider window, + its extra goal states per orientation, <= max_extra_per_pose)); validate_table and
+//! validate_direct_goals refuse what would exceed it. 126 = 9 x (11 free angles + 3).
+inline constexpr std::size_t kMaxCandidates = 126;
+//! Plan::region of a plan to a direct goal state (direct_goals.hpp): it has no subregion.
+inline constexpr std::uint32_t kNoRegion = 0xFFFFFFFFu;
 //! Goal candidates of one call over both arms: kMaxCandidates per arm (docs/planner.md, "Two arms").
 inline constexpr std::size_t kMaxArmCandidates = 2 * kMaxCandidates;
 
@@ -73,6 +77,11 @@ struct PlanOptions {
   //! image is planned on the same table and the plan mirrored back; the candidates of both arms compete under
   //! `choice`. false: the right arm only (the paper's setting).
   bool both_arms = true;
+  //! Direct goal states that widen the table's goal set in free angle (direct_goals.hpp; e.g. the registry's
+  //! find_direct_goals(table)); nullptr: the table's own window. Used only with direct_segments (they are
+  //! direct plans by construction); setup refuses an object that belongs to another table. Must outlive the
+  //! planner (the generated ones are constants).
+  const DirectGoals* direct_goals = nullptr;
 };
 
 //! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time). With two arms
@@ -83,6 +92,7 @@ struct PlanWork {
   std::uint32_t covered = 0;       //!< candidates whose state the table covers
   std::uint32_t greedy_steps = 0;  //!< greedy successor steps walked
   std::uint32_t ik_calls = 0;      //!< analytic IK solves (joint vectors of chain states)
+  std::uint32_t arm_screens = 0;   //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
   std::uint32_t timings = 0;       //!< trajectories timed
   LatticeWork lattice{};           //!< heuristic evaluations, goal tests
 };
@@ -98,7 +108,7 @@ struct Plan {
   LatticeState goal_state{};
   Pose goal_pose{};                               //!< its shield pose (cell centre) for `arm` [m]
   JointVector goal_joints = JointVector::Zero();  //!< [rad] of `arm`, as executed (continuous joints unwrapped)
-  std::uint32_t region = 0;                       //!< subregion of the table used
+  std::uint32_t region = 0;                       //!< subregion of the table used (kNoRegion for a direct goal state)
   std::uint8_t candidate = 0;                     //!< index of the chosen candidate in its arm's candidate order
   bool direct = false;                            //!< the plan is the verified straight segment home -> goal
   GreedyChain chain;      //!< goal ... attractor (just the goal when direct); table states, as goal_state
@@ -157,11 +167,18 @@ class Planner {
   const JointVector& home() const noexcept { return home_; }  //!< [rad] where every right-arm plan starts
   //! [rad] where every plan of `arm` starts (the left home is the mirror image of the right one).
   JointVector home(Arm arm) const noexcept;
-  const TableGoal& goal() const noexcept { return goal_; }            //!< the table's G_S
+  const TableGoal& goal() const noexcept { return goal_; }  //!< the table's G_S
+  //! The direct goal states in use (options.direct_goals when direct_segments), or nullptr.
+  const DirectGoals* direct_goals() const noexcept { return direct_goals_; }
+  //! Whether the planner can plan to state s: the table covers it (*region its subregion, *direct whether the
+  //! table verified its straight segment from home), or it is a direct goal state (*region = kNoRegion, *direct =
+  //! true). kOk; kNotCovered; kInvalidInput (outside the lattice, a null region, or not ready).
+  Status lookup(const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) const noexcept;
   const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
 
  private:
   const Table* table_ = nullptr;
+  const DirectGoals* direct_goals_ = nullptr;
   PlanOptions options_{};
   JointLimits limits_{};
   JointLimits limits_left_{};
@@ -178,8 +195,9 @@ bool table_serves_both_arms(const Table& table) noexcept;
 
 //! The goal candidates of a landing on a table, in examination order (Planner::goal_candidates without the setup:
 //! the generator calls it on a table it is still building). Returns the number written (<= kMaxCandidates).
+//! With direct goals (validated for this table), each orientation's free angles span their wider window.
 std::size_t goal_candidates(const Table& table, const LandingPrediction& landing, LatticeState* out,
-                            std::size_t capacity) noexcept;
+                            std::size_t capacity, const DirectGoals* direct_goals = nullptr) noexcept;
 
 //! One-shot convenience: Planner::setup then Planner::plan (sets the table up on every call: a loop should keep a
 //! Planner). Statuses: those of both; a setup failure is also written to out->status.

@@ -104,4 +104,5 @@ add_custom_target(regen ${_regen_commands}
   COMMAND pavise_generate generate --config host_tools/tables/patch_joint.json --out gen/regression
   COMMAND pavise_generate generate --config host_tools/tables/patch_mirror.json --out gen/regression
   COMMAND pavise_generate generate --config host_tools/tables/patch_left.json --out gen/regression
+  COMMAND pavise_generate generate --config host_tools/tables/patch_direct.json --out gen/regression
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL VERBATIM)

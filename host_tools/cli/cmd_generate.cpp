@@ -33,6 +33,10 @@ int run_generate(const GenerateOptions& o) {
       pavise_host::write_if_changed(stem + ".pvtable", std::string(bytes.begin(), bytes.end()));
     } else {
       pavise_host::write_if_changed(stem + ".cpp", pavise_host::emit_table_source(t, o.config));
+      if (cfg.direct_free_min >= 0) {
+        pavise_host::write_if_changed(o.out + "/direct_" + cfg.name + ".cpp",
+                                      pavise_host::emit_direct_source(t, o.config));
+      }
     }
     pavise_host::write_if_changed(stem + ".report.md", pavise_host::emit_report(t, o.config));
     if (!t.coverage.empty()) pavise_host::write_if_changed(stem + ".coverage.svg", pavise_host::emit_coverage_svg(t));

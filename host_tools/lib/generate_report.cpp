@@ -2,6 +2,7 @@
 // and no timings: a rerun on the same inputs writes the same bytes.
 #include <pavise/robot.hpp>
 
+#include <cstdio>
 #include <sstream>
 
 #include "generate_stages.hpp"
@@ -73,6 +74,16 @@ void record_statistics(const RunFacts& f, GeneratedTable* out) {
   const std::size_t bytes = out->cell_begin.size() * 4 + out->position_code.size() * 4 + out->regions.size() * 16 +
                             out->waypoints.size() * 8 + out->extra_key.size() * 10 + sizeof(pavise::Table);
   s["table_bytes"] = bytes;
+  if (out->config.direct_free_min >= 0) {
+    const std::size_t dbytes = out->direct_position.size() * 2 + out->direct_bits.size() + sizeof(pavise::DirectGoals);
+    s["direct_goals"] = {{"free_indices", {out->config.direct_free_min, out->config.direct_free_max}},
+                         {"goal_states", f.direct_goals.goal_states},
+                         {"valid", f.direct_goals.valid},
+                         {"verified", f.direct_goals.verified},
+                         {"reverified", f.direct_goals.reverified},
+                         {"positions", out->direct_position.size()},
+                         {"bytes", dbytes}};
+  }
 }
 
 }  // namespace generate
@@ -141,7 +152,23 @@ void quantities(const GeneratedTable& t, std::ostringstream& o) {
     << "| longest stored path [waypoints after home] | " << t.max_path_count << " |\n"
     << "| mean home path length [rad, joint space] | " << s.value("mean_home_path_length_rad", 0.0) << " |\n"
     << "| table bytes (arrays + header) | " << s.value("table_bytes", 0) << " |\n"
-    << "| re-verified through the runtime lookup + greedy walk | " << s.value("reverified_states", 0) << " |\n\n";
+    << "| re-verified through the runtime lookup + greedy walk | " << s.value("reverified_states", 0) << " |\n";
+  if (s.contains("direct_goals")) {
+    const nlohmann::json& d = s["direct_goals"];
+    const std::size_t verified = d.value("verified", std::size_t{0}), bytes = d.value("bytes", std::size_t{0});
+    char per_state[32];
+    std::snprintf(per_state, sizeof per_state, "%.3f",
+                  verified ? static_cast<double>(bytes) / static_cast<double>(verified) : 0.0);
+    o << "| direct goal states (gen/direct_" << t.config.name << ".cpp): free-angle indices | "
+      << d["free_indices"][0].get<int>() << " .. " << d["free_indices"][1].get<int>() << " (the table's "
+      << t.config.free_min << " .. " << t.config.free_max << " stay in its index) |\n"
+      << "| G_S states of the wider window outside the table's / valid / with a verified direct segment | "
+      << d.value("goal_states", 0) << " / " << d.value("valid", 0) << " / " << verified << " |\n"
+      << "| direct goal states: shared positions / bytes / bytes per state | " << d.value("positions", 0) << " / "
+      << bytes << " / " << per_state << " |\n"
+      << "| direct goal states re-checked through the runtime lookup | " << d.value("reverified", 0) << " |\n";
+  }
+  o << "\n";
 }
 
 void histograms(const nlohmann::json& s, std::ostringstream& o) {

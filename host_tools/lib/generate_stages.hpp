@@ -279,6 +279,21 @@ pavise::LandingPrediction pair_landing(const pavise::LatticeSpec& spec, const Co
 //! out->coverage and out->stats["coverage"].
 void measure_coverage(const GeneratorConfig& c, const CollisionWorld& world, bool show_progress, GeneratedTable* out);
 
+// ---- direct goal states (generate_direct_goals.cpp) ---------------------------------------------------------------
+
+//! What the report says of the direct goal states.
+struct DirectGoalFacts {
+  std::size_t goal_states = 0;  //!< G_S states of the wider window outside the table's
+  std::size_t valid = 0;        //!< of those, IK + collision free
+  std::size_t verified = 0;     //!< of those, a verified straight segment from home (the direct goal states)
+  std::size_t reverified = 0;   //!< states checked through the runtime's direct_goal_covered
+};
+//! The wider window's states outside the table's window: validity and the straight segment home -> state in the
+//! table's world, each in parallel into its own slot; then out's direct goal vectors, and every enumerated state
+//! re-checked through the runtime lookup (throws on any disagreement).
+DirectGoalFacts direct_goal_states(const GeneratorConfig& c, const CollisionWorld& world, RobotOracle& oracle,
+                                   bool show_progress, GeneratedTable* out);
+
 // ---- report (generate_report.cpp) -------------------------------------------------------------------------------
 
 //! What the statistics need besides the table itself.
@@ -287,6 +302,7 @@ struct RunFacts {
   const ExtraGoals* extra = nullptr;
   const DirectSegments* direct = nullptr;
   const RobotOracle* oracle = nullptr;
+  DirectGoalFacts direct_goals;
   std::size_t margin_checks = 0;
   std::size_t left_half_checks = 0;  //!< the left patch: goal states proven in the left half (prove_left_half)
   std::size_t reverified = 0;

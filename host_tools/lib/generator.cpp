@@ -51,6 +51,7 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
                                        "pitch_deg",
                                        "roll_indices",
                                        "free_angle_indices",
+                                       "direct_free_indices",
                                        "patch",
                                        "seed",
                                        "threads",
@@ -104,6 +105,14 @@ GeneratorConfig GeneratorConfig::from_json(const nlohmann::json& j) {
     c.free_min = j.at("free_angle_indices").at(0).get<int>();
     c.free_max = j.at("free_angle_indices").at(1).get<int>();
   }
+  if (j.contains("direct_free_indices")) {
+    c.direct_free_min = j.at("direct_free_indices").at(0).get<int>();
+    c.direct_free_max = j.at("direct_free_indices").at(1).get<int>();
+    if (c.direct_free_min < 0 || c.direct_free_min > c.free_min || c.direct_free_max < c.free_max)
+      throw std::runtime_error("generator config: direct_free_indices must contain free_angle_indices");
+    if (c.output != "source" || c.arm != "right")
+      throw std::runtime_error("generator config: direct_free_indices needs output \"source\" and arm \"right\"");
+  }
   if (j.contains("patch")) c.patch = j.at("patch").get<std::vector<double>>();
   c.seed = j.value("seed", c.seed);
   c.threads = j.value("threads", c.threads);
@@ -143,6 +152,7 @@ nlohmann::json GeneratorConfig::to_json() const {
   j["pitch_deg"] = {pitch_min_deg, pitch_max_deg};
   j["roll_indices"] = roll_indices;
   j["free_angle_indices"] = {free_min, free_max};
+  if (direct_free_min >= 0) j["direct_free_indices"] = {direct_free_min, direct_free_max};  // only when set
   j["patch"] = patch;
   j["seed"] = seed;
   j["planner_seed"] = planner_seed;
@@ -272,6 +282,7 @@ GeneratedTable generate_table(const GeneratorConfig& c, bool show_progress) {
   build_index(result, direct, extra.keys, extra_order, &out);
   facts.reverified = reverify(c, out, result, direct, oracle, show_progress);
   measure_coverage(c, world, show_progress, &out);
+  if (c.direct_free_min >= 0) facts.direct_goals = direct_goal_states(c, world, oracle, show_progress, &out);
 
   facts.result = &result;
   facts.extra = &extra;

@@ -2,6 +2,7 @@
 // The table generator (issue 4): covers the goal region G_S with verified subregions for one home configuration
 // and emits the result as a constant C++ table into gen/ (docs/tables.md). Host only.
 #include <pavise/ctmp/lattice.hpp>
+#include <pavise/direct_goals.hpp>
 #include <pavise/table.hpp>
 #include <pavise/types.hpp>
 
@@ -56,6 +57,10 @@ struct GeneratorConfig {
   int pitch_min_deg = -60, pitch_max_deg = 60;  //!< shield pitch window [deg]
   std::vector<int> roll_indices{0};             //!< allowed roll indices (10 deg each); the disc is symmetric
   int free_min = 64, free_max = 66;             //!< free-angle index range of the paper lattice (inclusive)
+  //! Direct goal states (docs/tables.md): the wider free-angle window [lo, hi] (containing free_min..free_max)
+  //! whose states outside the table's window are kept when their straight segment from home verifies; written to
+  //! gen/direct_<name>.cpp. -1: none (config key "direct_free_indices").
+  int direct_free_min = -1, direct_free_max = -1;
   //! Optional patch of the surface (cell centres inside [lo, hi] per axis) [m]; empty = the whole region.
   std::vector<double> patch;  //!< x0, x1, y0, y1, z0, z1
   std::uint64_t seed = 1;     //!< order of the component seeds
@@ -108,12 +113,19 @@ struct GeneratedTable {
   std::vector<std::uint64_t> extra_key;  //!< extra goal states, ascending extra_order_key
   std::vector<std::uint16_t> extra_region;
   std::uint32_t max_chain = 0, max_path_count = 0, max_cell_states = 0, max_extra_per_pose = 0;
+  // direct goal states (config.direct_free_min >= 0): the shared position list and the bitsets (direct_goals.hpp)
+  std::vector<std::uint16_t> direct_position;
+  std::vector<std::uint8_t> direct_bits;
+  std::uint32_t direct_states = 0;
   // report
   nlohmann::json stats;
   std::vector<CoverageCell> coverage;
   double seconds = 0.0;  //!< wall time of this run [s]: `pavise generate` prints it, no committed file holds it
   //! A Table view of the vectors above (valid while this object lives), for verification and tests.
   pavise::Table view() const;
+  //! A DirectGoals view of the direct goal vectors for `table` (this table's view, its data_crc32 set), with
+  //! data_crc32 computed; valid while this object and `table` live.
+  pavise::DirectGoals direct_view(const pavise::Table& table) const;
 };
 
 //! The table's inputs hash (Table::inputs_hash, the banner of gen/table_<name>.cpp): FNV-1a 64 over the config as
@@ -126,6 +138,8 @@ GeneratedTable generate_table(const GeneratorConfig& config, bool show_progress)
 
 //! The C++ source of gen/table_<name>.cpp (deterministic; banner with inputs hash and how to regenerate).
 std::string emit_table_source(const GeneratedTable& t, const std::string& config_path);
+//! The C++ source of gen/direct_<name>.cpp (config.direct_free_min >= 0).
+std::string emit_direct_source(const GeneratedTable& t, const std::string& config_path);
 //! gen/table_<name>.report.md.
 std::string emit_report(const GeneratedTable& t, const std::string& config_path);
 //! gen/table_<name>.coverage.svg: the task-space coverage map.

@@ -124,4 +124,28 @@ std::uint32_t table_data_crc32(const pavise::Table& table) {
   return static_cast<std::uint32_t>(crc);
 }
 
+std::vector<std::uint8_t> serialise_direct_goals(const pavise::DirectGoals& dg) {
+  std::vector<std::uint8_t> b;
+  auto le = [&b](std::uint64_t v, int bytes) {
+    for (int k = 0; k < bytes; ++k) b.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+  };
+  le(dg.schema_version, 4);
+  le(dg.table_crc32, 4);
+  le(static_cast<std::uint32_t>(dg.free_min), 4);
+  le(static_cast<std::uint32_t>(dg.free_max), 4);
+  le(dg.position_count, 4);
+  le(dg.bit_bytes, 4);
+  le(dg.state_count, 4);
+  for (std::uint32_t i = 0; i < dg.position_count; ++i) le(dg.position_code[i], 2);
+  for (std::uint32_t i = 0; i < dg.bit_bytes; ++i) le(dg.bits[i], 1);
+  return b;
+}
+
+std::uint32_t direct_goals_data_crc32(const pavise::DirectGoals& dg) {
+  const std::vector<std::uint8_t> bytes = serialise_direct_goals(dg);
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  crc = ::crc32(crc, bytes.data(), static_cast<uInt>(bytes.size()));  // < 2^24 + 2^17 bytes: fits uInt
+  return static_cast<std::uint32_t>(crc);
+}
+
 }  // namespace pavise_host

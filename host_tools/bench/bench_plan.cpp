@@ -54,9 +54,13 @@ int main(int argc, char** argv) {
   pavise_host::ThrowSampler sampler(seed, dist);
   const std::vector<pavise_host::Throw> throws = sampler.take(n);
   static pavise::Plan plan;
-  pavise::PlanOptions earliest, first;
+  // pavise's product options (earliest arrival, both arms, the table's direct goal states if it has any), the same
+  // on the table's own window only, and the paper's choice.
+  pavise::PlanOptions earliest, window, first;
+  earliest.direct_goals = pavise::find_direct_goals(*t);
   first.choice = pavise::Choice::kFirstCandidate;
-  std::vector<double> ta, tb, ta_planned;
+  std::vector<double> ta, tb, tw, ta_planned;
+  std::uint64_t work_sum[4] = {0, 0, 0, 0}, work_max[4] = {0, 0, 0, 0};  // pavise's calls: see PlanWork
   std::size_t planned = 0, left = 0;
   // A real-time host prefaults what the planner reads (as firmware has it in flash): touch every page of the
   // table once, so first-touch page faults are not counted as planning time. Then warm up caches and branch
@@ -67,6 +71,10 @@ int main(int argc, char** argv) {
     for (std::uint32_t k = 0; k <= t->cell_count; k += 256) sink = sink + t->cell_begin[k];
     for (std::uint32_t k = 0; k < t->region_count; k += 64)
       sink = sink + static_cast<std::uint32_t>(t->regions[k].attractor);
+    if (const pavise::DirectGoals* d = earliest.direct_goals) {
+      for (std::uint32_t k = 0; k < d->bit_bytes; k += 512) sink = sink + d->bits[k];
+      for (std::uint32_t k = 0; k < d->position_count; k += 256) sink = sink + d->position_code[k];
+    }
     (void)sink;
   }
   for (std::size_t i = 0; i < std::min<std::size_t>(n, 500); ++i)
@@ -76,24 +84,46 @@ int main(int argc, char** argv) {
     pavise::plan_block(*t, th.start, earliest, &plan);
     auto t1 = std::chrono::steady_clock::now();
     const bool ok = plan.has_plan;
+    work_sum[0] += plan.work.candidates;
+    work_sum[1] += plan.work.covered;
+    work_sum[2] += plan.work.arm_screens;
+    work_sum[3] += plan.work.ik_calls;
+    work_max[2] = std::max<std::uint64_t>(work_max[2], plan.work.arm_screens);
+    work_max[3] = std::max<std::uint64_t>(work_max[3], plan.work.ik_calls);
     left += ok && plan.arm == pavise::Arm::kLeft;
     pavise::plan_block(*t, th.start, first, &plan);
     auto t2 = std::chrono::steady_clock::now();
+    pavise::plan_block(*t, th.start, window, &plan);
+    auto t3 = std::chrono::steady_clock::now();
     ta.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     tb.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    tw.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
     if (ok) {
       ++planned;
       ta_planned.push_back(ta.back());
     }
   }
   const pavise_bench::LatencyStats a = pavise_bench::summarise(ta), b = pavise_bench::summarise(tb),
-                                   c = pavise_bench::summarise(ta_planned);
+                                   c = pavise_bench::summarise(ta_planned), w = pavise_bench::summarise(tw);
   std::printf("table %s, %zu throws of the §IV protocol (seed %llu, %s arc), %zu with a plan, %zu by the left arm\n",
               t->name, n, static_cast<unsigned long long>(seed), full_arc ? "full" : "right-half", planned, left);
+  if (earliest.direct_goals != nullptr) {
+    std::printf("direct goal states: free-angle indices %d .. %d (the table's window %d .. %d)\n",
+                earliest.direct_goals->free_min, earliest.direct_goals->free_max, t->goal.free_min, t->goal.free_max);
+  }
   std::printf("%-34s %10s %10s %10s %10s\n", "plan_block latency [us]", "p50", "p99", "max", "mean");
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival (pavise), all", a.p50, a.p99, a.max, a.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest arrival, throws planned", c.p50, c.p99, c.max, c.mean);
+  std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "earliest, the table's window only", w.p50, w.p99, w.max, w.mean);
   std::printf("%-34s %10.2f %10.2f %10.2f %10.2f\n", "first candidate (paper), all", b.p50, b.p99, b.max, b.mean);
-  std::printf("ratio earliest / first: p50 %.2f, max %.2f\n", a.p50 / b.p50, a.max / b.max);
+  const double dn = static_cast<double>(n);
+  std::printf(
+      "pavise's work per call, mean (max): candidates %.1f, covered %.1f, arm screens %.1f (%llu), goal IK %.1f "
+      "(%llu)\n",
+      static_cast<double>(work_sum[0]) / dn, static_cast<double>(work_sum[1]) / dn,
+      static_cast<double>(work_sum[2]) / dn, static_cast<unsigned long long>(work_max[2]),
+      static_cast<double>(work_sum[3]) / dn, static_cast<unsigned long long>(work_max[3]));
+  std::printf("ratio earliest / first: p50 %.2f, max %.2f; earliest / window only: p50 %.2f, p99 %.2f\n", a.p50 / b.p50,
+              a.max / b.max, a.p50 / w.p50, a.p99 / w.p99);
   return 0;
 }

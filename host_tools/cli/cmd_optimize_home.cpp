@@ -33,6 +33,8 @@ struct OptimizeHomeCli {
   bool quiet = false;
   bool no_mirror = false;
   bool evaluate_only = false;
+  std::vector<int> free_window;  //!< --free-window LO HI: the reference's free-angle window widened (evaluate only)
+  std::vector<int> rolls;        //!< --rolls: the reference's roll indices replaced (evaluate only)
 };
 
 std::string pct(std::size_t a, std::size_t b) {
@@ -118,6 +120,28 @@ int run(OptimizeHomeCli c) {
       static_cast<unsigned long long>(c.opt.test_seed), c.opt.evaluations, c.opt.starts.size(),
       c.opt.limits.name.c_str(), c.opt.threads);
   std::fflush(stdout);
+  pavise::Table widened = *ref;  // the goal set of --free-window / --rolls (only the window fields change)
+  if (!c.free_window.empty() || !c.rolls.empty()) {
+    if (!c.evaluate_only) throw std::runtime_error("--free-window and --rolls need --evaluate-only");
+    const pavise::LatticeAxis& fa = ref->spec.axis[pavise::kAxisFree];
+    if (!c.free_window.empty()) {
+      if (c.free_window.size() != 2 || c.free_window[0] < 0 || c.free_window[1] < c.free_window[0] ||
+          c.free_window[1] >= fa.count)
+        throw std::runtime_error("--free-window: two indices 0 <= LO <= HI < " + std::to_string(fa.count));
+      widened.goal.free_min = c.free_window[0];
+      widened.goal.free_max = c.free_window[1];
+    }
+    if (!c.rolls.empty()) {
+      widened.goal.roll_mask = 0;
+      for (int r : c.rolls) {
+        if (r < 0 || r >= ref->spec.axis[pavise::kAxisRoll].count) throw std::runtime_error("--rolls: bad index");
+        widened.goal.roll_mask |= std::uint64_t{1} << r;
+      }
+    }
+    std::printf("goal set: free-angle indices %d..%d, %d roll(s)\n", widened.goal.free_min, widened.goal.free_max,
+                pavise::roll_mask_count(widened.goal.roll_mask));
+    ref = &widened;
+  }
   if (c.evaluate_only) {
     const pavise_host::ThrowGoals fit =
         pavise_host::precompute_throw_goals(*ref, world, c.opt.fit_seed, c.opt.fit_throws, c.opt.threads);
@@ -229,6 +253,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--limits", o->limits, "limit profile: moveit (default), urdf, or a JSON file");
   c->add_flag("--no-mirror", o->no_mirror, "one arm only: no mirrored-home constraint or checks");
   c->add_flag("--evaluate-only", o->evaluate_only, "score the start homes only (fit and held out), no search");
+  c->add_option("--free-window", o->free_window,
+                "evaluate only: the reference's free-angle window widened to indices LO HI (a goal-set study)")
+      ->expected(2);
+  c->add_option("--rolls", o->rolls, "evaluate only: the reference's roll indices replaced (a goal-set study)");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run(*o); });
 });

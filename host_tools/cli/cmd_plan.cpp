@@ -21,6 +21,7 @@ struct PlanCliOptions {
   std::string input;
   std::vector<double> state;
   bool first_candidate = false;
+  bool no_direct_goals = false;
   std::string limits = "moveit";
 };
 
@@ -40,6 +41,7 @@ int run_plan(const PlanCliOptions& o) {
   }
   pavise::PlanOptions opt;
   if (o.first_candidate) opt.choice = pavise::Choice::kFirstCandidate;
+  if (!o.no_direct_goals) opt.direct_goals = pavise::find_direct_goals(*table);
   const pavise_host::LimitSelection limits = pavise_host::parse_limit_profile(o.limits);
   pavise_host::apply_limit_profile(limits, &opt);
   // A plan timed with other limits than the table's is still valid (every segment was verified for collisions, not
@@ -92,6 +94,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_option("--table", o->table, "table name (default: the default table)");
   c->add_option("--input", o->input, "JSON lines, one object per line: {\"p\": [x,y,z], \"v\": [vx,vy,vz]}");
   c->add_flag("--first-candidate", o->first_candidate, "the paper's choice: the first candidate that plans");
+  c->add_flag("--no-direct-goals", o->no_direct_goals,
+              "plan on the table's own goal window only (not its committed direct goal states)");
   c->add_option("--limits", o->limits,
                 "limit profile the plan is timed with: moveit (default), urdf (URDF velocities, MoveIt "
                 "accelerations), or a JSON file {name, max_velocity[7], max_acceleration[7]}");

@@ -31,7 +31,7 @@ struct SimulateOptions {
   std::vector<std::string> tables;       //!< names; empty = every committed table (unless table_files are given)
   std::vector<std::string> table_files;  //!< host-side table files (gen/table_*.pvtable)
   std::string landings = "straight";     //!< the throw distribution: "straight" (§IV as written) or "cap"
-  bool no_baselines = false, no_verify = false, quiet = false;
+  bool no_baselines = false, no_verify = false, quiet = false, no_direct_goals = false;
   std::string markdown_path, json_path, plots_dir;
   std::string export_path;  //!< replay file (JSON) of the first export_throws planned throws per table
   std::size_t export_throws = 3;
@@ -63,6 +63,7 @@ int run_simulate(SimulateOptions o) {
     s.loop.throws = o.eval.throws;
     s.loop.seed = o.eval.seed;
     s.loop.verify = !o.no_verify;
+    s.loop.direct_goals = !o.no_direct_goals;
     // --arc full: the whole arc of starts [-alpha, alpha] (both halves), as without perception.
     if (o.eval.full_arc) s.loop.distribution.azimuth_max = -s.loop.distribution.azimuth_min;
     if (o.landings == "cap") throw std::runtime_error("--perception stereo runs the straight §IV throws only");
@@ -146,6 +147,7 @@ int run_simulate(SimulateOptions o) {
   }
   if (o.no_baselines) o.eval.ompl = o.eval.kdl = o.eval.first_candidate = o.eval.ceiling = o.eval.paper_method = false;
   if (o.no_verify) o.eval.verify = false;
+  if (o.no_direct_goals) o.eval.direct_goals = false;
   o.eval.progress = !o.quiet;
   std::printf("pavise simulate: %zu throws (%s) on %zu table(s), seed %llu%s%s\n\n", o.eval.throws,
               o.landings == "cap" ? "landings uniform over the right half of the cap" : "the §IV protocol",
@@ -175,7 +177,7 @@ int run_simulate(SimulateOptions o) {
         pavise_host::ReplayThrow rt;
         rt.table = tables[k];
         rt.th = r.th;
-        pavise::plan_block(*tables[k], r.th.start, o.eval.plan_options(), &rt.plan);
+        pavise::plan_block(*tables[k], r.th.start, o.eval.plan_options(*tables[k]), &rt.plan);
         rt.plan_us = r.plan_us;
         replay.push_back(rt);
         ++taken;
@@ -220,6 +222,8 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
       ->check(CLI::Range(1, 1000));
   c->add_flag("--no-baselines", o->no_baselines, "skip OMPL, first-candidate and KDL baselines");
   c->add_flag("--no-verify", o->no_verify, "skip the independent verification of the plans");
+  c->add_flag("--no-direct-goals", o->no_direct_goals,
+              "plan on the table's own goal window only (not its committed direct goal states)");
   c->add_option_function<std::string>(
        "--arc", [o](const std::string& a) { o->eval.full_arc = a == "full"; },
        "right: the paper's right half [-alpha, 0] (default); full: [-alpha, alpha], both halves of the cap")

@@ -149,7 +149,11 @@ pavise::Status startup_checks() {
   const pavise::Table& table = pavise::default_table();
   const pavise::Status shape = pavise::validate_table(table);
   if (shape != pavise::Status::kOk) return shape;
-  return pavise::check_table_integrity(table);
+  const pavise::Status data = pavise::check_table_integrity(table);
+  if (data != pavise::Status::kOk) return data;
+  // Its direct goal states, if it has them: bound to this table, and their data as generated.
+  const pavise::DirectGoals* direct = pavise::default_direct_goals();
+  return direct == nullptr ? pavise::Status::kOk : pavise::check_direct_goals_integrity(table, *direct);
 }
 
 int main() {
@@ -157,7 +161,9 @@ int main() {
   g_mailbox.startup_status = static_cast<std::uint8_t>(startup);
   exercise_status_table();
   if (startup != pavise::Status::kOk) return 1;
-  const pavise::Status setup = g_planner.setup(pavise::default_table());
+  pavise::PlanOptions options;
+  options.direct_goals = pavise::default_direct_goals();
+  const pavise::Status setup = g_planner.setup(pavise::default_table(), options);
   g_mailbox.startup_status = static_cast<std::uint8_t>(setup);
   if (setup != pavise::Status::kOk) return 1;
   exercise_landing();

@@ -9,6 +9,7 @@
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/robot.hpp>
+#include <pavise/tables.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -301,7 +302,9 @@ ClosedLoopThrow run_closed_loop_throw(const pavise::Planner& planner, const Coll
 
 std::vector<ClosedLoopThrow> run_closed_loop(const pavise::Table& table, const ClosedLoopOptions& o) {
   static pavise::Planner planner;  // ~1 KiB
-  if (planner.setup(table) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
+  pavise::PlanOptions po;
+  if (o.direct_goals) po.direct_goals = pavise::find_direct_goals(table);
+  if (planner.setup(table, po) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
   std::unique_ptr<CollisionWorld> world;
   if (o.verify) world = std::make_unique<CollisionWorld>(verification_world_options(table));
   ThrowSampler sampler(o.seed, o.distribution);

@@ -131,6 +131,8 @@ struct ClosedLoopOptions {
   bool record_estimates = false;
   bool keep_chains = false;
   bool progress = true;
+  //! Plan with the table's committed direct goal states (pavise::find_direct_goals).
+  bool direct_goals = true;
 };
 
 //! The sensor seed of throw `index`: the same draws for every policy and every noise scale.

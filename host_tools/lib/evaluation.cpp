@@ -77,7 +77,7 @@ struct ThrowSetup {
 // pavise's plan (earliest arrival) and its query: what finds the subregions (landing prediction, candidates,
 // lookups), through the public API.
 void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
-  const pavise::PlanOptions po = t.o.plan_options();
+  const pavise::PlanOptions po = t.o.plan_options(t.table);
   r.plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &plan); });
   r.status = plan.status;
   r.arm = plan.arm;
@@ -88,14 +88,16 @@ void measure_plan(const ThrowSetup& t, ThrowRecord& r, pavise::Plan& plan) {
   r.planned = plan.has_plan;
   r.in_time = plan.status == pavise::Status::kOk;
   r.arrival_s = plan.landing.time;
+  static pavise::Planner query;  // the same goal set as the plan (direct goal states included)
+  if (query.setup(t.table, po) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
   r.query_us = median_us(t.o.timing_repeats, [&] {
     const pavise::LandingPrediction l = pavise::predict_landing(t.obj, t.region.cap.params.surface);
     pavise::LatticeState st[pavise::kMaxCandidates];
-    const std::size_t n = pavise::goal_candidates(t.table, l, st, pavise::kMaxCandidates);
+    const std::size_t n = query.goal_candidates(l, st, pavise::kMaxCandidates);
     std::uint64_t acc = n;
     for (std::size_t k = 0; k < n; ++k) {
       std::uint32_t reg = 0;
-      acc += pavise::table_lookup(t.table, st[k], &reg) == pavise::Status::kOk ? reg : 0u;
+      acc += query.lookup(st[k], &reg) == pavise::Status::kOk ? reg : 0u;
     }
     g_sink = g_sink + acc;
   });
@@ -111,14 +113,15 @@ VerifyOptions verify_options(const EvaluationOptions& o) {
 
 // The greedy walk of the chosen goal to its attractor and the timing of the joined path, on their own.
 double walk_timing_us(const ThrowSetup& t, const pavise::Plan& p) {
-  const pavise::TableRegion& reg = t.table.regions[p.region];
+  // A direct plan has no walk (and a direct goal state no subregion: p.region is kNoRegion).
+  const pavise::TableRegion* reg = p.direct ? nullptr : &t.table.regions[p.region];
   const pavise::GoalPredicate goal = t.region.predicate();
   return median_us(t.o.timing_repeats, [&] {
     static pavise::GreedyChain chain;
     static pavise::Trajectory timed;
-    if (!p.direct) {
-      pavise::greedy_walk(t.table.spec, t.h, goal, p.goal_state, pavise::LatticeState::from_key(reg.attractor),
-                          reg.chain_bound, &chain);
+    if (reg != nullptr) {
+      pavise::greedy_walk(t.table.spec, t.h, goal, p.goal_state, pavise::LatticeState::from_key(reg->attractor),
+                          reg->chain_bound, &chain);
     }
     pavise::time_path(p.trajectory.waypoints.begin(), p.trajectory.waypoints.size(), t.limits, pavise::TimingOptions{},
                       &timed);
@@ -129,7 +132,7 @@ double walk_timing_us(const ThrowSetup& t, const pavise::Plan& p) {
 // The paper's method: the first candidate that plans, always the greedy walk joined to the stored home path.
 void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_world, ThrowRecord& r) {
   static pavise::Plan pm;
-  pavise::PlanOptions po = t.o.plan_options();
+  pavise::PlanOptions po = t.o.plan_options(t.table);
   po.choice = pavise::Choice::kFirstCandidate;
   po.direct_segments = false;
   r.pm_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &pm); });
@@ -149,7 +152,7 @@ void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_worl
 
 void measure_first_candidate(const ThrowSetup& t, ThrowRecord& r) {
   static pavise::Plan fc;  // ~10 KiB: off the stack, as a controller would keep it
-  pavise::PlanOptions po = t.o.plan_options();
+  pavise::PlanOptions po = t.o.plan_options(t.table);
   po.choice = pavise::Choice::kFirstCandidate;
   r.fc_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &fc); });
   r.fc_status = fc.status;
@@ -410,7 +413,9 @@ std::vector<ThrowRecord> all_records(const std::vector<TableEvaluation>& ev) {
 void measure_in_time_ceilings(const pavise::Table& table, const EvaluationOptions& o, const CollisionWorld& world,
                               TableEvaluation& te) {
   // The run's own throws (its distribution, e.g. --landings cap), not the default §IV draw.
-  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2, o.distribution);
+  // The goal set the planner uses: the table's, widened by its direct goal states when it plans with them.
+  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2, o.distribution,
+                                                  o.direct_goals ? pavise::find_direct_goals(table) : nullptr);
   HomeOptimizerOptions ho;
   ho.limits = o.limits;
   ho.threads = 2;

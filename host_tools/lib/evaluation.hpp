@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <pavise/planner.hpp>
 #include <pavise/table.hpp>
+#include <pavise/tables.hpp>
 #include <string>
 #include <vector>
 
@@ -44,10 +45,14 @@ struct EvaluationOptions {
   ThrowDistribution distribution{};  //!< the throws (default: §IV as written, docs/protocol.md)
   //! The limits every plan, baseline and ceiling segment is timed with (`--limits`; default the MoveIt profile).
   LimitSelection limits = named_limit_profile("moveit");
-  //! The plan options of pavise's own plans (earliest arrival, direct segments) with `limits` applied.
-  pavise::PlanOptions plan_options() const {
+  //! Plan with the table's committed direct goal states (pavise::find_direct_goals; `--no-direct-goals`: false).
+  bool direct_goals = true;
+  //! The plan options of pavise's own plans on `table` (earliest arrival, direct segments, its direct goal states
+  //! if any and direct_goals) with `limits` applied.
+  pavise::PlanOptions plan_options(const pavise::Table& table) const {
     pavise::PlanOptions p;
     apply_limit_profile(limits, &p);
+    if (direct_goals) p.direct_goals = pavise::find_direct_goals(table);
     return p;
   }
   //! The §IV protocol on the full arc [-alpha, alpha] (both halves of the cap; the left half is the left arm's on a

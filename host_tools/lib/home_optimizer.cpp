@@ -115,8 +115,16 @@ JointVector mirrored_joints(const JointVector& q) {
   return m;
 }
 
-ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
-                                  std::size_t throws, int threads, const ThrowDistribution& dist) {
+ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWorld& world, std::uint64_t seed,
+                                  std::size_t throws, int threads, const ThrowDistribution& dist,
+                                  const pavise::DirectGoals* direct) {
+  // With direct goal states the goal set is the table's widened to their free-angle window (only the window's
+  // bounds change; the extra goal states stay).
+  pavise::Table reference = table;
+  if (direct != nullptr) {
+    reference.goal.free_min = direct->free_min;
+    reference.goal.free_max = direct->free_max;
+  }
   pavise::TableGoal goal;
   if (pavise::table_goal(reference, &goal) != pavise::Status::kOk) throw std::runtime_error("malformed table");
   ThrowSampler sampler(seed, dist);
@@ -128,8 +136,12 @@ ThrowGoals precompute_throw_goals(const pavise::Table& reference, const Collisio
     const Throw th = sampler.next();
     const pavise::LandingPrediction l = pavise::predict_landing(th.start, goal.cap.params.surface);
     if (!(l.status == pavise::Status::kOk && l.has_landing && l.on_cap)) continue;
-    pavise::LatticeState st[pavise::kMaxCandidates];
-    const std::size_t n = pavise::goal_candidates(reference, l, st, pavise::kMaxCandidates);
+    // Room for any goal set (a reference whose window was widened on the host exceeds the runtime's capacity).
+    std::vector<pavise::LatticeState> st(pavise::kOrientationCandidates *
+                                         (static_cast<std::size_t>(reference.spec.axis[pavise::kAxisRoll].count) *
+                                              static_cast<std::size_t>(reference.spec.axis[pavise::kAxisFree].count) +
+                                          pavise::kMaxExtraPerPose));
+    const std::size_t n = pavise::goal_candidates(reference, l, st.data(), st.size());
     std::vector<pavise::LatticeState> keep;
     for (std::size_t k = 0; k < n; ++k)
       if (pavise::table_goal_contains(goal, st[k])) keep.push_back(st[k]);  // what a table can cover

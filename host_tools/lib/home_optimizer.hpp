@@ -14,6 +14,7 @@
 // Constraints: h inside the soft limits, collision free with home_margin, and its mirror image clear of it by
 // mirror_margin (the two arms' homes of the mirrored two-arm setup). Search: CMA-ES from each start, seeded;
 // the result is the same for any thread count (the throws are split between threads, the sums taken in order).
+#include <pavise/direct_goals.hpp>
 #include <pavise/table.hpp>
 #include <pavise/types.hpp>
 
@@ -76,8 +77,11 @@ struct ThrowGoals {
 
 //! Draws `throws` throws of `seed` from `dist` (default: the §IV protocol as written) and keeps what the objective
 //! needs. `reference` supplies the goal region and lattice (its home is not used).
+//! With `direct` (direct goal states of `reference`), the goal set is the one the planner uses with them: the
+//! table's window widened to their free angles.
 ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
-                                  std::size_t throws, int threads, const ThrowDistribution& dist = {});
+                                  std::size_t throws, int threads, const ThrowDistribution& dist = {},
+                                  const pavise::DirectGoals* direct = nullptr);
 
 //! The objective of `home` (see above).
 HomeScore score_home(const ThrowGoals& goals, const CollisionWorld& world, const pavise::JointVector& home,

@@ -115,9 +115,11 @@ endforeach()
 set(_registry_dir ${PROJECT_BINARY_DIR}/generated/src)
 configure_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/table_registry.cpp.in ${_registry_dir}/table_registry.cpp @ONLY)
 configure_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/table_default.cpp.in ${_registry_dir}/table_default.cpp @ONLY)
+configure_file(${PROJECT_SOURCE_DIR}/host_tools/cmake/table_default_direct.cpp.in
+               ${_registry_dir}/table_default_direct.cpp @ONLY)
 
 add_library(pavise_tables STATIC ${PAVISE_TABLE_SOURCES} ${PAVISE_DIRECT_SOURCES} ${_registry_dir}/table_registry.cpp
-            ${_registry_dir}/table_default.cpp)
+            ${_registry_dir}/table_default.cpp ${_registry_dir}/table_default_direct.cpp)
 add_library(pavise::tables ALIAS pavise_tables)
 set_target_properties(pavise_tables PROPERTIES EXPORT_NAME tables OUTPUT_NAME pavise_tables)
 target_link_libraries(pavise_tables PUBLIC pavise_headers)

@@ -19,14 +19,19 @@
 namespace pavise {
 namespace {
 
-// Members ordered by size: 32 bytes, kMaxArmCandidates of them on the stack.
+//! Candidate::region of a direct goal state (Plan::region kNoRegion); table regions are < kMaxTableRegions.
+constexpr std::uint16_t kDirectGoal = 0xFFFF;
+static_assert(kMaxTableRegions < kDirectGoal, "region indices must fit below the direct goal marker");
+
+// Members ordered by size: 24 bytes, kMaxArmCandidates of them on the stack (the state as its 8-byte key).
 struct Candidate {
-  double bound = 0.0;        // [s] lower bound on the execution time
-  std::uint32_t region = 0;  // kNoRegion for a direct goal state
-  LatticeState state{};      // a state of the table (for the left arm: of the mirror image)
-  bool direct = false;       // the straight segment home -> goal is verified: the plan is that segment
-  bool exact = false;        // bound is lower_bound() of the goal IK (else the cheap screen_bound)
-  std::uint8_t index = 0;    // position in its arm's candidate order
+  double bound = 0.0;          // [s] lower bound on the execution time
+  std::uint64_t key = 0;       // LatticeState::key() of a state of the table (for the left arm: of the mirror image)
+  std::uint16_t region = 0;    // a table region (< kMaxTableRegions), or kDirectGoal for a direct goal state
+  bool direct = false;         // the straight segment home -> goal is verified: the plan is that segment
+  bool exact = false;          // bound is lower_bound() of the goal IK (else the cheap screen_bound)
+  std::uint8_t index = 0;      // position in its arm's candidate order
+  std::uint8_t solved = 0xFF;  // index of its goal joints in the search's solved list (0xFF: not solved)
   Arm arm = Arm::kRight;
   // Tie-break rank across arms: the right arm's candidates first, each arm's in candidate order.
   std::uint8_t rank() const noexcept {
@@ -37,7 +42,8 @@ struct Candidate {
 //! Marks "no plan yet" in the best candidate rank (ranks are < kMaxArmCandidates).
 constexpr std::uint8_t kNoCandidate = 0xFF;
 static_assert(kMaxArmCandidates < kNoCandidate, "candidate ranks must fit below the sentinel");
-static_assert(sizeof(Candidate) <= 32, "the candidate array is sized for 32-byte entries");
+static_assert(kMaxGoalSolves < 0xFF, "solved indices must fit below their sentinel");
+static_assert(sizeof(Candidate) <= 24, "the candidate array is sized for 24-byte entries");
 
 // Resets a plan in place: assigning Plan{} would put a ~6 KiB temporary on the stack.
 void reset(Plan& p) noexcept {
@@ -184,9 +190,10 @@ bool screen_bound(const Planner& planner, Arm arm, const LatticeState& s, double
 }
 
 // The exact lower bound of a screened candidate (its goal IK). False if the IK fails (not for a valid table).
-bool exact_bound(const Planner& planner, Candidate* c, PlanWork* work) noexcept {
-  JointVector goal_q;
-  if (joints_of(planner.table()->spec, c->state, &goal_q, work) != Status::kOk) return false;
+// Its goal joints are kept in *goal_q for the candidate's path (a direct plan needs no second IK).
+bool exact_bound(const Planner& planner, Candidate* c, PlanWork* work, JointVector* goal_q_out) noexcept {
+  JointVector& goal_q = *goal_q_out;
+  if (joints_of(planner.table()->spec, LatticeState::from_key(c->key), &goal_q, work) != Status::kOk) return false;
   // In the table's frame both arms start at the table's home; the left arm's limits are its own.
   c->bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits(c->arm));
   c->exact = true;
@@ -237,15 +244,15 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
     }
     ++work->covered;
     Candidate c;
-    c.state = states[k];
-    c.region = r;
+    c.key = states[k].key();
+    c.region = r == kNoRegion ? kDirectGoal : static_cast<std::uint16_t>(r);
     c.direct = direct;
     c.index = static_cast<std::uint8_t>(k);
     c.arm = arm;
     // The bound orders the earliest-arrival search; the paper's rule takes candidates in their own order and
     // needs no goal IK before it plans one. Here only the cheap bound (no wrist stage): the search makes it exact
     // when the candidate comes up (screen_bound, exact_bound). No IK solution: not for a valid table.
-    if (earliest && !screen_bound(planner, arm, c.state, &c.bound, work, &cache)) continue;
+    if (earliest && !screen_bound(planner, arm, states[k], &c.bound, work, &cache)) continue;
     c.exact = !earliest;
     cands[n++] = c;
   }
@@ -303,16 +310,20 @@ class CandidateHeap {
 
 // Stage 3 for one candidate: its waypoints home ... goal and its chain. Returns the waypoint count (0 with
 // *status set on failure).
-std::size_t candidate_path(const Planner& planner, const Candidate& c, JointVector* waypoints, GreedyChain* chain,
-                           PlanWork* work, Status* status) noexcept {
+// solved: the goal joints of the candidate if exact_bound computed them, else nullptr.
+std::size_t candidate_path(const Planner& planner, const Candidate& c, const JointVector* solved,
+                           JointVector* waypoints, GreedyChain* chain, PlanWork* work, Status* status) noexcept {
   const Table& table = *planner.table();
   if (c.direct && planner.options().direct_segments) {
     // The generator verified home -> goal as one straight segment: no stored path, no greedy chain.
     chain->clear();
-    chain->push_back(c.state);
+    const LatticeState state = LatticeState::from_key(c.key);
+    chain->push_back(state);
     waypoints[0] = planner.home();
     JointVector q;
-    if (joints_of(table.spec, c.state, &q, work) != Status::kOk) {
+    if (solved != nullptr) {
+      q = *solved;
+    } else if (joints_of(table.spec, state, &q, work) != Status::kOk) {
       *status = Status::kTableCorrupt;
       return 0;
     }
@@ -323,8 +334,8 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, JointVect
   const TableRegion& r = table.regions[c.region];
   const GoalPredicate goal = planner.goal().predicate();
   LatticeWork lw{};
-  const Status walked = greedy_walk(table.spec, planner.heuristic(), goal, c.state, LatticeState::from_key(r.attractor),
-                                    r.chain_bound, chain, &lw);
+  const Status walked = greedy_walk(table.spec, planner.heuristic(), goal, LatticeState::from_key(c.key),
+                                    LatticeState::from_key(r.attractor), r.chain_bound, chain, &lw);
   work->lattice.heuristic_evals += lw.heuristic_evals;
   work->lattice.goal_tests += lw.goal_tests;
   work->lattice.joint_calls += lw.joint_calls;
@@ -496,18 +507,35 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   // (the goal IK) and goes back, an exact one is planned. Since screen <= exact, the candidates are planned in the
   // order of their exact bounds, as if all had been solved first, and the search stops when the least remaining
   // bound cannot beat the best plan: every candidate comes up at most twice.
-  CandidateHeap heap(cands, n);  // the paper's choice: all bounds 0, so candidate order
+  std::size_t exact_solves = 0, direct_solves = 0;
+  JointVector solved_q[kMaxGoalSolves];  // the goal joints of the first solved candidates (Candidate::solved)
+  JointVector spare_q;                   // the others' (their paths solve them again)
+  CandidateHeap heap(cands, n);          // the paper's choice: all bounds 0, so candidate order
   for (std::size_t step = 0; step < 2 * kMaxArmCandidates && !heap.empty(); ++step) {  // bounded: 2 kMaxArmCandidates
     const std::uint16_t top = heap.top();
     Candidate& c = cands[top];
     if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // least first: no later one can win
     heap.pop();
     if (!c.exact) {
-      if (exact_bound(*this, &c, &plan.work)) heap.push(top);  // else: not for a valid table, dropped
+      // Direct goal states past kMaxGoalSolves of them are left out: the worst case stays bounded when the screen
+      // cannot separate them (docs/planner.md, "Earliest arrival"). The table's own candidates are always solved,
+      // so a plan is never later than the one without direct goal states.
+      const bool extension = c.region == kDirectGoal;
+      if (!extension || direct_solves < kMaxGoalSolves) {
+        JointVector* keep = exact_solves < kMaxGoalSolves ? &solved_q[exact_solves] : &spare_q;
+        if (exact_bound(*this, &c, &plan.work, keep)) {
+          if (keep != &spare_q) c.solved = static_cast<std::uint8_t>(exact_solves);
+          heap.push(top);
+        }
+        ++exact_solves;
+      }
+      if (extension && direct_solves >= kMaxGoalSolves) ++plan.work.left_out;
+      direct_solves += extension ? 1u : 0u;
       continue;
     }
     Status built = Status::kOk;
-    const std::size_t count = candidate_path(*this, c, waypoints, &chain, &plan.work, &built);
+    const std::size_t count = candidate_path(*this, c, c.solved < kMaxGoalSolves ? &solved_q[c.solved] : nullptr,
+                                             waypoints, &chain, &plan.work, &built);
     if (built != Status::kOk) {
       failure = built;
       continue;
@@ -526,8 +554,8 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
       plan.trajectory = scratch;
       plan.chain = chain;
       plan.arm = c.arm;
-      plan.goal_state = c.state;
-      plan.region = c.region;
+      plan.goal_state = LatticeState::from_key(c.key);
+      plan.region = c.region == kDirectGoal ? kNoRegion : c.region;
       plan.candidate = c.index;
       plan.goal_joints = waypoints[count - 1];
       plan.direct = c.direct && options_.direct_segments;

@@ -274,15 +274,6 @@ void Recorder::add(const pavise::JointVector& q) {
   for (int j = 0; j < pavise::kArmJoints; ++j) add(q(j));
 }
 
-namespace {
-// The product's plan options: pavise's defaults with the default table's direct goal states.
-pavise::PlanOptions product_options() noexcept {
-  pavise::PlanOptions o;
-  o.direct_goals = pavise::default_direct_goals();
-  return o;
-}
-}  // namespace
-
 std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print print, const RunOptions& options,
                       SectionDigest (&out)[kSections]) {
   const pavise::Table& table = pavise::default_table();
@@ -434,7 +425,6 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
       r.item(i);
       const BatchThrow& t = batch.throws[i];
       pavise::PlanOptions opt;
-      opt.direct_goals = pavise::default_direct_goals();  // the product's goal set (ignored with the paper's path)
       if ((t.options & kOptFirstCandidate) != 0) opt.choice = pavise::Choice::kFirstCandidate;
       if ((t.options & kOptPaperPath) != 0) opt.direct_segments = false;
       const pavise::ObjectState s = object_of(t);
@@ -462,7 +452,7 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
     // later, the replan from the moving arm, and (short latencies) a replan of that replan 20 ms later.
     begin("replan");
     Recorder r("replan", dump_of("replan"), &flip);
-    r.add(g_planner.setup(table, product_options()));
+    r.add(g_planner.setup(table));
     for (std::size_t i = 0; i < batch.replan_count; ++i) {  // bounded: batch size
       r.item(i);
       const BatchReplan& b = batch.replans[i];
@@ -513,7 +503,7 @@ std::size_t run_batch(const Batch& batch, const Meter& meter, Recorder::Print pr
     // motion, so sampling the whole flight after the stream would not reach back that far).
     begin("blocker");
     Recorder r("blocker", dump_of("blocker"), &flip);
-    r.add(g_planner.setup(table, product_options()));
+    r.add(g_planner.setup(table));
     r.add(g_blocker.setup(&g_planner));
     std::uint32_t update_index = 0;
     for (std::size_t s = 0; s < batch.stream_count; ++s) {  // bounded: batch size

@@ -149,11 +149,7 @@ pavise::Status startup_checks() {
   const pavise::Table& table = pavise::default_table();
   const pavise::Status shape = pavise::validate_table(table);
   if (shape != pavise::Status::kOk) return shape;
-  const pavise::Status data = pavise::check_table_integrity(table);
-  if (data != pavise::Status::kOk) return data;
-  // Its direct goal states, if it has them: bound to this table, and their data as generated.
-  const pavise::DirectGoals* direct = pavise::default_direct_goals();
-  return direct == nullptr ? pavise::Status::kOk : pavise::check_direct_goals_integrity(table, *direct);
+  return pavise::check_table_integrity(table);
 }
 
 int main() {
@@ -161,9 +157,7 @@ int main() {
   g_mailbox.startup_status = static_cast<std::uint8_t>(startup);
   exercise_status_table();
   if (startup != pavise::Status::kOk) return 1;
-  pavise::PlanOptions options;
-  options.direct_goals = pavise::default_direct_goals();
-  const pavise::Status setup = g_planner.setup(pavise::default_table(), options);
+  const pavise::Status setup = g_planner.setup(pavise::default_table());
   g_mailbox.startup_status = static_cast<std::uint8_t>(setup);
   if (setup != pavise::Status::kOk) return 1;
   exercise_landing();

@@ -259,18 +259,6 @@ bool startup_checks() {
   c.text("startup check_table_integrity(").text(table.name).text(")=").text(pavise::status_name(integrity));
   c.text(" crc=0x").hex(crc, 8).text(" stored=0x").hex(table.data_crc32, 8);
   print(c.c_str());
-  // Its direct goal states (the product plans with them): bound to the table, their data as generated.
-  const pavise::DirectGoals* direct = pavise::default_direct_goals();
-  pavise::Status direct_integrity = pavise::Status::kOk;
-  if (direct != nullptr) {
-    std::uint32_t dcrc = 0;
-    direct_integrity = pavise::check_direct_goals_integrity(table, *direct, &dcrc);
-    pavise_fw::Line d;
-    d.text("startup check_direct_goals_integrity(").text(table.name).text(")=");
-    d.text(pavise::status_name(direct_integrity)).text(" crc=0x").hex(dcrc, 8).text(" stored=0x");
-    d.hex(direct->data_crc32, 8);
-    print(d.c_str());
-  }
   // The work bound's parameters, for the counted worst case (run_qemu_batch.py): the batch plans with both arms on
   // a table that serves them, so up to kMaxArmCandidates candidates.
   pavise_fw::Line b;
@@ -278,7 +266,7 @@ bool startup_checks() {
       pavise::table_serves_both_arms(pavise::default_table()) ? pavise::kMaxArmCandidates : pavise::kMaxCandidates;
   b.text("bounds candidates=").dec(candidates).text(" max_chain=").dec(pavise::default_table().max_chain);
   print(b.c_str());
-  return st == pavise::Status::kOk && integrity == pavise::Status::kOk && direct_integrity == pavise::Status::kOk;
+  return st == pavise::Status::kOk && integrity == pavise::Status::kOk;
 }
 
 }  // namespace

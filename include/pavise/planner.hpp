@@ -35,6 +35,10 @@ inline constexpr std::size_t kMaxCandidates = 126;
 inline constexpr std::uint32_t kNoRegion = 0xFFFFFFFFu;
 //! Goal candidates of one call over both arms: kMaxCandidates per arm (docs/planner.md, "Two arms").
 inline constexpr std::size_t kMaxArmCandidates = 2 * kMaxCandidates;
+//! Goal IK solves of direct goal states in one earliest-arrival call (those whose cheap screen came up first;
+//! docs/planner.md, "Earliest arrival"): the rest of them are not planned, which bounds the worst case when the
+//! screen cannot separate them. The table's own candidates are always solved.
+inline constexpr std::size_t kMaxGoalSolves = 16;
 
 //! How the candidate is chosen among those that plan.
 enum class Choice : std::uint8_t {
@@ -93,6 +97,7 @@ struct PlanWork {
   std::uint32_t greedy_steps = 0;  //!< greedy successor steps walked
   std::uint32_t ik_calls = 0;      //!< analytic IK solves (joint vectors of chain states)
   std::uint32_t arm_screens = 0;   //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
+  std::uint32_t left_out = 0;      //!< direct goal states not solved past kMaxGoalSolves (0: the answer is exact)
   std::uint32_t timings = 0;       //!< trajectories timed
   LatticeWork lattice{};           //!< heuristic evaluations, goal tests
 };

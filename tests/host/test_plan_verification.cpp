@@ -148,3 +148,75 @@ TEST(PlanVerification, AnEmptyPlanFailsWithAReason) {
 }
 
 }  // namespace
+
+// The default table with its direct goal states (the product's goal set), both arms: every plan verified the same
+// way, in the world the table was verified in, and some of them go to direct goal states.
+TEST(PlanVerification, DirectGoalStatePlansAreCollisionFreeWithinLimitsAndBlock) {
+  const pavise::Table& table = pavise::default_table();
+  pavise::PlanOptions o;
+  o.direct_goals = pavise::find_direct_goals(table);
+  ASSERT_NE(o.direct_goals, nullptr);
+  static const pavise_host::CollisionWorld w(pavise_host::verification_world_options(table));
+  pavise_host::ThrowDistribution full;
+  full.azimuth_max = -full.azimuth_min;  // both halves of the cap: both arms
+  pavise_host::ThrowSampler sampler(pavise_test::seed(), full);
+  const std::size_t n = pavise_test::cases(300);
+  static pavise::Plan plan;
+  std::size_t verified = 0, to_direct_goal = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const pavise_host::Throw th = sampler.next();
+    pavise::plan_block(table, th.start, o, &plan);
+    if (!plan.has_plan) continue;
+    const pavise_host::VerifyResult r = pavise_host::verify_plan(w, th.start, plan);
+    EXPECT_TRUE(r.ok) << "throw " << i << ": " << r.failure;
+    verified += r.ok;
+    to_direct_goal += plan.region == pavise::kNoRegion;
+  }
+  std::printf("verified %zu plans of %zu throws, %zu to direct goal states\n", verified, n, to_direct_goal);
+  EXPECT_GT(verified, n / 2);
+  EXPECT_GT(to_direct_goal, n / 20);
+}
+
+// Direct goal states sampled from the default table's bitsets (every 997th set bit): the straight segment home ->
+// the state's configuration checked with FCL at 2 mm, twice as fine as the generator's proof, in the verification
+// world (the real geometry with 2.5 mm margin instead of the 1 cm padding).
+TEST(PlanVerification, SampledDirectGoalStateSegmentsAreCollisionFreeAtFineResolution) {
+  const pavise::Table& t = pavise::default_table();
+  const pavise::DirectGoals* d = pavise::find_direct_goals(t);
+  ASSERT_NE(d, nullptr);
+  pavise_host::CollisionWorldOptions wo = pavise_host::verification_world_options(t);
+  wo.motion_resolution = 0.002;
+  const pavise_host::CollisionWorld w(wo);
+  const pavise::TableGoalRegion& g = t.goal;
+  std::vector<int> rolls;
+  for (int r = 0; r < 64; ++r)
+    if ((g.roll_mask >> r) & 1u) rolls.push_back(r);
+  const int n_pitch = g.pitch_max - g.pitch_min + 1, n_roll = static_cast<int>(rolls.size());
+  std::vector<int> slots;
+  for (int fa = d->free_min; fa <= d->free_max; ++fa)
+    if (fa < g.free_min || fa > g.free_max) slots.push_back(fa);
+  const std::uint32_t stride = (d->position_count + 7) / 8;
+  const pavise::JointVector home = pavise::table_home(t);
+  std::size_t set = 0, checked = 0;
+  for (std::size_t byte = 0; byte < d->bit_bytes; ++byte) {
+    for (int bit = 0; bit < 8; ++bit) {
+      if (((d->bits[byte] >> bit) & 1u) == 0 || set++ % 997 != 0) continue;
+      const std::size_t block = byte / stride, i = (byte % stride) * 8 + static_cast<std::size_t>(bit);
+      const int gi = static_cast<int>(block / slots.size()), f = static_cast<int>(block % slots.size());
+      pavise::LatticeState s;
+      pavise::position_from_code(t.spec, d->position_code[i], &s);
+      s.i[pavise::kAxisYaw] = static_cast<std::int16_t>((g.yaw_first + gi / (n_pitch * n_roll)) % 36);
+      s.i[pavise::kAxisPitch] = static_cast<std::int16_t>(g.pitch_min + (gi / n_roll) % n_pitch);
+      s.i[pavise::kAxisRoll] = static_cast<std::int16_t>(rolls[static_cast<std::size_t>(gi % n_roll)]);
+      s.i[pavise::kAxisFree] = static_cast<std::int16_t>(slots[static_cast<std::size_t>(f)]);
+      pavise::JointVector q;
+      ASSERT_EQ(pavise::state_joints(t.spec, s, &q), pavise::Status::kOk);
+      const pavise_host::SegmentReport r = w.check_segment(home, pavise::robot::unwrap_toward(home, q), true);
+      EXPECT_TRUE(r.valid) << "direct goal state " << s.key();
+      ++checked;
+    }
+  }
+  std::printf("%zu of %zu direct goal states checked at 2 mm\n", checked, set);
+  EXPECT_EQ(set, d->state_count);
+  EXPECT_GT(checked, 1000u);
+}

@@ -1,6 +1,6 @@
 // The committed regression tables are exactly what the generator produces now, for one thread and for two: a patch
-// with the shipped lattice metric (and extra goal states), a patch with the paper's joint-space metric, and the direct
-// left-arm patch.
+// with the shipped lattice metric (and extra goal states), a patch with the paper's joint-space metric, the direct
+// left-arm patch, and a patch with direct goal states.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -47,6 +47,22 @@ TEST(TableRegen, LeftArmPatchIsByteIdenticalToTheCommittedCopy) {
       pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch_left.cpp");
   EXPECT_TRUE(regenerate(1, "host_tools/tables/patch_left.json") == committed)
       << "gen/regression/table_patch_left.cpp is stale: run the `regen` target";
+}
+
+// The patch with direct goal states: the table and gen/regression/direct_patch_direct.cpp, one thread (the committed
+// copies were written with two).
+TEST(TableRegen, DirectGoalStatesAreByteIdenticalToTheCommittedCopies) {
+  const std::string config = "host_tools/tables/patch_direct.json";
+  pavise_host::GeneratorConfig cfg = pavise_host::GeneratorConfig::from_json(
+      nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + config)));
+  cfg.threads = 1;
+  const pavise_host::GeneratedTable t = pavise_host::generate_table(cfg, false);
+  EXPECT_TRUE(pavise_host::emit_table_source(t, config) ==
+              pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch_direct.cpp"))
+      << "gen/regression/table_patch_direct.cpp is stale: run the `regen` target";
+  EXPECT_TRUE(pavise_host::emit_direct_source(t, config) ==
+              pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/direct_patch_direct.cpp"))
+      << "gen/regression/direct_patch_direct.cpp is stale: run the `regen` target";
 }
 
 TEST(TableRegen, AChangedInputChangesTheTable) {

@@ -100,9 +100,17 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME check_format COMMAND sh -c "echo 'clang-format not found (apt-get install clang-format)' >&2; exit 1")
   endif()
   if(PAVISE_CLANG_TIDY)
+    # Each file once (compile_commands.json lists the runtime's sources for the release and the checked build: the
+    # same code), on up to 4 cores; PROCESSORS tells ctest -j how many it takes.
     file(GLOB _tidy_sources ${PROJECT_SOURCE_DIR}/src/*.cpp)
+    cmake_host_system_information(RESULT _tidy_jobs QUERY NUMBER_OF_LOGICAL_CORES)
+    if(_tidy_jobs GREATER 4)
+      set(_tidy_jobs 4)
+    endif()
     add_test(NAME clang_tidy_runtime
-             COMMAND ${PAVISE_CLANG_TIDY} --quiet -p ${PROJECT_BINARY_DIR} ${_tidy_sources})
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.py ${PAVISE_CLANG_TIDY}
+                     ${PROJECT_BINARY_DIR} ${_tidy_jobs} ${_tidy_sources})
+    set_tests_properties(clang_tidy_runtime PROPERTIES PROCESSORS ${_tidy_jobs})
   else()
     add_test(NAME clang_tidy_runtime COMMAND sh -c "echo 'clang-tidy not found (apt-get install clang-tidy)' >&2; exit 1")
   endif()

@@ -23,6 +23,14 @@ def main() -> int:
     if not files:
         print("check_format: no files found")
         return 1
+    # Fast path: one clang-format process for every file (--dry-run --Werror fails if any file needs a change);
+    # starting clang-format once per file costs a minute of the suite. Only when it fails, the files are compared
+    # one by one with what clang-format makes of them, to name each file that differs.
+    batch = subprocess.run([clang_format, "--style=file", "--dry-run", "--Werror"] + [str(f) for f in files],
+                           capture_output=True)
+    if batch.returncode == 0:
+        print(f"check_format: {len(files)} of {len(files)} files formatted")
+        return 0
     bad = []
     for f in files:
         formatted = subprocess.run([clang_format, "--style=file", str(f)], capture_output=True, check=True).stdout

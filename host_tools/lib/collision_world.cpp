@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -181,6 +182,24 @@ void CollisionWorld::Impl::build_pairs() {
 
 // ---- CollisionWorld --------------------------------------------------------------------------------------------
 
+namespace {
+
+// The ACMs this process derived, by (world key, samples, seed, never margin). A derivation is deterministic in these
+// (the key covers everything else it reads: docs/collision.md), and one run builds the same world many times (each
+// verifier, baseline and test its own), so each world's ACM is derived once per process; derive_acm() itself
+// always derives.
+using DerivedKey = std::tuple<std::string, std::uint64_t, std::uint64_t, double>;
+std::mutex g_derived_mutex;
+std::map<DerivedKey, AllowedCollisions> g_derived;
+
+const AllowedCollisions* find_derived(const DerivedKey& k) {
+  const std::lock_guard<std::mutex> lock(g_derived_mutex);
+  const auto it = g_derived.find(k);
+  return it == g_derived.end() ? nullptr : &it->second;  // entries are never erased: the pointer stays valid
+}
+
+}  // namespace
+
 CollisionWorld::CollisionWorld(const CollisionWorldOptions& options) : impl_(std::make_unique<Impl>()) {
   impl_->opt = options;
   impl_->load();
@@ -202,14 +221,23 @@ CollisionWorld::CollisionWorld(const CollisionWorldOptions& options) : impl_(std
     } else if (src == AcmSource::kFile) {
       throw std::runtime_error("collision world: cannot read " + impl_->opt.acm_path);
     }
-    if (!have)
-      std::cerr << "collision world: no matching ACM in " << impl_->opt.acm_path << " (key " << impl_->key
-                << "); deriving with " << impl_->opt.acm_samples << " samples\n";
   }
   if (!have) {
-    acm = src == AcmSource::kNone
-              ? derive_acm(0, 0, impl_->opt.acm_never_margin)
-              : derive_acm(impl_->opt.acm_samples, impl_->opt.acm_seed, impl_->opt.acm_never_margin);
+    const bool sampled = src != AcmSource::kNone;
+    const DerivedKey k{impl_->key, sampled ? impl_->opt.acm_samples : 0, sampled ? impl_->opt.acm_seed : 0,
+                       impl_->opt.acm_never_margin};
+    const AllowedCollisions* earlier = find_derived(k);
+    if (src == AcmSource::kFileOrDerive)
+      std::cerr << "collision world: no matching ACM in " << impl_->opt.acm_path << " (key " << impl_->key << "); "
+                << (earlier ? "derived earlier in this process with " : "deriving with ") << std::get<1>(k)
+                << " samples\n";
+    if (earlier) {
+      acm = *earlier;
+    } else {
+      acm = derive_acm(std::get<1>(k), std::get<2>(k), std::get<3>(k));
+      const std::lock_guard<std::mutex> lock(g_derived_mutex);
+      g_derived.emplace(k, acm);  // a thread that derived the same world meanwhile got the same entries
+    }
   }
   set_acm(acm);
 }

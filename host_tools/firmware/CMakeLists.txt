@@ -70,8 +70,10 @@ ExternalProject_Add(pavise_fw_host_reference
   SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${_ref_dir}
   # Same sources, build type and default table (a cached default of its own could differ from the image's after
-  # the project's default changes), host compiler (no toolchain file is passed on), only what the reference needs.
+  # the project's default changes), host compiler (no toolchain file is passed on), only what the reference needs
+  # (of the tables, the default one: the batch and the reference use default_table() alone).
   CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
+             -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
              -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
              -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_BUILD_FIRMWARE=OFF -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
              -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=OFF -DPython3_EXECUTABLE=${Python3_EXECUTABLE}

@@ -22,11 +22,13 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
     set(_py -DPython3_EXECUTABLE=${Python3_EXECUTABLE})
   endif()
   # Same sources, build type and default table (the sub-build's own cached default could differ from the target's),
-  # host compiler (no toolchain file is passed on).
+  # host compiler (no toolchain file is passed on). The digest reads only the default table: the other tables are
+  # not compiled there.
   ExternalProject_Add(pavise_host_reference
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${_ref_dir}
     CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
+               -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
                -DPAVISE_BUILD_TESTS=ON -DPAVISE_BUILD_HOST_TOOLS=OFF
                -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=${PAVISE_ALLOC_TRAP} ${_py}
     BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target test_crossarch_digest

@@ -64,8 +64,17 @@ target_link_libraries(pavise_host PUBLIC ${kdl_parser_LIBRARIES} ${orocos_kdl_LI
 pavise_target_warnings(pavise_host)
 pavise_sanitize(pavise_host)
 
+# The CLI's main, its registry and the subcommands the generator below shares with it, compiled once for both.
+set(_cli_shared ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_generate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_derive_acm.cpp)
+add_library(pavise_cli_shared OBJECT ${_cli_shared})
+target_link_libraries(pavise_cli_shared PUBLIC pavise_host CLI11::CLI11)
+pavise_target_warnings(pavise_cli_shared)
+pavise_sanitize(pavise_cli_shared)
+
 file(GLOB PAVISE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(pavise ${PAVISE_CLI_SOURCES})
+list(REMOVE_ITEM PAVISE_CLI_SOURCES ${_cli_shared})
+add_executable(pavise ${PAVISE_CLI_SOURCES} $<TARGET_OBJECTS:pavise_cli_shared>)
 target_link_libraries(pavise PRIVATE pavise_host pavise::tables CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
@@ -79,9 +88,10 @@ endif()
 # The generator alone (and the allowed-collision list's derivation): it does not link pavise::tables, so it builds
 # even when the committed tables no longer compile (after a schema or URDF change). `regen` rebuilds every table
 # with it.
-add_executable(pavise_generate cli/main.cpp cli/commands.cpp cli/cmd_generate.cpp cli/cmd_derive_acm.cpp)
+add_executable(pavise_generate $<TARGET_OBJECTS:pavise_cli_shared>)
 target_link_libraries(pavise_generate PRIVATE pavise_host CLI11::CLI11)
 pavise_target_warnings(pavise_generate)
+pavise_sanitize(pavise_generate)
 file(GLOB PAVISE_TABLE_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/host_tools/tables/home_*.json)
 set(_regen_commands)
 foreach(cfg ${PAVISE_TABLE_CONFIGS})

@@ -42,8 +42,9 @@ add_custom_command(OUTPUT ${PAVISE_FUZZ_SEEDS}/stamp
                    COMMENT "Writing the fuzzers' seed corpus")
 add_custom_target(fuzz_seeds ALL DEPENDS ${PAVISE_FUZZ_SEEDS}/stamp)
 
-# <target>: <inputs per ctest run> (about 15 s each on one core of the project's machine).
-set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:20000 blocker:3000)
+# <target>: <inputs per ctest run> (about 15-25 s each on one core of the project's machine; the estimator's and the
+# blocker's inputs are streams of many updates each: 20,000 and 3,000 of them took 40-50 s).
+set(_fuzzers plan:10000 landing:250000 quartic:1000000 ik:200000 replan:2000 estimator:8000 blocker:1500)
 set(_fuzz_names)
 foreach(_entry ${_fuzzers})
   string(REPLACE ":" ";" _parts ${_entry})
@@ -59,7 +60,7 @@ foreach(_entry ${_fuzzers})
            COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_${_f}> -DSEEDS=${PAVISE_FUZZ_SEEDS}/${_f}
                    -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch/${_f} -DRUNS=${_runs}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-  set_tests_properties(fuzz_${_f} PROPERTIES LABELS "fuzz")
+  set_tests_properties(fuzz_${_f} PROPERTIES LABELS "fuzz" COST 20)  # before the short runtime tests (ctest -j)
 
   if(PAVISE_FUZZ_COVERAGE)
     # Replay copies: same fuzz target, runtime with llvm-cov instrumentation; `fuzz_<f>_cov -runs=0 DIR...` runs

@@ -71,6 +71,20 @@ pavise_add_test(NAME test_replan SOURCES test_replan.cpp LABELS runtime)
 pavise_add_test(NAME test_retiming SOURCES test_retiming.cpp LABELS runtime)
 pavise_add_test(NAME test_estimator SOURCES test_estimator.cpp LABELS runtime)
 pavise_add_test(NAME test_blocker SOURCES test_blocker.cpp LABELS runtime)
+# ctest -j starts tests in descending COST when it has no timings of its own yet (a fresh build tree, as in CI): the
+# long ones first, so that no long test starts last while the other slot idles. Rough seconds of the suite's runs.
+if(CMAKE_CROSSCOMPILING_EMULATOR)  # qemu-user
+  set_tests_properties(test_planner PROPERTIES COST 160)
+  set_tests_properties(test_replan PROPERTIES COST 155)
+  set_tests_properties(test_portable_math PROPERTIES COST 75)
+  set_tests_properties(test_retiming PROPERTIES COST 45)
+  set_tests_properties(test_two_arms PROPERTIES COST 30)
+  set_tests_properties(test_blocker test_estimator test_quartic PROPERTIES COST 15)
+elseif(PAVISE_SANITIZE)
+  set_tests_properties(test_replan PROPERTIES COST 28)
+else()
+  set_tests_properties(test_planner test_replan PROPERTIES COST 8)
+endif()
 
 # ---- cross-architecture digest: same bits on x86-64 and aarch64 (see crossarch/CMakeLists.txt) ----------------
 add_subdirectory(crossarch)
@@ -110,7 +124,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME clang_tidy_runtime
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.py ${PAVISE_CLANG_TIDY}
                      ${PROJECT_BINARY_DIR} ${_tidy_jobs} ${_tidy_sources})
-    set_tests_properties(clang_tidy_runtime PROPERTIES PROCESSORS ${_tidy_jobs})
+    set_tests_properties(clang_tidy_runtime PROPERTIES PROCESSORS ${_tidy_jobs} COST 100)
   else()
     add_test(NAME clang_tidy_runtime COMMAND sh -c "echo 'clang-tidy not found (apt-get install clang-tidy)' >&2; exit 1")
   endif()
@@ -123,7 +137,7 @@ if(NOT CMAKE_CROSSCOMPILING)
                      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer "-DGENERATOR=${CMAKE_GENERATOR}"
                      -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-    set_tests_properties(consumer_find_package PROPERTIES LABELS "install")
+    set_tests_properties(consumer_find_package PROPERTIES LABELS "install" COST 12)
   endif()
 
   # One-include compile check per public header: each header must stand alone.

@@ -49,7 +49,7 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   set_tests_properties(crossarch_digest_catches_difference PROPERTIES
                        PASS_REGULAR_EXPRESSION "DIGEST MISMATCH.*disagree")
   set_tests_properties(crossarch_digest_matches_host crossarch_digest_catches_difference PROPERTIES
-                       LABELS "runtime;crossarch")
+                       LABELS "runtime;crossarch" COST 12)
 endif()
 
 # ---- no fused multiply-add in the runtime (aarch64): the reason the digest once differed (src/detail/fixed_order.hpp)

@@ -105,3 +105,10 @@ set_tests_properties(cli_simulate_stereo_short PROPERTIES LABELS host PASS_REGUL
 # ---- host-side table files (load, round trip, damaged files) and the sampled flights' statistics ----------------
 pavise_add_test(HOST NAME test_table_file SOURCES test_table_file.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_throws SOURCES test_throws.cpp LIBS pavise_host LABELS host)
+
+# Start order under ctest -j in a fresh tree (tests/CMakeLists.txt, COST): the long host tests first. Rough seconds.
+set_tests_properties(test_motion_check_fcl PROPERTIES COST 150)
+set_tests_properties(test_replay_page PROPERTIES COST 60)
+set_tests_properties(test_table_regen PROPERTIES COST 50)
+set_tests_properties(test_collision test_home_optimizer PROPERTIES COST 15)
+set_tests_properties(test_left_patch test_whole_cap_coverage PROPERTIES COST 10)

@@ -35,12 +35,16 @@ if(CMAKE_CROSSCOMPILING_EMULATOR)
   target_compile_definitions(pavise_test_support PRIVATE PAVISE_DEATH_TEST_STYLE="fast")
 endif()
 
-# pavise_add_test(NAME <name> SOURCES <files...> [HOST] [ARGS <ctest args...>] [LIBS <libs...>] [LABELS <labels...>])
+# pavise_add_test(NAME <name> SOURCES <files...> [HOST] [SCALE <x>] [ARGS <ctest args...>] [LIBS <libs...>]
+#                 [LABELS <labels...>]); SCALE replaces PAVISE_TEST_SCALE for this test
 # Adds a gtest executable linked with the runtime, the tables and the test support, and registers it with ctest.
 # Runtime tests link the checked runtime; HOST tests (they link pavise_host, which carries the release runtime that
 # the host tools use) link the release runtime, so that one executable never holds two builds of the runtime.
 function(pavise_add_test)
-  cmake_parse_arguments(T "HOST" "NAME" "SOURCES;ARGS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "HOST" "NAME;SCALE" "SOURCES;ARGS;LIBS;LABELS" ${ARGN})
+  if(NOT DEFINED T_SCALE)
+    set(T_SCALE ${PAVISE_TEST_SCALE})
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   if(T_HOST)
     set(_runtime pavise::runtime)
@@ -50,7 +54,7 @@ function(pavise_add_test)
   target_link_libraries(${T_NAME} PRIVATE pavise_test_support ${T_LIBS} ${_runtime} pavise::tables)
   pavise_target_warnings(${T_NAME})
   pavise_sanitize(${T_NAME})
-  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} --scale=${PAVISE_TEST_SCALE})
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS} --scale=${T_SCALE})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
@@ -63,7 +67,14 @@ pavise_add_test(NAME test_landing SOURCES test_landing.cpp LABELS runtime)
 pavise_add_test(NAME test_kinematics SOURCES test_kinematics.cpp LABELS runtime)
 pavise_add_test(NAME test_mirror SOURCES test_mirror.cpp LABELS runtime)
 pavise_add_test(NAME test_lattice SOURCES test_lattice.cpp LABELS runtime)
-pavise_add_test(NAME test_planner SOURCES test_planner.cpp LABELS runtime)
+# Under qemu-aarch64 a quarter of the native case counts (the emulated run is ~10x slower; the cross-arch digest
+# compares every output bit of the runtime against x86-64's anyway).
+if(CMAKE_CROSSCOMPILING)
+  set(_pavise_planner_scale 0.25)
+else()
+  set(_pavise_planner_scale ${PAVISE_TEST_SCALE})
+endif()
+pavise_add_test(NAME test_planner SOURCES test_planner.cpp SCALE ${_pavise_planner_scale} LABELS runtime)
 pavise_add_test(NAME test_two_arms SOURCES test_two_arms.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp LABELS runtime)
 pavise_add_test(NAME test_direct_goals SOURCES test_direct_goals.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_direct.cpp
                 ${PROJECT_SOURCE_DIR}/gen/regression/direct_patch_direct.cpp LABELS runtime)
@@ -73,6 +84,20 @@ pavise_add_test(NAME test_replan SOURCES test_replan.cpp LABELS runtime)
 pavise_add_test(NAME test_retiming SOURCES test_retiming.cpp LABELS runtime)
 pavise_add_test(NAME test_estimator SOURCES test_estimator.cpp LABELS runtime)
 pavise_add_test(NAME test_blocker SOURCES test_blocker.cpp LABELS runtime)
+# ctest -j starts tests in descending COST when it has no timings of its own yet (a fresh build tree, as in CI): the
+# long ones first, so that no long test starts last while the other slot idles. Rough seconds of the suite's runs.
+if(CMAKE_CROSSCOMPILING_EMULATOR)  # qemu-user
+  set_tests_properties(test_planner PROPERTIES COST 160)
+  set_tests_properties(test_replan PROPERTIES COST 155)
+  set_tests_properties(test_portable_math PROPERTIES COST 75)
+  set_tests_properties(test_retiming PROPERTIES COST 45)
+  set_tests_properties(test_two_arms PROPERTIES COST 30)
+  set_tests_properties(test_blocker test_estimator test_quartic PROPERTIES COST 15)
+elseif(PAVISE_SANITIZE)
+  set_tests_properties(test_replan PROPERTIES COST 28)
+else()
+  set_tests_properties(test_planner test_replan PROPERTIES COST 8)
+endif()
 
 # ---- cross-architecture digest: same bits on x86-64 and aarch64 (see crossarch/CMakeLists.txt) ----------------
 add_subdirectory(crossarch)
@@ -102,9 +127,17 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME check_format COMMAND sh -c "echo 'clang-format not found (apt-get install clang-format)' >&2; exit 1")
   endif()
   if(PAVISE_CLANG_TIDY)
+    # Each file once (compile_commands.json lists the runtime's sources for the release and the checked build: the
+    # same code), on up to 4 cores; PROCESSORS tells ctest -j how many it takes.
     file(GLOB _tidy_sources ${PROJECT_SOURCE_DIR}/src/*.cpp)
+    cmake_host_system_information(RESULT _tidy_jobs QUERY NUMBER_OF_LOGICAL_CORES)
+    if(_tidy_jobs GREATER 4)
+      set(_tidy_jobs 4)
+    endif()
     add_test(NAME clang_tidy_runtime
-             COMMAND ${PAVISE_CLANG_TIDY} --quiet -p ${PROJECT_BINARY_DIR} ${_tidy_sources})
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.py ${PAVISE_CLANG_TIDY}
+                     ${PROJECT_BINARY_DIR} ${_tidy_jobs} ${_tidy_sources})
+    set_tests_properties(clang_tidy_runtime PROPERTIES PROCESSORS ${_tidy_jobs} COST 100)
   else()
     add_test(NAME clang_tidy_runtime COMMAND sh -c "echo 'clang-tidy not found (apt-get install clang-tidy)' >&2; exit 1")
   endif()
@@ -117,7 +150,7 @@ if(NOT CMAKE_CROSSCOMPILING)
                      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer "-DGENERATOR=${CMAKE_GENERATOR}"
                      -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-    set_tests_properties(consumer_find_package PROPERTIES LABELS "install")
+    set_tests_properties(consumer_find_package PROPERTIES LABELS "install" COST 12)
   endif()
 
   # One-include compile check per public header: each header must stand alone.

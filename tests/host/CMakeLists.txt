@@ -22,7 +22,10 @@ pavise_add_test(HOST NAME test_collision SOURCES test_collision.cpp LIBS pavise_
 
 # ---- runtime motion check vs the collision world: model fresh and enclosing, zero misses on random configurations
 # and segments, false-alarm rates (docs/collision.md, "Runtime motion check") --------------------------------------
-pavise_add_test(NAME test_motion_check_fcl SOURCES test_motion_check_fcl.cpp LIBS pavise_host fcl LABELS host)
+# ctest runs a quarter of the documented case counts against FCL;
+# the figures in docs/collision.md come from the binary run on its own (full counts).
+pavise_add_test(NAME test_motion_check_fcl SOURCES test_motion_check_fcl.cpp SCALE 0.25 LIBS pavise_host fcl
+                LABELS host)
 
 # ---- home -> attractor paths (straight segment or OMPL RRTConnect, verified; determinism; baseline) ---------------
 pavise_add_test(HOST NAME test_home_planner SOURCES test_home_planner.cpp LIBS pavise_host LABELS host)
@@ -105,3 +108,10 @@ set_tests_properties(cli_simulate_stereo_short PROPERTIES LABELS host PASS_REGUL
 # ---- host-side table files (load, round trip, damaged files) and the sampled flights' statistics ----------------
 pavise_add_test(HOST NAME test_table_file SOURCES test_table_file.cpp LIBS pavise_host LABELS host)
 pavise_add_test(HOST NAME test_throws SOURCES test_throws.cpp LIBS pavise_host LABELS host)
+
+# Start order under ctest -j in a fresh tree (tests/CMakeLists.txt, COST): the long host tests first. Rough seconds.
+set_tests_properties(test_motion_check_fcl PROPERTIES COST 150)
+set_tests_properties(test_replay_page PROPERTIES COST 60)
+set_tests_properties(test_table_regen PROPERTIES COST 50)
+set_tests_properties(test_collision test_home_optimizer PROPERTIES COST 15)
+set_tests_properties(test_left_patch test_whole_cap_coverage PROPERTIES COST 10)

@@ -308,6 +308,58 @@ class CandidateHeap {
   std::size_t n_ = 0;
 };
 
+// The goal IK solves of one search. The first kMaxGoalSolves goal joints are kept for the candidates' paths (a
+// direct plan then needs no second IK). Direct goal states past kMaxGoalSolves of them are left out: the worst
+// case stays bounded when the screen cannot separate them (docs/planner.md, "Earliest arrival"). The table's own
+// candidates are always solved, so a plan is never later than the one without direct goal states.
+class GoalSolves {
+ public:
+  // Gives *c its exact bound: true if it goes back into the search, false if it is left out (or has no IK).
+  bool solve(const Planner& planner, Candidate* c, PlanWork* work) noexcept {
+    const bool extension = c->region == kDirectGoal;
+    if (extension && direct_++ >= kMaxGoalSolves) {
+      ++work->left_out;
+      return false;
+    }
+    JointVector* keep = exact_ < kMaxGoalSolves ? &q_[exact_] : &spare_;
+    const bool ok = exact_bound(planner, c, work, keep);
+    if (ok && keep != &spare_) c->solved = static_cast<std::uint8_t>(exact_);
+    ++exact_;
+    return ok;
+  }
+  // The goal joints kept for c, or nullptr.
+  const JointVector* joints(const Candidate& c) const noexcept {
+    return c.solved < kMaxGoalSolves ? &q_[c.solved] : nullptr;
+  }
+
+ private:
+  std::size_t exact_ = 0, direct_ = 0;
+  JointVector q_[kMaxGoalSolves];
+  JointVector spare_;  // the joints of solves past the kept ones (their paths solve them again)
+};
+
+// The chosen plan's goal pose, the left arm's frame for a left plan, and its status (kOk, kLate, or kTableCorrupt
+// if a mirror image fails: never for the values a table's proofs produced).
+Status finish_plan(const Table& table, Plan* out) noexcept {
+  Plan& plan = *out;
+  double fa = 0.0;
+  state_to_pose(table.spec, plan.goal_state, &plan.goal_pose, &fa);
+  if (plan.arm == Arm::kLeft) {
+    // Back to the left arm: exact negations of values the table's proofs produced (never fails for them).
+    const Pose table_pose = plan.goal_pose;
+    const JointVector table_goal = plan.goal_joints;
+    if (mirror_pose(table_pose, &plan.goal_pose) != Status::kOk ||
+        mirror_joints(table_goal, &plan.goal_joints) != Status::kOk ||
+        mirror_trajectory(plan.trajectory, &plan.trajectory) != Status::kOk) {
+      return Status::kTableCorrupt;
+    }
+  }
+  plan.has_plan = true;
+  plan.execution_time = plan.trajectory.duration;
+  plan.margin = plan.arrival_time - plan.execution_time;
+  return plan.margin >= 0.0 ? Status::kOk : Status::kLate;
+}
+
 // Stage 3 for one candidate: its waypoints home ... goal and its chain. Returns the waypoint count (0 with
 // *status set on failure).
 // solved: the goal joints of the candidate if exact_bound computed them, else nullptr.
@@ -507,35 +559,19 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   // (the goal IK) and goes back, an exact one is planned. Since screen <= exact, the candidates are planned in the
   // order of their exact bounds, as if all had been solved first, and the search stops when the least remaining
   // bound cannot beat the best plan: every candidate comes up at most twice.
-  std::size_t exact_solves = 0, direct_solves = 0;
-  JointVector solved_q[kMaxGoalSolves];  // the goal joints of the first solved candidates (Candidate::solved)
-  JointVector spare_q;                   // the others' (their paths solve them again)
-  CandidateHeap heap(cands, n);          // the paper's choice: all bounds 0, so candidate order
+  GoalSolves solves;
+  CandidateHeap heap(cands, n);  // the paper's choice: all bounds 0, so candidate order
   for (std::size_t step = 0; step < 2 * kMaxArmCandidates && !heap.empty(); ++step) {  // bounded: 2 kMaxArmCandidates
     const std::uint16_t top = heap.top();
     Candidate& c = cands[top];
     if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // least first: no later one can win
     heap.pop();
     if (!c.exact) {
-      // Direct goal states past kMaxGoalSolves of them are left out: the worst case stays bounded when the screen
-      // cannot separate them (docs/planner.md, "Earliest arrival"). The table's own candidates are always solved,
-      // so a plan is never later than the one without direct goal states.
-      const bool extension = c.region == kDirectGoal;
-      if (!extension || direct_solves < kMaxGoalSolves) {
-        JointVector* keep = exact_solves < kMaxGoalSolves ? &solved_q[exact_solves] : &spare_q;
-        if (exact_bound(*this, &c, &plan.work, keep)) {
-          if (keep != &spare_q) c.solved = static_cast<std::uint8_t>(exact_solves);
-          heap.push(top);
-        }
-        ++exact_solves;
-      }
-      if (extension && direct_solves >= kMaxGoalSolves) ++plan.work.left_out;
-      direct_solves += extension ? 1u : 0u;
+      if (solves.solve(*this, &c, &plan.work)) heap.push(top);
       continue;
     }
     Status built = Status::kOk;
-    const std::size_t count = candidate_path(*this, c, c.solved < kMaxGoalSolves ? &solved_q[c.solved] : nullptr,
-                                             waypoints, &chain, &plan.work, &built);
+    const std::size_t count = candidate_path(*this, c, solves.joints(c), waypoints, &chain, &plan.work, &built);
     if (built != Status::kOk) {
       failure = built;
       continue;
@@ -563,24 +599,7 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
     if (options_.choice == Choice::kFirstCandidate) break;
   }
   if (best_rank == kNoCandidate) return plan.status = failure;
-
-  double fa = 0.0;
-  state_to_pose(table.spec, plan.goal_state, &plan.goal_pose, &fa);
-  if (plan.arm == Arm::kLeft) {
-    // Back to the left arm: exact negations of values the table's proofs produced (never fails for them).
-    const Pose table_pose = plan.goal_pose;
-    const JointVector table_goal = plan.goal_joints;
-    if (mirror_pose(table_pose, &plan.goal_pose) != Status::kOk ||
-        mirror_joints(table_goal, &plan.goal_joints) != Status::kOk ||
-        mirror_trajectory(plan.trajectory, &plan.trajectory) != Status::kOk) {
-      return plan.status = Status::kTableCorrupt;
-    }
-  }
-  plan.has_plan = true;
-  plan.execution_time = plan.trajectory.duration;
-  plan.margin = plan.arrival_time - plan.execution_time;
-  plan.status = plan.margin >= 0.0 ? Status::kOk : Status::kLate;
-  return plan.status;
+  return plan.status = finish_plan(table, &plan);
 }
 
 JointVector Planner::home(Arm arm) const noexcept {

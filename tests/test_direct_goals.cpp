@@ -10,6 +10,7 @@
 #include <pavise/tables.hpp>
 
 #include "alloc_trap.hpp"
+#include "direct_goals_layout.hpp"
 #include "protocol_throws.hpp"
 
 #include <gtest/gtest.h>
@@ -111,47 +112,11 @@ TEST(DirectGoals, IntegrityFindsAlteredData) {
   EXPECT_EQ(pavise::check_direct_goals_integrity(patch(), d), Status::kTableMismatch);
 }
 
-// The documented layout, decoded here on its own: group g = (yaw offset, pitch, roll rank) in the table's cell
-// order without the free angle, slot f = the free angles free_min .. free_max outside the table's window.
-struct Decoded {
-  LatticeState state;
-  bool set;
-};
-std::vector<Decoded> decode_all(const Table& t, const DirectGoals& d) {
-  const pavise::TableGoalRegion& g = t.goal;
-  std::vector<int> rolls;
-  for (int r = 0; r < 64; ++r)
-    if ((g.roll_mask >> r) & 1u) rolls.push_back(r);
-  const int n_pitch = g.pitch_max - g.pitch_min + 1, n_roll = static_cast<int>(rolls.size());
-  std::vector<int> slots;
-  for (int fa = d.free_min; fa <= d.free_max; ++fa)
-    if (fa < g.free_min || fa > g.free_max) slots.push_back(fa);
-  const std::uint32_t stride = (d.position_count + 7) / 8;
-  std::vector<Decoded> out;
-  const int groups = g.yaw_length * n_pitch * n_roll;
-  for (int gi = 0; gi < groups; ++gi) {
-    for (std::size_t f = 0; f < slots.size(); ++f) {
-      for (std::uint32_t i = 0; i < d.position_count; ++i) {
-        Decoded e;
-        pavise::position_from_code(t.spec, d.position_code[i], &e.state);
-        e.state.i[pavise::kAxisYaw] = static_cast<std::int16_t>((g.yaw_first + gi / (n_pitch * n_roll)) % 36);
-        e.state.i[pavise::kAxisPitch] = static_cast<std::int16_t>(g.pitch_min + (gi / n_roll) % n_pitch);
-        e.state.i[pavise::kAxisRoll] = static_cast<std::int16_t>(rolls[static_cast<std::size_t>(gi % n_roll)]);
-        e.state.i[pavise::kAxisFree] = static_cast<std::int16_t>(slots[f]);
-        const std::size_t byte = (static_cast<std::size_t>(gi) * slots.size() + f) * stride + i / 8;
-        e.set = ((d.bits[byte] >> (i % 8)) & 1u) != 0;
-        out.push_back(e);
-      }
-    }
-  }
-  return out;
-}
-
 TEST(DirectGoals, LookupAgreesWithAnIndependentDecodingOfTheLayout) {
   for (const Table* t : {&patch(), &home_opt()}) {
     const DirectGoals* d = t == &patch() ? &patch_dg() : pavise::find_direct_goals(*t);
     ASSERT_NE(d, nullptr);
-    const std::vector<Decoded> all = decode_all(*t, *d);
+    const std::vector<pavise_test::DecodedDirectState> all = pavise_test::decode_direct_goals(*t, *d);
     std::size_t set = 0, checked = 0;
     for (std::size_t k = 0; k < all.size(); ++k) {
       if (!all[k].set && k % 7 != 0) continue;  // every set bit, every 7th clear one

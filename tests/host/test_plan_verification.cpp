@@ -13,6 +13,7 @@
 
 #include "cases.hpp"
 #include "collision_world.hpp"
+#include "direct_goals_layout.hpp"
 #include "plan_verify.hpp"
 #include "throws.hpp"
 
@@ -187,34 +188,15 @@ TEST(PlanVerification, SampledDirectGoalStateSegmentsAreCollisionFreeAtFineResol
   pavise_host::CollisionWorldOptions wo = pavise_host::verification_world_options(t);
   wo.motion_resolution = 0.002;
   const pavise_host::CollisionWorld w(wo);
-  const pavise::TableGoalRegion& g = t.goal;
-  std::vector<int> rolls;
-  for (int r = 0; r < 64; ++r)
-    if ((g.roll_mask >> r) & 1u) rolls.push_back(r);
-  const int n_pitch = g.pitch_max - g.pitch_min + 1, n_roll = static_cast<int>(rolls.size());
-  std::vector<int> slots;
-  for (int fa = d->free_min; fa <= d->free_max; ++fa)
-    if (fa < g.free_min || fa > g.free_max) slots.push_back(fa);
-  const std::uint32_t stride = (d->position_count + 7) / 8;
   const pavise::JointVector home = pavise::table_home(t);
   std::size_t set = 0, checked = 0;
-  for (std::size_t byte = 0; byte < d->bit_bytes; ++byte) {
-    for (int bit = 0; bit < 8; ++bit) {
-      if (((d->bits[byte] >> bit) & 1u) == 0 || set++ % 997 != 0) continue;
-      const std::size_t block = byte / stride, i = (byte % stride) * 8 + static_cast<std::size_t>(bit);
-      const int gi = static_cast<int>(block / slots.size()), f = static_cast<int>(block % slots.size());
-      pavise::LatticeState s;
-      pavise::position_from_code(t.spec, d->position_code[i], &s);
-      s.i[pavise::kAxisYaw] = static_cast<std::int16_t>((g.yaw_first + gi / (n_pitch * n_roll)) % 36);
-      s.i[pavise::kAxisPitch] = static_cast<std::int16_t>(g.pitch_min + (gi / n_roll) % n_pitch);
-      s.i[pavise::kAxisRoll] = static_cast<std::int16_t>(rolls[static_cast<std::size_t>(gi % n_roll)]);
-      s.i[pavise::kAxisFree] = static_cast<std::int16_t>(slots[static_cast<std::size_t>(f)]);
-      pavise::JointVector q;
-      ASSERT_EQ(pavise::state_joints(t.spec, s, &q), pavise::Status::kOk);
-      const pavise_host::SegmentReport r = w.check_segment(home, pavise::robot::unwrap_toward(home, q), true);
-      EXPECT_TRUE(r.valid) << "direct goal state " << s.key();
-      ++checked;
-    }
+  for (const pavise_test::DecodedDirectState& e : pavise_test::decode_direct_goals(t, *d)) {
+    if (!e.set || set++ % 997 != 0) continue;
+    pavise::JointVector q;
+    ASSERT_EQ(pavise::state_joints(t.spec, e.state, &q), pavise::Status::kOk);
+    const pavise_host::SegmentReport r = w.check_segment(home, pavise::robot::unwrap_toward(home, q), true);
+    EXPECT_TRUE(r.valid) << "direct goal state " << e.state.key();
+    ++checked;
   }
   std::printf("%zu of %zu direct goal states checked at 2 mm\n", checked, set);
   EXPECT_EQ(set, d->state_count);

@@ -226,8 +226,8 @@ bool wrist_solutions(const ArmAngles& a, double free_angle, double c3, double s3
 }
 
 // Stages 1 and 2 for every branch: the (q1, q2, q4) triples whose wrist stage runs, in branch order, with the
-// flags solve_validated reports. One code path for solve_ik and ik_arm_angles, so that their triples agree bit for
-// bit.
+// flags solve_validated reports. ik_arm_distance_bounds repeats the same first stages, value for value, without the
+// arc functions and without dropping any branch.
 struct ArmBranches {
   ArmAngles angles[kElbowRoots * kElbowSigns];
   int code[kElbowRoots * kElbowSigns] = {0, 0, 0, 0};  // (ri << 2) | (es << 1)
@@ -354,9 +354,9 @@ Status ik_arm_distance_bounds(const Pose& wrist_in_torso, double free_angle, con
   out->exact = !(elbow.count == 2 && elbow.roots[0] - elbow.roots[1] < kFoldRootGap);
   const double* rc = reference.c;
   const double* rs = reference.s;
-  // |q - r| from below by the cosine and sine of the angle q: with y = |sin(q - r)|, |q - r| >= asin(y) >=
-  // y + y^3/6 + 3 y^5 / 40 (the arc sine's series has no negative term) when cos(q - r) >= 0, else >= pi/2; q and
-  // r within (-pi, pi] apart by less than 2 pi. kScreenMargin covers the rounding of y.
+  // |q - r| from below by the cosine and sine of the angle q: with y = |sin(q - r)|, the distance of q - r to the
+  // nearest multiple of 2 pi (<= |q - r|) is >= asin(y) >= y + y^3/6 + 3 y^5 / 40 (the arc sine's series has no
+  // negative term) when cos(q - r) >= 0, else >= pi/2. kScreenMargin covers the rounding of y.
   auto distance = [](double c, double s, double cr, double sr) noexcept {
     const double cd = c * cr + s * sr;
     const double y = std::fabs(s * cr - c * sr);

@@ -33,8 +33,8 @@ struct OptimizeHomeCli {
   bool quiet = false;
   bool no_mirror = false;
   bool evaluate_only = false;
-  std::vector<int> free_window;  //!< --free-window LO HI: the reference's free-angle window widened (evaluate only)
-  std::vector<int> rolls;        //!< --rolls: the reference's roll indices replaced (evaluate only)
+  std::vector<int> free_window;  //!< --free-window LO HI: the reference's free-angle window widened (a study)
+  std::vector<int> rolls;        //!< --rolls: the reference's roll indices replaced (a study)
 };
 
 std::string pct(std::size_t a, std::size_t b) {
@@ -122,7 +122,6 @@ int run(OptimizeHomeCli c) {
   std::fflush(stdout);
   pavise::Table widened = *ref;  // the goal set of --free-window / --rolls (only the window fields change)
   if (!c.free_window.empty() || !c.rolls.empty()) {
-    if (!c.evaluate_only) throw std::runtime_error("--free-window and --rolls need --evaluate-only");
     const pavise::LatticeAxis& fa = ref->spec.axis[pavise::kAxisFree];
     if (!c.free_window.empty()) {
       if (c.free_window.size() != 2 || c.free_window[0] < 0 || c.free_window[1] < c.free_window[0] ||
@@ -254,9 +253,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_flag("--no-mirror", o->no_mirror, "one arm only: no mirrored-home constraint or checks");
   c->add_flag("--evaluate-only", o->evaluate_only, "score the start homes only (fit and held out), no search");
   c->add_option("--free-window", o->free_window,
-                "evaluate only: the reference's free-angle window widened to indices LO HI (a goal-set study)")
+                "the reference's free-angle window widened to indices LO HI (a goal-set study; the written config "
+                "keeps the reference's own window)")
       ->expected(2);
-  c->add_option("--rolls", o->rolls, "evaluate only: the reference's roll indices replaced (a goal-set study)");
+  c->add_option("--rolls", o->rolls, "the reference's roll indices replaced (a goal-set study)");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run(*o); });
 });

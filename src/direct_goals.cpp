@@ -33,18 +33,13 @@ bool same_name(const char* a, const char* b) noexcept {
   return false;  // longer than any name the check compares
 }
 
-// The group of s (the table cell order without the free angle), or -1 outside the window's orientations.
+// The group of s: its table cell at the window's first free angle (table_cell's order, free angle innermost), divided
+// by the window's free-angle count; -1 outside the window's orientations.
 std::int32_t group_of(const Table& t, const LatticeState& s) noexcept {
-  const TableGoalRegion& g = t.goal;
-  const std::int32_t yaw_count = t.spec.axis[kAxisYaw].count;
-  std::int32_t yaw_off = (static_cast<std::int32_t>(s.i[kAxisYaw]) - g.yaw_first) % yaw_count;
-  if (yaw_off < 0) yaw_off += yaw_count;
-  if (yaw_off >= g.yaw_length) return -1;
-  const std::int32_t pitch = s.i[kAxisPitch];
-  if (pitch < g.pitch_min || pitch > g.pitch_max) return -1;
-  const std::int32_t rank = roll_mask_rank(g.roll_mask, s.i[kAxisRoll]);
-  if (rank < 0) return -1;
-  return (yaw_off * (g.pitch_max - g.pitch_min + 1) + (pitch - g.pitch_min)) * roll_mask_count(g.roll_mask) + rank;
+  LatticeState first = s;
+  first.i[kAxisFree] = static_cast<std::int16_t>(t.goal.free_min);
+  const std::int32_t cell = table_cell(t, first);
+  return cell < 0 ? -1 : cell / (t.goal.free_max - t.goal.free_min + 1);
 }
 
 }  // namespace

@@ -500,9 +500,7 @@ Status Planner::lookup(const LatticeState& s, std::uint32_t* region, bool* direc
   // A state of the direct goal states' own free angles: their one-bit lookup first (most candidates of a widened
   // window are there), then the table (for such a state: one of its extra goal states). A state that is both has a
   // verified direct segment either way (the generator checked both the same way): the same plan.
-  if (direct_goals_ != nullptr && state_in_spec(table_->spec, s) &&
-      direct_goal_slot(*table_, *direct_goals_, s.i[kAxisFree]) >= 0 &&
-      direct_goal_covered(*table_, *direct_goals_, s)) {
+  if (direct_goals_ != nullptr && direct_goal_covered(*table_, *direct_goals_, s)) {  // checks spec and slot itself
     *region = kNoRegion;
     if (direct != nullptr) *direct = true;
     return Status::kOk;

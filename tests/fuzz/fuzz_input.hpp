@@ -17,6 +17,8 @@
 #include <pavise/landing.hpp>
 #include <pavise/types.hpp>
 
+#include "protocol_throws.hpp"
+
 namespace pavise_fuzz {
 
 //! Input modes selected by the first byte (modulo kModeCount).
@@ -62,21 +64,12 @@ class Reader {
   std::size_t pos_ = 0;
 };
 
-//! The §IV law (the same as tests/test_planner.cpp): start 8 m out on the right half of the arc, horizontal speed
-//! 3..8 m/s toward the robot, arriving at 0.4..1.6 m height with a pitch of +-50 deg. Parameters in [0, 1].
+//! The §IV law (pavise_test::protocol_throw, tests/support/protocol_throws.hpp) with its parameters in [0, 1]:
+//! start 8 m out on the right half of the arc, horizontal speed 3..8 m/s toward the robot, arriving at 0.4..1.6 m
+//! height with a pitch of +-50 deg.
 inline pavise::ObjectState protocol_throw(double u_az, double u_speed, double u_h, double u_pitch) {
-  const double az = -0.4 + 0.4 * u_az, speed = 3.0 + 5.0 * u_speed, h = 0.4 + 1.2 * u_h;
-  const double pitch = (-50.0 + 100.0 * u_pitch) * kPi / 180.0;
-  const pavise::Vec3 dir(std::cos(az), std::sin(az), 0.0);
-  const pavise::Vec3 w = pavise::Vec3(0.0, 0.0, h) - pavise::Vec3(-0.7, 0.0, 0.9);
-  const double b = dir.dot(w), c = w.squaredNorm() - 1.56 * 1.56;
-  const double rho = -b + std::sqrt(b * b - c);
-  const double T = (8.0 - rho) / speed, g = pavise::kGravity;
-  const double vz0 = speed * std::tan(pitch) + g * T;
-  pavise::ObjectState o;
-  o.position = 8.0 * dir + pavise::Vec3(0.0, 0.0, h - vz0 * T + 0.5 * g * T * T);
-  o.velocity = -speed * dir + pavise::Vec3(0.0, 0.0, vz0);
-  return o;
+  return pavise_test::protocol_throw(-0.4 + 0.4 * u_az, 3.0 + 5.0 * u_speed, 0.4 + 1.2 * u_h,
+                                     (-50.0 + 100.0 * u_pitch) * kPi / 180.0);
 }
 
 //! A throw that is at `point` with velocity `v_land` after `flight` seconds (gravity along -z).

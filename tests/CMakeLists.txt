@@ -59,22 +59,24 @@ function(pavise_add_test)
 endfunction()
 
 # ---- runtime tests (run natively and under qemu-aarch64) ------------------------------------------------------
+# test_planner and test_portable_math run a quarter of the native case counts under qemu-aarch64 (the emulated run is
+# ~10x slower; the cross-arch digest compares every output bit of the runtime against x86-64's anyway, and the native
+# and sanitizer builds run the full counts; `--scale=1` on the binary runs them under qemu too). test_replan keeps its
+# full counts: its rarer paths (a fallback after a refused candidate, the motion-check bound reached) need them.
+if(CMAKE_CROSSCOMPILING)
+  set(_pavise_emulated_scale 0.25)
+else()
+  set(_pavise_emulated_scale ${PAVISE_TEST_SCALE})
+endif()
 pavise_add_test(NAME test_foundation SOURCES test_foundation.cpp LABELS runtime)
 pavise_add_test(NAME test_trajectory SOURCES test_trajectory.cpp LABELS runtime)
 pavise_add_test(NAME test_quartic SOURCES test_quartic.cpp LABELS runtime)
-pavise_add_test(NAME test_portable_math SOURCES test_portable_math.cpp LABELS runtime)
+pavise_add_test(NAME test_portable_math SOURCES test_portable_math.cpp SCALE ${_pavise_emulated_scale} LABELS runtime)
 pavise_add_test(NAME test_landing SOURCES test_landing.cpp LABELS runtime)
 pavise_add_test(NAME test_kinematics SOURCES test_kinematics.cpp LABELS runtime)
 pavise_add_test(NAME test_mirror SOURCES test_mirror.cpp LABELS runtime)
 pavise_add_test(NAME test_lattice SOURCES test_lattice.cpp LABELS runtime)
-# Under qemu-aarch64 a quarter of the native case counts (the emulated run is ~10x slower; the cross-arch digest
-# compares every output bit of the runtime against x86-64's anyway).
-if(CMAKE_CROSSCOMPILING)
-  set(_pavise_planner_scale 0.25)
-else()
-  set(_pavise_planner_scale ${PAVISE_TEST_SCALE})
-endif()
-pavise_add_test(NAME test_planner SOURCES test_planner.cpp SCALE ${_pavise_planner_scale} LABELS runtime)
+pavise_add_test(NAME test_planner SOURCES test_planner.cpp SCALE ${_pavise_emulated_scale} LABELS runtime)
 pavise_add_test(NAME test_two_arms SOURCES test_two_arms.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp LABELS runtime)
 pavise_add_test(NAME test_direct_goals SOURCES test_direct_goals.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_direct.cpp
                 ${PROJECT_SOURCE_DIR}/gen/regression/direct_patch_direct.cpp LABELS runtime)
@@ -87,12 +89,12 @@ pavise_add_test(NAME test_blocker SOURCES test_blocker.cpp LABELS runtime)
 # ctest -j starts tests in descending COST when it has no timings of its own yet (a fresh build tree, as in CI): the
 # long ones first, so that no long test starts last while the other slot idles. Rough seconds of the suite's runs.
 if(CMAKE_CROSSCOMPILING_EMULATOR)  # qemu-user
-  set_tests_properties(test_planner PROPERTIES COST 160)
-  set_tests_properties(test_replan PROPERTIES COST 155)
-  set_tests_properties(test_portable_math PROPERTIES COST 75)
-  set_tests_properties(test_retiming PROPERTIES COST 45)
-  set_tests_properties(test_two_arms PROPERTIES COST 30)
-  set_tests_properties(test_blocker test_estimator test_quartic PROPERTIES COST 15)
+  set_tests_properties(test_replan PROPERTIES COST 64)
+  set_tests_properties(test_planner PROPERTIES COST 15)
+  set_tests_properties(test_quartic PROPERTIES COST 14)
+  set_tests_properties(test_portable_math test_retiming PROPERTIES COST 10)
+  set_tests_properties(test_two_arms PROPERTIES COST 6)
+  set_tests_properties(test_blocker test_estimator PROPERTIES COST 4)
 elseif(PAVISE_SANITIZE)
   set_tests_properties(test_replan PROPERTIES COST 28)
 else()

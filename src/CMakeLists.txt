@@ -80,10 +80,13 @@ if(NOT PAVISE_DEFAULT_TABLE IN_LIST _pavise_all_tables)
   message(FATAL_ERROR "PAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE} names no table in gen/ (${_pavise_all_tables})")
 endif()
 # The tables compiled and registered: every one in gen/ unless a build lists fewer. Each is ~5 MB of source; the
-# host-reference sub-builds (tests/crossarch, host_tools/firmware), whose programs use only default_table(), list
-# just the default one.
-set(PAVISE_TABLES "" CACHE STRING "Tables to compile and register (a ;-list of gen/table_NAME.cpp names; empty: all)")
-if(PAVISE_TABLES)
+# host-reference sub-builds (tests/crossarch, host_tools/firmware) and the cortex-m7 preset, whose programs use only
+# default_table(), compile just the default one ("default" names it without repeating its name).
+set(PAVISE_TABLES "" CACHE STRING
+    "Tables to compile and register (a ;-list of gen/table_NAME.cpp names; \"default\": PAVISE_DEFAULT_TABLE; empty: all)")
+if(PAVISE_TABLES STREQUAL "default")
+  set(PAVISE_TABLE_NAMES ${PAVISE_DEFAULT_TABLE})
+elseif(PAVISE_TABLES)
   set(PAVISE_TABLE_NAMES ${PAVISE_TABLES})
   list(SORT PAVISE_TABLE_NAMES)
   foreach(n ${PAVISE_TABLE_NAMES})

@@ -14,28 +14,43 @@ add_test(NAME test_crossarch_digest COMMAND test_crossarch_digest)
 set_tests_properties(test_crossarch_digest PROPERTIES LABELS "runtime;crossarch")
 
 if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
-  include(ExternalProject)
-  set(_ref_dir ${CMAKE_BINARY_DIR}/host-reference)
-  set(_ref_exe ${_ref_dir}/tests/crossarch/test_crossarch_digest)
-  set(_py)
-  if(Python3_EXECUTABLE)
-    set(_py -DPython3_EXECUTABLE=${Python3_EXECUTABLE})
+  # The host program: by default built here (below); or taken from a native build tree of this source that is
+  # already there (quickstart.sh test passes its native stage's tree, which builds the same program with the same
+  # build type and default table: the host runtime is then compiled once, not twice). The tree must be kept built.
+  set(PAVISE_HOST_REFERENCE_DIR "" CACHE PATH
+      "Native build tree of this source whose tests/crossarch/test_crossarch_digest is the reference (empty: build one)")
+  if(PAVISE_HOST_REFERENCE_DIR)
+    load_cache(${PAVISE_HOST_REFERENCE_DIR} READ_WITH_PREFIX _ref_ CMAKE_BUILD_TYPE PAVISE_DEFAULT_TABLE)
+    if(NOT _ref_CMAKE_BUILD_TYPE STREQUAL CMAKE_BUILD_TYPE OR NOT _ref_PAVISE_DEFAULT_TABLE STREQUAL PAVISE_DEFAULT_TABLE)
+      message(FATAL_ERROR "PAVISE_HOST_REFERENCE_DIR=${PAVISE_HOST_REFERENCE_DIR}: build type '${_ref_CMAKE_BUILD_TYPE}' "
+                          "and default table '${_ref_PAVISE_DEFAULT_TABLE}' must be this build's ('${CMAKE_BUILD_TYPE}', "
+                          "'${PAVISE_DEFAULT_TABLE}')")
+    endif()
+    set(_ref_exe ${PAVISE_HOST_REFERENCE_DIR}/tests/crossarch/test_crossarch_digest)
+  else()
+    include(ExternalProject)
+    set(_ref_dir ${CMAKE_BINARY_DIR}/host-reference)
+    set(_ref_exe ${_ref_dir}/tests/crossarch/test_crossarch_digest)
+    set(_py)
+    if(Python3_EXECUTABLE)
+      set(_py -DPython3_EXECUTABLE=${Python3_EXECUTABLE})
+    endif()
+    # Same sources, build type and default table (the sub-build's own cached default could differ from the
+    # target's), host compiler (no toolchain file is passed on). The digest reads only the default table: the other
+    # tables are not compiled there.
+    ExternalProject_Add(pavise_host_reference
+      SOURCE_DIR ${PROJECT_SOURCE_DIR}
+      BINARY_DIR ${_ref_dir}
+      CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
+                 -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
+                 -DPAVISE_BUILD_TESTS=ON -DPAVISE_BUILD_HOST_TOOLS=OFF
+                 -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=${PAVISE_ALLOC_TRAP} ${_py}
+      BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target test_crossarch_digest
+      BUILD_ALWAYS TRUE
+      INSTALL_COMMAND ""
+      BUILD_BYPRODUCTS ${_ref_exe})
+    add_dependencies(test_crossarch_digest pavise_host_reference)
   endif()
-  # Same sources, build type and default table (the sub-build's own cached default could differ from the target's),
-  # host compiler (no toolchain file is passed on). The digest reads only the default table: the other tables are
-  # not compiled there.
-  ExternalProject_Add(pavise_host_reference
-    SOURCE_DIR ${PROJECT_SOURCE_DIR}
-    BINARY_DIR ${_ref_dir}
-    CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
-               -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
-               -DPAVISE_BUILD_TESTS=ON -DPAVISE_BUILD_HOST_TOOLS=OFF
-               -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=${PAVISE_ALLOC_TRAP} ${_py}
-    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target test_crossarch_digest
-    BUILD_ALWAYS TRUE
-    INSTALL_COMMAND ""
-    BUILD_BYPRODUCTS ${_ref_exe})
-  add_dependencies(test_crossarch_digest pavise_host_reference)
 
   # The emulator command is a list ("qemu-aarch64;-L;<sysroot>"); passed joined with '|' so it stays one argument.
   string(REPLACE ";" "|" _emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")

@@ -8,7 +8,10 @@
 #   bash host_tools/scripts/quickstart.sh test   build and ctest the native, aarch64 (qemu-user), cortex-m7 (image
 #                                                 checks, and the image run under qemu-system-arm) and asan presets,
 #                                                 then print one line "N passed, N failed" over all four runs;
-#                                                 the exit status is non-zero if anything failed
+#                                                 the exit status is non-zero if anything failed. The native tests
+#                                                 run while the other three presets build and test (their output is
+#                                                 printed when both are done), so that neither core idles on a test
+#                                                 that waits (the browser test) or on one long test at a stage's end
 #
 # Environment: PAVISE_BUILD_ROOT (default <repo>/build) holds the build trees <root>/<preset>;
 # CMAKE_BUILD_PARALLEL_LEVEL (default: number of cores) bounds the build jobs.
@@ -67,22 +70,28 @@ ensure_packages() {
     "${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
-# configure_and_build <preset> [cmake --build args...]
+# configure_and_build <preset> [cmake configure args...] [-- cmake --build args...]
 configure_and_build() {
   local preset="$1"
   shift
-  local dir="$BUILD_ROOT/$preset"
+  local dir="$BUILD_ROOT/$preset" configure_args=()
+  while [ "$#" -gt 0 ] && [ "$1" != "--" ]; do
+    configure_args+=("$1")
+    shift
+  done
+  [ "$#" -gt 0 ] && shift  # the "--"
   log "[$preset] configure ($dir)"
-  cmake --preset "$preset" -B "$dir" -DPython3_EXECUTABLE=/usr/bin/python3 || return 1
+  cmake --preset "$preset" -B "$dir" -DPython3_EXECUTABLE=/usr/bin/python3 "${configure_args[@]}" || return 1
   log "[$preset] build"
   cmake --build "$dir" "$@" || return 1
 }
 
-TOTAL_PASSED=0
-TOTAL_FAILED=0
-SUMMARIES=()
+# Results go to a file, one line each, because stages run in background jobs (a subshell cannot add to the parent's
+# variables): "count <passed> <failed>" or "summary <text>".
+RESULTS=""
+record() { printf '%s\n' "$*" >>"$RESULTS"; }
 
-# run_ctest <preset> [ctest args...]: runs the preset's tests and adds them to the totals.
+# run_ctest <preset> [ctest args...]: runs the preset's tests and records them.
 run_ctest() {
   local preset="$1"
   shift
@@ -96,37 +105,42 @@ run_ctest() {
   line="$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$out" | tail -n 1)"
   rm -f "$out"
   if [ -z "$line" ]; then
-    SUMMARIES+=("$preset: no test summary (no tests found?) -- counted as 1 failure")
-    TOTAL_FAILED=$((TOTAL_FAILED + 1))
+    record "summary $preset: no test summary (no tests found?) -- counted as 1 failure"
+    record "count 0 1"
     return
   fi
   local failed total
   failed="$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<<"$line")"
   total="$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\2/' <<<"$line")"
-  SUMMARIES+=("$preset: $line")
-  TOTAL_PASSED=$((TOTAL_PASSED + total - failed))
-  TOTAL_FAILED=$((TOTAL_FAILED + failed))
+  record "summary $preset: $line"
+  record "count $((total - failed)) $failed"
 }
 
-# A stage whose configure or build fails counts as one failed test, so the total can never look green.
-stage() {
-  local preset="$1" t0=$SECONDS t1
+# build_stage <preset> [configure args...]: configure and build; a failure counts as one failed test, so the total
+# can never look green. test_stage <preset> [ctest args...]: the tests of a built preset.
+build_stage() {
+  local preset="$1" t0=$SECONDS
   shift
-  if configure_and_build "$preset"; then
-    t1=$SECONDS
-    run_ctest "$preset" "$@"
-    SUMMARIES+=("$preset: configure+build $((t1 - t0)) s, ctest $((SECONDS - t1)) s")
-  else
-    SUMMARIES+=("$preset: configure or build FAILED -- counted as 1 failure")
-    TOTAL_FAILED=$((TOTAL_FAILED + 1))
+  if configure_and_build "$preset" "$@"; then
+    record "summary $preset: configure+build $((SECONDS - t0)) s"
+    return 0
   fi
+  record "summary $preset: configure or build FAILED -- counted as 1 failure"
+  record "count 0 1"
+  return 1
+}
+test_stage() {
+  local preset="$1" t0=$SECONDS
+  shift
+  run_ctest "$preset" "$@"
+  record "summary $preset: ctest $((SECONDS - t0)) s"
 }
 
 mode="${1:-}"
 case "$mode" in
   demo)
     ensure_packages || exit 1
-    configure_and_build native --target pavise || exit 1
+    configure_and_build native -- --target pavise || exit 1
     if [ "$#" -gt 1 ]; then
       log "pavise simulate ${*:2}"
       exec "$BUILD_ROOT/native/host_tools/pavise" simulate "${@:2}"
@@ -140,20 +154,55 @@ case "$mode" in
       echo "0 passed, 1 failed"
       exit 1
     fi
-    # three.js for the replay page's browser test, pinned by host_tools/replay/package-lock.json.
+    mkdir -p "$BUILD_ROOT" || exit 1
+    RESULTS="$BUILD_ROOT/quickstart-results.txt"
+    : >"$RESULTS"
+    # three.js for the replay page's browser test, pinned by host_tools/replay/package-lock.json; mostly download
+    # time, so it runs while the native preset builds.
+    npm_log="$BUILD_ROOT/quickstart-npm.log"
+    (cd "$REPO/host_tools/replay" && npm ci --no-audit --no-fund) >"$npm_log" 2>&1 &
+    npm_pid=$!
+    build_stage native
+    native_built=$?
     log "npm ci (host_tools/replay)"
-    (cd "$REPO/host_tools/replay" && npm ci --no-audit --no-fund) ||
-      echo "quickstart: npm ci failed; test_replay_page will fail" >&2
-    stage native
-    stage aarch64
-    stage cortex-m7 --verbose  # verbose: the image check's size and stack report is the point of this stage
+    wait "$npm_pid" || echo "quickstart: npm ci failed; test_replay_page will fail" >&2
+    cat "$npm_log"
+    # The native tests in the background (their output in a file, printed below), while the other presets build and
+    # test; both sides take every core (CMAKE_BUILD_PARALLEL_LEVEL), so no core idles while the other side waits.
+    native_log="$BUILD_ROOT/quickstart-native-ctest.log"
+    native_pid=""
+    if [ "$native_built" -eq 0 ]; then
+      test_stage native >"$native_log" 2>&1 &
+      native_pid=$!
+    fi
+    # aarch64: the cross-arch digest's host program is the native tree's (same build type and default table), not
+    # a second host build of the runtime. Without a native tree it builds its own.
+    aarch64_args=()
+    [ "$native_built" -eq 0 ] && aarch64_args=(-DPAVISE_HOST_REFERENCE_DIR="$BUILD_ROOT/native")
+    build_stage aarch64 "${aarch64_args[@]}" && test_stage aarch64
+    # verbose: the image check's size and stack report is the point of this stage
+    build_stage cortex-m7 && test_stage cortex-m7 --verbose
     # Runtime tests under ASan + UBSan (clang) and the libFuzzer smoke run. The source checks (label lint: format,
     # clang-tidy, heap-free) read the same files in every preset, so they run once, in the native stage.
-    stage asan -LE lint
+    build_stage asan && test_stage asan -LE lint
+    if [ -n "$native_pid" ]; then
+      wait "$native_pid"
+      log "[native] ctest output (ran alongside the stages above)"
+      cat "$native_log"
+    fi
     log "summary ($((SECONDS - start)) s)"
-    printf '%s\n' "${SUMMARIES[@]}"
-    echo "$TOTAL_PASSED passed, $TOTAL_FAILED failed"
-    [ "$TOTAL_FAILED" -eq 0 ]
+    passed=0
+    failed=0
+    for preset in native aarch64 cortex-m7 asan; do
+      grep -E "^summary $preset: " "$RESULTS" | sed 's/^summary //'
+    done
+    while read -r kind p f; do
+      [ "$kind" = count ] || continue
+      passed=$((passed + p))
+      failed=$((failed + f))
+    done <"$RESULTS"
+    echo "$passed passed, $failed failed"
+    [ "$failed" -eq 0 ]
     exit
     ;;
   *)

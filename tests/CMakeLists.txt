@@ -19,6 +19,15 @@ if(TARGET pavise::runtime_checked)
 else()
   set(PAVISE_TEST_RUNTIME pavise::runtime)
 endif()
+# A sanitizer build without host tools, benchmarks or install (preset asan) has no use for the release runtime: its
+# two other programs (the cross-arch digest, which only runs there, and the fuzzers' seed corpus) take the tests'
+# runtime too, and the release copy is left out of the default build (the fuzzers compile a third, instrumented
+# copy of the sources, tests/fuzz).
+set(PAVISE_TOOL_RUNTIME pavise::runtime)
+if(PAVISE_SANITIZE AND NOT PAVISE_BUILD_HOST_TOOLS AND NOT PAVISE_BUILD_BENCHMARKS AND NOT PAVISE_INSTALL)
+  set(PAVISE_TOOL_RUNTIME ${PAVISE_TEST_RUNTIME})
+  set_target_properties(pavise_runtime PROPERTIES EXCLUDE_FROM_ALL TRUE)
+endif()
 add_library(pavise_test_support STATIC support/alloc_trap.cpp support/test_main.cpp)
 target_include_directories(pavise_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(pavise_test_support PUBLIC pavise::headers ${PAVISE_GTEST})

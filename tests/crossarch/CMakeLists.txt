@@ -4,7 +4,7 @@
 include(PaviseWarnings)
 
 add_executable(test_crossarch_digest ${PROJECT_SOURCE_DIR}/tests/test_crossarch_digest.cpp)
-target_link_libraries(test_crossarch_digest PRIVATE pavise::runtime pavise::tables)
+target_link_libraries(test_crossarch_digest PRIVATE ${PAVISE_TOOL_RUNTIME} pavise::tables)  # tests/CMakeLists.txt
 pavise_target_warnings(test_crossarch_digest)
 pavise_sanitize(test_crossarch_digest)
 if(CMAKE_CROSSCOMPILING)

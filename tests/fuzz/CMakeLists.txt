@@ -33,7 +33,7 @@ pavise_runtime_clone(pavise_runtime_fuzz -fsanitize=fuzzer-no-link)
 add_executable(fuzz_seed_corpus seed_corpus.cpp)
 # fuzz_input.hpp takes the §IV law from the runtime tests' support headers (header-only).
 target_include_directories(fuzz_seed_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(fuzz_seed_corpus PRIVATE pavise::runtime pavise::tables)
+target_link_libraries(fuzz_seed_corpus PRIVATE ${PAVISE_TOOL_RUNTIME} pavise::tables)  # tests/CMakeLists.txt
 pavise_sanitize(fuzz_seed_corpus)
 set(PAVISE_FUZZ_SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_custom_command(OUTPUT ${PAVISE_FUZZ_SEEDS}/stamp

@@ -66,12 +66,13 @@ TEST(TableRegen, DirectGoalStatesAreByteIdenticalToTheCommittedCopies) {
 }
 
 TEST(TableRegen, AChangedInputChangesTheTable) {
-  // The comparison above can fail: a different seed order gives different bytes (at least the hash).
+  // The comparison above can fail: a different seed order gives different bytes (at least the hash). Compared with
+  // the committed copy, which the first test shows regenerate(1) equals (a second generation would add nothing).
   pavise_host::GeneratorConfig cfg = pavise_host::GeneratorConfig::from_json(
       nlohmann::json::parse(pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/" + kConfig)));
   cfg.seed += 1;
   const std::string changed = pavise_host::emit_table_source(pavise_host::generate_table(cfg, false), kConfig);
-  EXPECT_NE(changed, regenerate(1));
+  EXPECT_NE(changed, pavise_host::read_file_text(std::string(PAVISE_SOURCE_DIR) + "/gen/regression/table_patch.cpp"));
 }
 
 }  // namespace

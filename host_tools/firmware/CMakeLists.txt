@@ -59,32 +59,56 @@ set_tests_properties(firmware_image_check firmware_image_check_catches_planted_h
 # states and prints, over semihosting, instruction counts (SysTick under -icount), the stack high-water mark of the
 # whole call chain and a digest of every output bit. run_qemu_batch.py compares the digest with the x86-64 one
 # computed in the same test by pavise_fw_reference, built here from this source tree with the host compiler.
-include(ExternalProject)
-set(_ref_dir ${CMAKE_BINARY_DIR}/host-reference)
-set(_ref_exe ${_ref_dir}/host_tools/firmware/reference/pavise_fw_reference)
-# The batch, generated on the host and compiled into both the reference program and the image as exact hexfloat
-# literals, so both plan the same inputs bit for bit (generating it on the target would put newlib's sin/cos into
-# the inputs, and even the host's Eigen build mode into them).
-set(_batch ${_ref_dir}/host_tools/firmware/reference/batch_data.cpp)
-ExternalProject_Add(pavise_fw_host_reference
-  SOURCE_DIR ${PROJECT_SOURCE_DIR}
-  BINARY_DIR ${_ref_dir}
-  # Same sources, build type and default table (a cached default of its own could differ from the image's after
-  # the project's default changes), host compiler (no toolchain file is passed on), only what the reference needs
-  # (of the tables, the default one: the batch and the reference use default_table() alone).
-  CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
-             -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
-             -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
-             -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_BUILD_FIRMWARE=OFF -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
-             -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=OFF -DPython3_EXECUTABLE=${Python3_EXECUTABLE}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target pavise_fw_reference
-  BUILD_ALWAYS TRUE
-  INSTALL_COMMAND ""
-  BUILD_BYPRODUCTS ${_ref_exe} ${_batch})
+# PAVISE_HOST_REFERENCE_DIR: a native build tree of this source with the same default table that builds the
+# reference (preset native: PAVISE_BUILD_FIRMWARE_REFERENCE=ON) and is kept built; quickstart.sh test passes its native
+# stage's tree, so that the host runtime is not compiled once more here. Empty: an ExternalProject builds it below.
+# That tree is a Release build, this one MinSizeRel: the x86-64 digest does not depend on the optimisation level
+# (the runtime is compiled with -ffp-contract=off and calls no libm function whose result could vary).
+set(PAVISE_HOST_REFERENCE_DIR "" CACHE PATH
+    "Native build tree of this source whose pavise_fw_reference and batch are the host side (empty: build one)")
+if(PAVISE_HOST_REFERENCE_DIR)
+  load_cache(${PAVISE_HOST_REFERENCE_DIR} READ_WITH_PREFIX _ref_ PAVISE_DEFAULT_TABLE PAVISE_BUILD_FIRMWARE_REFERENCE)
+  if(NOT _ref_PAVISE_DEFAULT_TABLE STREQUAL PAVISE_DEFAULT_TABLE OR NOT _ref_PAVISE_BUILD_FIRMWARE_REFERENCE)
+    message(FATAL_ERROR "PAVISE_HOST_REFERENCE_DIR=${PAVISE_HOST_REFERENCE_DIR}: needs default table "
+                        "'${PAVISE_DEFAULT_TABLE}' (has '${_ref_PAVISE_DEFAULT_TABLE}') and "
+                        "PAVISE_BUILD_FIRMWARE_REFERENCE=ON (has '${_ref_PAVISE_BUILD_FIRMWARE_REFERENCE}')")
+  endif()
+  set(_ref_exe ${PAVISE_HOST_REFERENCE_DIR}/host_tools/firmware/reference/pavise_fw_reference)
+  # The batch, generated on the host and compiled into both the reference program and the image as exact hexfloat
+  # literals, so both plan the same inputs bit for bit (generating it on the target would put newlib's sin/cos into
+  # the inputs).
+  set(_batch ${PAVISE_HOST_REFERENCE_DIR}/host_tools/firmware/reference/batch_data.cpp)
+  set_source_files_properties(${_batch} PROPERTIES GENERATED TRUE)
+else()
+  include(ExternalProject)
+  set(_ref_dir ${CMAKE_BINARY_DIR}/host-reference)
+  set(_ref_exe ${_ref_dir}/host_tools/firmware/reference/pavise_fw_reference)
+  # The batch, generated on the host and compiled into both the reference program and the image as exact hexfloat
+  # literals, so both plan the same inputs bit for bit (generating it on the target would put newlib's sin/cos into
+  # the inputs, and even the host's Eigen build mode into them).
+  set(_batch ${_ref_dir}/host_tools/firmware/reference/batch_data.cpp)
+  ExternalProject_Add(pavise_fw_host_reference
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_ref_dir}
+    # Same sources, build type and default table (a cached default of its own could differ from the image's after
+    # the project's default changes), host compiler (no toolchain file is passed on), only what the reference needs
+    # (of the tables, the default one: the batch and the reference use default_table() alone).
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DPAVISE_DEFAULT_TABLE=${PAVISE_DEFAULT_TABLE}
+               -DPAVISE_TABLES=${PAVISE_DEFAULT_TABLE}
+               -DPAVISE_BUILD_TESTS=OFF -DPAVISE_BUILD_HOST_TOOLS=OFF
+               -DPAVISE_BUILD_BENCHMARKS=OFF -DPAVISE_BUILD_FIRMWARE=OFF -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
+               -DPAVISE_INSTALL=OFF -DPAVISE_ALLOC_TRAP=OFF -DPython3_EXECUTABLE=${Python3_EXECUTABLE}
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_ref_dir} --target pavise_fw_reference
+    BUILD_ALWAYS TRUE
+    INSTALL_COMMAND ""
+    BUILD_BYPRODUCTS ${_ref_exe} ${_batch})
+endif()
 pavise_firmware_image(pavise_firmware_qemu SOURCES qemu_main.cpp startup.cpp batch_run.cpp ${_batch}
                       LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/qemu_an500.ld)
 target_include_directories(pavise_firmware_qemu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(pavise_firmware_qemu pavise_fw_host_reference)
+if(TARGET pavise_fw_host_reference)
+  add_dependencies(pavise_firmware_qemu pavise_fw_host_reference)
+endif()
 
 find_program(PAVISE_QEMU_SYSTEM_ARM NAMES qemu-system-arm)
 if(NOT PAVISE_QEMU_SYSTEM_ARM)

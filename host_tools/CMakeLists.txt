@@ -78,6 +78,15 @@ add_executable(pavise ${PAVISE_CLI_SOURCES} $<TARGET_OBJECTS:pavise_cli_shared>)
 target_link_libraries(pavise PRIVATE pavise_host pavise::tables CLI11::CLI11)
 pavise_target_warnings(pavise)
 pavise_sanitize(pavise)
+# PAVISE_UNITY_HOST_TOOLS (host_tools/cmake/PaviseOptions.cmake): the host libraries in unity batches. Not the CLI:
+# each subcommand's file registers itself through a file-local `registered` of the same name. Nor the three files
+# that call the table registry (pavise::tables): pavise_generate links pavise_host without it, and a batch holding
+# one of them would bring the registry's symbols into every program that needs any file of that batch.
+if(PAVISE_UNITY_HOST_TOOLS)
+  set_target_properties(pavise_collision pavise_host PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(lib/closed_loop.cpp lib/evaluation.cpp lib/replay_export.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # Rewrites host_tools/robot/allowed_collisions.json after a URDF change (docs/collision.md).
 add_custom_target(regen_acm COMMAND pavise_generate derive-acm WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} VERBATIM)
 

@@ -162,7 +162,10 @@ case "$mode" in
     npm_log="$BUILD_ROOT/quickstart-npm.log"
     (cd "$REPO/host_tools/replay" && npm ci --no-audit --no-fund) >"$npm_log" 2>&1 &
     npm_pid=$!
-    build_stage native
+    # Unity batches for the host tools (a one-shot build: PAVISE_UNITY_HOST_TOOLS), and the firmware's host
+    # reference program, which the cortex-m7 stage then takes from this tree instead of building the host runtime
+    # again.
+    build_stage native -DPAVISE_UNITY_HOST_TOOLS=ON -DPAVISE_BUILD_FIRMWARE_REFERENCE=ON
     native_built=$?
     log "npm ci (host_tools/replay)"
     wait "$npm_pid" || echo "quickstart: npm ci failed; test_replay_page will fail" >&2
@@ -175,13 +178,14 @@ case "$mode" in
       test_stage native >"$native_log" 2>&1 &
       native_pid=$!
     fi
-    # aarch64: the cross-arch digest's host program is the native tree's (same build type and default table), not
-    # a second host build of the runtime. Without a native tree it builds its own.
-    aarch64_args=()
-    [ "$native_built" -eq 0 ] && aarch64_args=(-DPAVISE_HOST_REFERENCE_DIR="$BUILD_ROOT/native")
-    build_stage aarch64 "${aarch64_args[@]}" && test_stage aarch64
+    # aarch64 and cortex-m7: the host programs their digests are compared with (the cross-arch digest, the
+    # firmware reference and its batch) are the native tree's, not a second and third host build of the runtime.
+    # Without a native tree each builds its own.
+    reference_args=()
+    [ "$native_built" -eq 0 ] && reference_args=(-DPAVISE_HOST_REFERENCE_DIR="$BUILD_ROOT/native")
+    build_stage aarch64 "${reference_args[@]}" && test_stage aarch64
     # verbose: the image check's size and stack report is the point of this stage
-    build_stage cortex-m7 && test_stage cortex-m7 --verbose
+    build_stage cortex-m7 "${reference_args[@]}" && test_stage cortex-m7 --verbose
     # Runtime tests under ASan + UBSan (clang) and the libFuzzer smoke run. The source checks (label lint: format,
     # clang-tidy, heap-free) read the same files in every preset, so they run once, in the native stage.
     build_stage asan && test_stage asan -LE lint

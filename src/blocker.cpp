@@ -50,6 +50,7 @@ void Blocker::reset() noexcept {
   plan_start_ = 0.0;
   transition_start_[0] = transition_start_[1] = 0.0;
   goal_landing_ = Vec3::Zero();
+  goal_offset_ = 0.0;
   execution_time_ = 0.0;
   goal_joints_ = planner_ != nullptr ? planner_->home() : JointVector::Zero();
   last_now_ = 0.0;
@@ -135,6 +136,7 @@ Status Blocker::start(const LandingEstimate& l, double now, BlockerUpdate& out) 
   previous_ = Motion::kNone;
   current_ = Motion::kPlan;
   goal_landing_ = l.point;
+  goal_offset_ = plan_.offset;
   execution_time_ = t0 + plan_.execution_time;
   goal_joints_ = plan_.goal_joints;
   phase_ = BlockerPhase::kMoving;
@@ -164,6 +166,7 @@ Status Blocker::change_course(double now, BlockerUpdate& out) noexcept {
   current_ = slot == 0 ? Motion::kTransition0 : Motion::kTransition1;
   transition_start_[slot] = now + next.splice_time;
   goal_landing_ = next.landing.point;
+  goal_offset_ = 0.0;  // a replan's goal is centred on its landing cell
   execution_time_ = now + next.execution_time;
   goal_joints_ = next.goal_joints;
   ++replans_;
@@ -218,7 +221,9 @@ Status Blocker::update(const Measurement& m, double now, BlockerUpdate* out_ptr)
       const double change = detail::norm3(d);
       out.landing_change = change;
       out.change_std = change > 0.0 ? std_along(l, d / change) : 0.0;
-      const bool outside_disc = change > options_.replan_radius_fraction * robot::kShieldRadius;
+      // An offset goal's disc centre is goal_offset_ from where the path crossed it: the new crossing is at most
+      // change + goal_offset_ from the centre.
+      const bool outside_disc = change + goal_offset_ > options_.replan_radius_fraction * robot::kShieldRadius;
       const bool beyond_noise = change > options_.replan_sigma * out.change_std;
       if (outside_disc && beyond_noise) change_course(now, out);
     }

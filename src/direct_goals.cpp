@@ -5,6 +5,8 @@
 #include <pavise/direct_goals.hpp>
 #include <pavise/planner.hpp>
 
+#include <cmath>
+
 namespace pavise {
 namespace {
 
@@ -68,6 +70,19 @@ Status validate_direct_goals(const Table& t, const DirectGoals& dg) noexcept {
   if (static_cast<std::int64_t>(dg.bit_bytes) != group_count(t) * slot_count(t, dg) * stride(dg)) {
     return Status::kTableMismatch;
   }
+  if (dg.offset_bound_count != 0) {
+    if (dg.offset_bound == nullptr ||
+        static_cast<std::int64_t>(dg.offset_bound_count) != group_count(t) * dg.position_count ||
+        !(dg.offset_bound_quantum > 0.0) || !std::isfinite(dg.offset_bound_quantum)) {
+      return Status::kTableMismatch;
+    }
+    for (int j = 0; j < kOffsetBoundJoints; ++j) {  // bounded: kOffsetBoundJoints
+      if (!(dg.offset_max_velocity[j] > 0.0) || !std::isfinite(dg.offset_max_velocity[j]) ||
+          !(dg.offset_max_acceleration[j] > 0.0) || !std::isfinite(dg.offset_max_acceleration[j])) {
+        return Status::kTableMismatch;
+      }
+    }
+  }
   // The planner's fixed capacities must hold the widened window's candidates.
   const std::int64_t free = static_cast<std::int64_t>(dg.free_max) - dg.free_min + 1;
   if (static_cast<std::int64_t>(kOrientationCandidates) * (roll_mask_count(g.roll_mask) * free + t.max_extra_per_pose) >
@@ -84,30 +99,42 @@ std::int32_t direct_goal_slot(const Table& t, const DirectGoals& dg, std::int32_
   return (t.goal.free_min - dg.free_min) + (fa - t.goal.free_max - 1);
 }
 
-bool direct_goal_covered(const Table& t, const DirectGoals& dg, const LatticeState& s) noexcept {
-  if (!state_in_spec(t.spec, s)) return false;
-  const std::int32_t slot = direct_goal_slot(t, dg, s.i[kAxisFree]);
-  if (slot < 0) return false;
-  const std::int32_t group = group_of(t, s);
-  if (group < 0) return false;
-  const std::uint32_t code = position_code(t.spec, s);
+std::int32_t direct_position_index(const DirectGoals& dg, std::uint32_t code) noexcept {
   std::uint32_t lo = 0, hi = dg.position_count;                          // search [lo, hi)
   for (int step = 0; step < kDirectMaxSearchSteps && lo < hi; ++step) {  // bounded: kDirectMaxSearchSteps
     const std::uint32_t mid = lo + (hi - lo) / 2;
     const std::uint32_t c = dg.position_code[mid];
-    if (c == code) {
-      const std::uint64_t byte = (static_cast<std::uint64_t>(group) * static_cast<std::uint64_t>(slot_count(t, dg)) +
-                                  static_cast<std::uint64_t>(slot)) *
-                                     stride(dg) +
-                                 mid / kBitsPerByte;
-      return byte < dg.bit_bytes && ((dg.bits[byte] >> (mid % kBitsPerByte)) & 1u) != 0;
-    }
+    if (c == code) return static_cast<std::int32_t>(mid);
     if (c < code)
       lo = mid + 1;
     else
       hi = mid;
   }
-  return false;
+  return -1;
+}
+
+std::int32_t direct_goal_group(const Table& t, const LatticeState& s) noexcept {
+  return state_in_spec(t.spec, s) ? group_of(t, s) : -1;
+}
+
+bool direct_goal_covered(const Table& t, const DirectGoals& dg, const LatticeState& s) noexcept {
+  if (!state_in_spec(t.spec, s)) return false;
+  if (direct_goal_slot(t, dg, s.i[kAxisFree]) < 0) return false;
+  const std::int32_t group = group_of(t, s);
+  if (group < 0) return false;
+  return direct_goal_bit(t, dg, group, s.i[kAxisFree], direct_position_index(dg, position_code(t.spec, s)));
+}
+
+bool direct_goal_bit(const Table& t, const DirectGoals& dg, std::int32_t group, std::int32_t fa,
+                     std::int32_t at) noexcept {
+  const std::int32_t slot = direct_goal_slot(t, dg, fa);
+  if (slot < 0 || group < 0 || at < 0 || static_cast<std::uint32_t>(at) >= dg.position_count) return false;
+  const std::uint32_t mid = static_cast<std::uint32_t>(at);
+  const std::uint64_t byte = (static_cast<std::uint64_t>(group) * static_cast<std::uint64_t>(slot_count(t, dg)) +
+                              static_cast<std::uint64_t>(slot)) *
+                                 stride(dg) +
+                             mid / kBitsPerByte;
+  return byte < dg.bit_bytes && ((dg.bits[byte] >> (mid % kBitsPerByte)) & 1u) != 0;
 }
 
 }  // namespace pavise

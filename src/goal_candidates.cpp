@@ -1,7 +1,7 @@
 // Goal candidates of a landing (docs/planner.md): the shield centred on the landing point, its normal against the
 // incoming velocity snapped to the lattice and its +-1 neighbours in yaw and pitch (closest normal first), each with
 // the table's rolls x free angles (with direct goal states: their wider free-angle window, the table's own angles
-// first), then that orientation's extra goal states.
+// first), then that orientation's extra goal states. And the poses of shield-centre offsets around it.
 #include <pavise/planner.hpp>
 #include <pavise/portable_math.hpp>
 
@@ -46,6 +46,18 @@ std::size_t orientations(const LatticeSpec& spec, const LatticeState& base, cons
   return no;
 }
 
+// The table's roll indices, ascending, read from its mask once per call (not one mask test per possible roll).
+struct Rolls {
+  std::int16_t index[kRollMaskBits];
+  std::size_t count = 0;
+};
+void table_rolls(const Table& t, Rolls* out) noexcept {
+  out->count = 0;
+  for (std::int32_t roll = 0; roll < kRollMaskBits; ++roll) {  // bounded: kRollMaskBits
+    if (((t.goal.roll_mask >> roll) & 1u) != 0) out->index[out->count++] = static_cast<std::int16_t>(roll);
+  }
+}
+
 }  // namespace
 
 std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, LatticeState* out, std::size_t capacity,
@@ -64,13 +76,15 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
 
   Orientation o[kOrientationCandidates];
   const std::size_t no = orientations(t.spec, base, n, o);
+  Rolls rolls;
+  table_rolls(t, &rolls);
   std::size_t count = 0;
   for (std::size_t k = 0; k < no; ++k) {  // bounded: kOrientationCandidates (and capacity below)
     LatticeState pose_state = base;
     pose_state.i[kAxisYaw] = static_cast<std::int16_t>(o[k].yaw);
     pose_state.i[kAxisPitch] = static_cast<std::int16_t>(o[k].pitch);
-    for (std::int32_t roll = 0; roll < kRollMaskBits; ++roll) {  // bounded: kRollMaskBits
-      if (!roll_mask_has(t.goal.roll_mask, roll)) continue;
+    for (std::size_t ri = 0; ri < rolls.count; ++ri) {  // bounded: kRollMaskBits
+      const std::int32_t roll = rolls.index[ri];
       for (std::int32_t fa = t.goal.free_min; fa <= t.goal.free_max; ++fa) {  // bounded: the free axis count
         LatticeState s = pose_state;
         s.i[kAxisRoll] = static_cast<std::int16_t>(roll);
@@ -114,6 +128,114 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
     }
   }
   return count;
+}
+
+std::size_t offset_goal_poses(const Table& t, const DirectGoals& dg, const LandingPrediction& landing, double radius,
+                              double max_bound, OffsetPose* out, std::size_t capacity) noexcept {
+  if (!landing.has_landing || !(radius > 0.0) || !std::isfinite(radius) || dg.offset_bound_count == 0) return 0;
+  const double speed = detail::norm3(landing.velocity);
+  if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
+  // The orientations of goal_candidates: the same snap of the ideal normal and its neighbours, in that order.
+  const Vec3 n = -landing.velocity / speed;
+  const double yaw = pm::atan2(n.y(), n.x());
+  const double pitch = -pm::asin(std::fmax(-1.0, std::fmin(1.0, n.z())));
+  LatticeState base;
+  if (snap_euler(t.spec, landing.point, 0.0, pitch, yaw, axis_value(t.spec.axis[kAxisFree], dg.free_min), &base) !=
+      Status::kOk) {
+    return 0;
+  }
+  Rolls rolls;
+  table_rolls(t, &rolls);
+  if (rolls.count == 0) return 0;
+  // Per orientation, once: its normal, normal . velocity (the crossing's denominator, < 0 facing the object) and
+  // its group at the first roll (the rolls' groups follow it: the roll is the innermost index of a group).
+  Orientation o[kOrientationCandidates];
+  const std::size_t no = orientations(t.spec, base, n, o);
+  double nv[kOrientationCandidates];
+  Vec3 normal[kOrientationCandidates];
+  std::int32_t group[kOrientationCandidates];
+  for (std::size_t k = 0; k < no; ++k) {  // bounded: kOrientationCandidates
+    normal[k] =
+        rotation_zyx(0.0, axis_value(t.spec.axis[kAxisPitch], o[k].pitch), axis_value(t.spec.axis[kAxisYaw], o[k].yaw))
+            .col(0);  // roll turns the disc about this normal: the same for every roll
+    nv[k] = detail::dot3(normal[k], landing.velocity);
+    LatticeState s = base;
+    s.i[kAxisYaw] = static_cast<std::int16_t>(o[k].yaw);
+    s.i[kAxisPitch] = static_cast<std::int16_t>(o[k].pitch);
+    s.i[kAxisRoll] = rolls.index[0];
+    group[k] = direct_goal_group(t, s);
+  }
+  const Vec3 along = landing.velocity / speed;
+  const Vec3 res(t.spec.axis[kAxisX].res, t.spec.axis[kAxisY].res, t.spec.axis[kAxisZ].res);
+  const Vec3 centre0(axis_value(t.spec.axis[kAxisX], base.i[kAxisX]), axis_value(t.spec.axis[kAxisY], base.i[kAxisY]),
+                     axis_value(t.spec.axis[kAxisZ], base.i[kAxisZ]));
+  const Vec3 sphere(t.goal.centre[0], t.goal.centre[1], t.goal.centre[2]);
+  std::size_t count = 0, kept = 0;
+  for (std::int32_t dx = -kOffsetReach; dx <= kOffsetReach; ++dx) {      // bounded: 2 kOffsetReach + 1
+    for (std::int32_t dy = -kOffsetReach; dy <= kOffsetReach; ++dy) {    // bounded: 2 kOffsetReach + 1
+      for (std::int32_t dz = -kOffsetReach; dz <= kOffsetReach; ++dz) {  // bounded: 2 kOffsetReach + 1
+        if (dx == 0 && dy == 0 && dz == 0) continue;                     // the centred candidates' cell
+        // The crossing lies on the line, so a centre farther than radius from the line has none near enough. A
+        // first test on the centre stepped from the landing cell's (1 mm of slack for its rounding), then the
+        // exact centre of a cell that passes.
+        const Vec3 near = centre0 + Vec3(dx * res.x(), dy * res.y(), dz * res.z()) - landing.point;
+        const Vec3 perp = near - along * detail::dot3(near, along);
+        if (detail::dot3(perp, perp) > (radius + 1e-3) * (radius + 1e-3)) continue;
+        // Listed positions are G_S positions, within the shell of the sphere: most cells near the line are not.
+        const Vec3 from_sphere = near + landing.point - sphere;
+        const double d = detail::norm3(from_sphere) - t.goal.radius;
+        if (!(std::fabs(d) < t.goal.shell + 1e-3)) continue;
+        LatticeState cell = base;
+        cell.i[kAxisX] = static_cast<std::int16_t>(base.i[kAxisX] + dx);
+        cell.i[kAxisY] = static_cast<std::int16_t>(base.i[kAxisY] + dy);
+        cell.i[kAxisZ] = static_cast<std::int16_t>(base.i[kAxisZ] + dz);
+        if (!state_in_spec(t.spec, cell)) continue;
+        const Vec3 rel =
+            Vec3(axis_value(t.spec.axis[kAxisX], cell.i[kAxisX]), axis_value(t.spec.axis[kAxisY], cell.i[kAxisY]),
+                 axis_value(t.spec.axis[kAxisZ], cell.i[kAxisZ])) -
+            landing.point;
+        const std::int32_t at = direct_position_index(dg, position_code(t.spec, cell));
+        if (at < 0) continue;
+        for (std::size_t k = 0; k < no; ++k) {           // bounded: kOrientationCandidates
+          if (!(nv[k] < 0.0) || group[k] < 0) continue;  // the disc must face the object
+          const double tau = detail::dot3(normal[k], rel) / nv[k];
+          const Vec3 miss = rel - landing.velocity * tau;  // crossing point - centre
+          const double off2 = detail::dot3(miss, miss);
+          if (!(off2 <= radius * radius)) continue;
+          const double off = std::sqrt(off2);
+          for (std::size_t r = 0; r < rolls.count; ++r) {  // bounded: kRollMaskBits
+            const std::uint64_t entry =
+                static_cast<std::uint64_t>(group[k] + static_cast<std::int32_t>(r)) * dg.position_count +
+                static_cast<std::uint64_t>(at);
+            if (entry >= dg.offset_bound_count || dg.offset_bound[entry] == kNoOffsetBound) continue;
+            const double bound = static_cast<double>(dg.offset_bound[entry]) * dg.offset_bound_quantum;
+            if (!(bound < max_bound)) continue;
+            ++count;
+            // Keep the `capacity` least bounds, ascending (ties: the earlier pose first).
+            if (out == nullptr || capacity == 0 || (kept == capacity && !(bound < out[kept - 1].bound))) continue;
+            LatticeState s = cell;
+            s.i[kAxisYaw] = static_cast<std::int16_t>(o[k].yaw);
+            s.i[kAxisPitch] = static_cast<std::int16_t>(o[k].pitch);
+            s.i[kAxisRoll] = rolls.index[r];
+            std::size_t slot = kept < capacity ? kept++ : capacity - 1;
+            for (; slot > 0 && out[slot - 1].bound > bound; --slot) out[slot] = out[slot - 1];  // bounded: capacity
+            out[slot] = OffsetPose{s, bound, landing.time + tau, off, group[k] + static_cast<std::int32_t>(r), at};
+          }
+        }
+      }
+    }
+  }
+  return count;
+}
+
+double offset_bound_scale(const DirectGoals& dg, const JointLimits& l) noexcept {
+  if (dg.offset_bound_count == 0) return 0.0;
+  double c = 1.0;
+  for (int j = 0; j < kOffsetBoundJoints; ++j) {  // bounded: kOffsetBoundJoints
+    c = std::fmax(c, l.max_velocity(j) / dg.offset_max_velocity[j]);
+    c = std::fmax(c, std::sqrt(l.max_acceleration(j) / dg.offset_max_acceleration[j]));
+  }
+  return std::isfinite(c) ? 1.0 / c : 0.0;
 }
 
 std::size_t Planner::goal_candidates(const LandingPrediction& landing, LatticeState* out,

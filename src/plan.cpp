@@ -29,7 +29,7 @@ struct Candidate {
   std::uint64_t key = 0;       // LatticeState::key() of a state of the table (for the left arm: of the mirror image)
   std::uint16_t region = 0;    // a table region (< kMaxTableRegions), or kDirectGoal for a direct goal state
   bool direct = false;         // the straight segment home -> goal is verified: the plan is that segment
-  bool exact = false;          // bound is lower_bound() of the goal IK (else the cheap screen_bound)
+  std::uint8_t tier = 0;       // what bound is: kTierPose, kTierScreen or kTierExact
   std::uint8_t index = 0;      // position in its arm's candidate order
   std::uint8_t solved = 0xFF;  // index of its goal joints in the search's solved list (0xFF: not solved)
   Arm arm = Arm::kRight;
@@ -38,6 +38,14 @@ struct Candidate {
     return static_cast<std::uint8_t>(index + (arm == Arm::kLeft ? kMaxCandidates : 0));
   }
 };
+
+//! Candidate::tier, the bound a candidate has so far, each a lower bound of the next: its pose's offset bound
+//! (DirectGoals::offset_bound, a byte read), the cheap screen (screen_bound), the goal IK's (exact_bound).
+constexpr std::uint8_t kTierPose = 0;
+constexpr std::uint8_t kTierScreen = 1;
+constexpr std::uint8_t kTierExact = 2;
+//! Pops of one search: each candidate comes up once per tier.
+constexpr std::size_t kMaxSearchSteps = 3 * kMaxArmCandidates;
 
 //! Marks "no plan yet" in the best candidate rank (ranks are < kMaxArmCandidates).
 constexpr std::uint8_t kNoCandidate = 0xFF;
@@ -67,7 +75,7 @@ void reset(Plan& p) noexcept {
   p.trajectory.departure.clear();
   p.trajectory.corner.clear();
   p.trajectory.duration = 0.0;
-  p.execution_time = p.arrival_time = p.margin = 0.0;
+  p.execution_time = p.arrival_time = p.margin = p.offset = 0.0;
   p.work = PlanWork{};
 }
 
@@ -79,11 +87,7 @@ double rest_to_rest(double d, double v, double a) noexcept {
 }
 
 double lower_bound(const JointVector& home, const JointVector& goal, const JointLimits& l) noexcept {
-  double t = 0.0;
-  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
-    t = std::fmax(t, rest_to_rest(goal(j) - home(j), l.max_velocity(j), l.max_acceleration(j)));
-  }
-  return t;
+  return motion_time_bound(home, goal, l);
 }
 
 bool positive_finite(const JointVector& v) noexcept {
@@ -154,6 +158,15 @@ struct PoseCache {
   Pose wrist{};        // wrist_in_torso_from_shield of its shield pose
 };
 
+// The cache of a search's screens, referenced to the home.
+PoseCache home_cache(const Planner& planner) noexcept {
+  PoseCache cache;
+  const JointVector& h = planner.home();
+  const double home[4] = {h(0), h(1), h(2), h(3)};
+  cache.reference = ik_reference(home);
+  return cache;
+}
+
 bool screen_bound(const Planner& planner, Arm arm, const LatticeState& s, double* bound, PlanWork* work,
                   PoseCache* cache) noexcept {
   const LatticeSpec& spec = planner.table()->spec;
@@ -194,9 +207,13 @@ bool screen_bound(const Planner& planner, Arm arm, const LatticeState& s, double
 bool exact_bound(const Planner& planner, Candidate* c, PlanWork* work, JointVector* goal_q_out) noexcept {
   JointVector& goal_q = *goal_q_out;
   if (joints_of(planner.table()->spec, LatticeState::from_key(c->key), &goal_q, work) != Status::kOk) return false;
-  // In the table's frame both arms start at the table's home; the left arm's limits are its own.
-  c->bound = lower_bound(planner.home(), robot::unwrap_toward(planner.home(), goal_q), planner.limits(c->arm));
-  c->exact = true;
+  // In the table's frame both arms start at the table's home; the left arm's limits are its own. A direct plan is
+  // the straight segment: its bound is that segment's time itself (the search then times no other).
+  const JointVector goal = robot::unwrap_toward(planner.home(), goal_q);
+  c->bound = c->direct && planner.options().direct_segments
+                 ? segment_time_bound(planner.home(), goal, planner.limits(c->arm))
+                 : lower_bound(planner.home(), goal, planner.limits(c->arm));
+  c->tier = kTierExact;
   return true;
 }
 
@@ -217,6 +234,19 @@ bool landing_cell_in_goal(const Planner& planner, const LandingPrediction& landi
   return cap_goal_contains(planner.goal().cap, cell);
 }
 
+// A direct candidate's pose bound (tier kTierPose), if it has one: its free angle in dg's window, its pose's byte set.
+bool pose_bound(const Table& table, const DirectGoals& dg, const LatticeState& s, std::int32_t at, bool direct,
+                double scale, Candidate* c) noexcept {
+  if (!direct || s.i[kAxisFree] < dg.free_min || s.i[kAxisFree] > dg.free_max) return false;
+  const std::int32_t group = direct_goal_group(table, s);
+  if (group < 0) return false;
+  const std::uint64_t entry = static_cast<std::uint64_t>(group) * dg.position_count + static_cast<std::uint64_t>(at);
+  if (entry >= dg.offset_bound_count || dg.offset_bound[entry] == kNoOffsetBound) return false;
+  c->bound = static_cast<double>(dg.offset_bound[entry]) * dg.offset_bound_quantum * scale;
+  c->tier = kTierPose;
+  return true;
+}
+
 // Stage 1: the candidates' subregions and, for the earliest-arrival choice, their screening lower bounds.
 // Returns the number of covered candidates, or sets *status to kTableCorrupt.
 // The candidates are those of one arm (states in the table's frame: the landing's mirror image for the left arm);
@@ -227,12 +257,11 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
   const bool earliest = planner.options().choice == Choice::kEarliestArrival;
   std::size_t n = n0;
   *status = Status::kOk;
-  PoseCache cache;
-  if (earliest) {
-    const JointVector& h = planner.home();
-    const double home[4] = {h(0), h(1), h(2), h(3)};
-    cache.reference = ik_reference(home);
-  }
+  PoseCache cache = home_cache(planner);
+  // The offset bounds of the landing cell's poses, where they hold (Planner::pose_bounds): every candidate of an arm
+  // sits at that one position.
+  const DirectGoals* dg = planner.pose_bounds() && n_states > 0 ? planner.direct_goals() : nullptr;
+  const std::int32_t at = dg != nullptr ? direct_position_index(*dg, position_code(table.spec, states[0])) : -1;
   for (std::size_t k = 0; k < n_states; ++k) {  // bounded: kMaxCandidates
     ++work->lookups;
     std::uint32_t r = 0;
@@ -250,10 +279,14 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
     c.index = static_cast<std::uint8_t>(k);
     c.arm = arm;
     // The bound orders the earliest-arrival search; the paper's rule takes candidates in their own order and
-    // needs no goal IK before it plans one. Here only the cheap bound (no wrist stage): the search makes it exact
-    // when the candidate comes up (screen_bound, exact_bound). No IK solution: not for a valid table.
-    if (earliest && !screen_bound(planner, arm, states[k], &c.bound, work, &cache)) continue;
-    c.exact = !earliest;
+    // needs no goal IK before it plans one. A direct candidate of the direct goal states' window starts with its
+    // pose's offset bound (the least over the pose's direct plans); any other gets the cheap screen now. The search
+    // tightens a bound when its candidate comes up (screen_bound, exact_bound). No IK solution: not for a valid
+    // table.
+    c.tier = earliest ? kTierScreen : kTierExact;
+    if (earliest && !(at >= 0 && pose_bound(table, *dg, states[k], at, direct, planner.pose_bound_scale(arm), &c))) {
+      if (!screen_bound(planner, arm, states[k], &c.bound, work, &cache)) continue;
+    }
     cands[n++] = c;
   }
   return n;
@@ -338,6 +371,20 @@ class GoalSolves {
   JointVector spare_;  // the joints of solves past the kept ones (their paths solve them again)
 };
 
+// A candidate that came up before its bound is exact: its next tier (the screen after the pose bound, the goal IK
+// after the screen). True if it goes back into the search, false if it drops out (no IK: not for a valid table; or
+// left out at kMaxGoalSolves).
+bool tighten(const Planner& planner, Candidate* c, PoseCache* cache, GoalSolves* solves, PlanWork* work) noexcept {
+  if (c->tier == kTierPose) {
+    double screen = 0.0;
+    if (!screen_bound(planner, c->arm, LatticeState::from_key(c->key), &screen, work, cache)) return false;
+    c->bound = std::fmax(c->bound, screen);
+    c->tier = kTierScreen;
+    return true;
+  }
+  return solves->solve(planner, c, work);
+}
+
 // The chosen plan's goal pose, the left arm's frame for a left plan, and its status (kOk, kLate, or kTableCorrupt
 // if a mirror image fails: never for the values a table's proofs produced).
 Status finish_plan(const Table& table, Plan* out) noexcept {
@@ -400,7 +447,143 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, const Joi
   return build_path(table, planner.home(), r, *chain, waypoints, work, status);
 }
 
+// Stage 4, shield-centre offsets (docs/planner.md, "Shield-centre offsets"): after the centred search, the offset
+// poses of each arm whose stored bound is more than one quantum below the best plan, least bound first; each one's
+// direct states get the screen, the goal IK and the straight segment's timing, and a strictly earlier one replaces
+// the plan (ties keep the centred plan). At most kMaxOffsetExpansions poses per call; poses left unexamined are
+// counted in left_out.
+class OffsetStage {
+ public:
+  OffsetStage(const Planner& planner, Plan* plan, double* best) noexcept
+      : p_(planner), plan_(*plan), best_(*best), quantum_(planner.direct_goals()->offset_bound_quantum) {}
+
+  void run(Trajectory* scratch) noexcept {
+    const int arms = p_.two_arms() ? 2 : 1;
+    for (int a = 0; a < arms; ++a) {  // bounded: 2 arms
+      const Arm arm = a == 0 ? Arm::kRight : Arm::kLeft;
+      LandingPrediction landing = plan_.landing;
+      if (arm == Arm::kLeft && mirror_landing(plan_.landing, &landing) != Status::kOk) break;
+      if (!landing_cell_in_goal(p_, landing)) continue;
+      scale_ = p_.pose_bound_scale(arm);  // > 0: setup checked
+      const std::size_t m = offset_goal_poses(*p_.table(), *p_.direct_goals(), landing, p_.options().shield_offset,
+                                              (best_ - quantum_) / scale_, poses_, kMaxOffsetExpansions);
+      plan_.work.offset_poses += static_cast<std::uint32_t>(m);
+      examine(arm, m < kMaxOffsetExpansions ? m : kMaxOffsetExpansions, m, scratch);
+    }
+  }
+
+  bool found() const noexcept { return found_; }
+
+ private:
+  // The kept poses, least bound first, while a bound is more than one quantum below the best plan: its direct plans
+  // could then be a quantum or more faster (the bounds are rounded down to the quantum, so poses within it of the
+  // best would mostly tie). The answer is the fastest over centred and offset goals within one quantum.
+  void examine(Arm arm, std::size_t kept, std::size_t total, Trajectory* scratch) noexcept {
+    PoseCache cache = home_cache(p_);
+    for (std::size_t k = 0; k < kept; ++k) {  // bounded: kMaxOffsetExpansions
+      if (!(poses_[k].bound * scale_ < best_ - quantum_)) return;
+      ++plan_.work.offset_expansions;
+      expand(arm, poses_[k], &cache, scratch);
+    }
+    // Every kept pose examined: the poses not kept (bounds >= the last kept one's) might still have beaten the plan.
+    if (total > kept && kept > 0 && poses_[kept - 1].bound * scale_ < best_ - quantum_) {
+      plan_.work.left_out += static_cast<std::uint32_t>(total - kept);
+    }
+  }
+
+  // The pose's direct states: each one's cheap screen first, then goal IK and timing in screen order while a screen
+  // can still beat the best plan (the first is usually the pose's fastest).
+  void expand(Arm arm, const OffsetPose& pose, PoseCache* cache, Trajectory* scratch) noexcept {
+    const Table& table = *p_.table();
+    const DirectGoals& dg = *p_.direct_goals();
+    struct Screened {
+      double bound;
+      std::int16_t fa;
+      std::uint16_t region;  // a table region, or kDirectGoal
+    };
+    Screened sc[kMaxCandidates];  // validate_direct_goals keeps the window within kMaxCandidates
+    std::size_t ns = 0;
+    for (std::int32_t fa = dg.free_min; fa <= dg.free_max && ns < kMaxCandidates; ++fa) {  // bounded: kMaxCandidates
+      LatticeState s = pose.state;
+      s.i[kAxisFree] = static_cast<std::int16_t>(fa);
+      ++plan_.work.lookups;
+      std::uint32_t region = kNoRegion;
+      if (!direct_goal_bit(table, dg, pose.group, fa, pose.position)) {
+        bool direct = false;
+        if (table_lookup(table, s, &region, &direct) != Status::kOk || !direct) continue;
+      }
+      double screen = 0.0;
+      if (!screen_bound(p_, arm, s, &screen, &plan_.work, cache) || !(screen < best_)) continue;
+      std::size_t at = ns++;
+      for (; at > 0 && sc[at - 1].bound > screen; --at) sc[at] = sc[at - 1];  // bounded: kMaxCandidates
+      sc[at] = Screened{screen, static_cast<std::int16_t>(fa),
+                        region == kNoRegion ? kDirectGoal : static_cast<std::uint16_t>(region)};
+    }
+    for (std::size_t k = 0; k < ns && sc[k].bound < best_; ++k) {  // bounded: kMaxCandidates
+      LatticeState s = pose.state;
+      s.i[kAxisFree] = sc[k].fa;
+      JointVector q;
+      if (joints_of(table.spec, s, &q, &plan_.work) != Status::kOk) continue;  // not for a valid table
+      const JointVector w[2] = {p_.home(), robot::unwrap_toward(p_.home(), q)};
+      if (!(segment_time_bound(w[0], w[1], p_.limits(arm)) < best_)) continue;
+      ++plan_.work.timings;
+      if (time_path(w, 2, p_.limits(arm), p_.options().timing, scratch) != Status::kOk) continue;
+      if (!(scratch->duration < best_)) continue;
+      best_ = scratch->duration;
+      plan_.trajectory = *scratch;
+      plan_.chain.clear();
+      plan_.chain.push_back(s);
+      plan_.arm = arm;
+      plan_.goal_state = s;
+      plan_.region = sc[k].region == kDirectGoal ? kNoRegion : sc[k].region;
+      plan_.candidate = kOffsetGoalCandidate;
+      plan_.goal_joints = w[1];
+      plan_.direct = true;
+      plan_.arrival_time = pose.crossing_time;
+      plan_.offset = pose.offset;
+      found_ = true;
+    }
+  }
+
+  const Planner& p_;
+  Plan& plan_;
+  double& best_;
+  double quantum_;      // [s] of the offset bounds
+  double scale_ = 1.0;  // of the offset bounds for the arm at hand (Planner::pose_bound_scale)
+  bool found_ = false;
+  OffsetPose poses_[kMaxOffsetExpansions];
+};
+
+// The offset stage in its own frame (its poses, screens and scratch): a planner without offsets never enters it, so its
+// stack stays as it was (the Cortex-M7 image's reserve is measured without offsets).
+[[gnu::noinline]] bool run_offset_stage(const Planner& planner, Plan* plan, double* best,
+                                        Trajectory* scratch) noexcept {
+  OffsetStage stage(planner, plan, best);
+  stage.run(scratch);
+  return stage.found();
+}
+
 }  // namespace
+
+double motion_time_bound(const JointVector& from, const JointVector& to, const JointLimits& l) noexcept {
+  double t = 0.0;
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    t = std::fmax(t, rest_to_rest(to(j) - from(j), l.max_velocity(j), l.max_acceleration(j)));
+  }
+  return t;
+}
+
+double segment_time_bound(const JointVector& from, const JointVector& to, const JointLimits& l) noexcept {
+  double v = INFINITY, a = INFINITY;
+  for (int j = 0; j < kArmJoints; ++j) {  // bounded: kArmJoints
+    const double d = std::fabs(to(j) - from(j));
+    if (!(d > 0.0)) continue;
+    v = std::fmin(v, l.max_velocity(j) / d);
+    a = std::fmin(a, l.max_acceleration(j) / d);
+  }
+  // Less 1e-12 of itself: time_path's own rounding of the same segment must never come out below it.
+  return std::isfinite(v) ? rest_to_rest(1.0, v, a) * (1.0 - 1e-12) : 0.0;
+}
 
 const char* to_string(LimitProfile profile) noexcept {
   switch (profile) {
@@ -491,6 +674,23 @@ Status Planner::setup(const Table& table, const PlanOptions& options) noexcept {
     // no path to plan.
     if (options.direct_segments) direct_goals_ = options.direct_goals;
   }
+  bound_scale_ = direct_goals_ != nullptr ? offset_bound_scale(*direct_goals_, limits) : 0.0;
+  bound_scale_left_ = direct_goals_ != nullptr ? offset_bound_scale(*direct_goals_, limits_left) : 0.0;
+  pose_bounds_ = direct_goals_ != nullptr && options.choice == Choice::kEarliestArrival && bound_scale_ > 0.0 &&
+                 bound_scale_left_ > 0.0;
+  if (options.shield_offset != 0.0) {
+    // Offsets need the stored bounds (and limits they hold for), the earliest-arrival search they extend, and a box
+    // of kOffsetReach cells that reaches past the radius on every axis.
+    double cell = INFINITY;
+    for (const int a : {kAxisX, kAxisY, kAxisZ}) cell = std::fmin(cell, table.spec.axis[a].res);  // bounded: 3 axes
+    if (!(options.shield_offset > 0.0) || !(options.shield_offset <= kMaxShieldOffset) ||
+        !(options.shield_offset <= (kOffsetReach - 1) * cell) || !pose_bounds_) {
+      direct_goals_ = nullptr;
+      pose_bounds_ = false;
+      bound_scale_ = bound_scale_left_ = 0.0;
+      return Status::kInvalidInput;
+    }
+  }
   table_ = &table;
   return Status::kOk;
 }
@@ -537,11 +737,10 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
     n = covered_candidates(*this, arm, states, n_states, cands, n, &plan.work, &covered_status);
     if (covered_status != Status::kOk) return plan.status = covered_status;
   }
-  if (n == 0) {
-    // A one-arm planner cannot serve the left half: say so rather than call the goal uncovered.
-    const bool left_half = plan.landing.point(1) > goal_.cap.params.surface.centre(1);
-    return plan.status = (!two_arms_ && left_half) ? Status::kLeftArmUnavailable : Status::kNotCovered;
-  }
+  // A one-arm planner cannot serve the left half: say so rather than call the goal uncovered.
+  const bool left_half = plan.landing.point(1) > goal_.cap.params.surface.centre(1);
+  const Status uncovered = (!two_arms_ && left_half) ? Status::kLeftArmUnavailable : Status::kNotCovered;
+  if (n == 0 && !(options_.shield_offset > 0.0)) return plan.status = uncovered;
 
   // 2. Examination order: the paper's candidate order (the right arm's first), or ascending lower bound (ties:
   // that order), kept by the heap below as bounds become exact.
@@ -550,7 +749,7 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   JointVector waypoints[kMaxTrajectoryWaypoints];
   Trajectory scratch;
   GreedyChain chain;
-  Status failure = Status::kNotCovered;
+  Status failure = uncovered;
   double best = INFINITY;
   std::uint8_t best_rank = kNoCandidate;
   // Best first with lazy bounds: the candidate with the least bound comes up; a screened one gets its exact bound
@@ -558,14 +757,18 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   // order of their exact bounds, as if all had been solved first, and the search stops when the least remaining
   // bound cannot beat the best plan: every candidate comes up at most twice.
   GoalSolves solves;
+  PoseCache cache = home_cache(*this);  // of the screens of candidates that come up with their pose bound
+  // Offsets first (step 8): they win most throws, and the best plan they give prunes the centred search below. A
+  // centred plan that ties keeps its place (it records on equal time with any rank: an offset plan has none).
+  const bool offset_plan = options_.shield_offset > 0.0 && run_offset_stage(*this, &plan, &best, &scratch);
   CandidateHeap heap(cands, n);  // the paper's choice: all bounds 0, so candidate order
-  for (std::size_t step = 0; step < 2 * kMaxArmCandidates && !heap.empty(); ++step) {  // bounded: 2 kMaxArmCandidates
+  for (std::size_t step = 0; step < kMaxSearchSteps && !heap.empty(); ++step) {  // bounded: kMaxSearchSteps
     const std::uint16_t top = heap.top();
     Candidate& c = cands[top];
     if (c.bound > best || (c.bound == best && c.rank() > best_rank)) break;  // least first: no later one can win
     heap.pop();
-    if (!c.exact) {
-      if (solves.solve(*this, &c, &plan.work)) heap.push(top);
+    if (c.tier != kTierExact) {
+      if (tighten(*this, &c, &cache, &solves, &plan.work)) heap.push(top);
       continue;
     }
     Status built = Status::kOk;
@@ -593,10 +796,12 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
       plan.candidate = c.index;
       plan.goal_joints = waypoints[count - 1];
       plan.direct = c.direct && options_.direct_segments;
+      plan.arrival_time = plan.landing.time;  // a centred goal (it may replace an offset plan)
+      plan.offset = 0.0;
     }
     if (options_.choice == Choice::kFirstCandidate) break;
   }
-  if (best_rank == kNoCandidate) return plan.status = failure;
+  if (best_rank == kNoCandidate && !offset_plan) return plan.status = failure;
   return plan.status = finish_plan(table, &plan);
 }
 

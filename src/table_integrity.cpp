@@ -172,8 +172,14 @@ Status check_direct_goals_integrity(const Table& table, const DirectGoals& dg, s
   c.u32(dg.position_count);
   c.u32(dg.bit_bytes);
   c.u32(dg.state_count);
-  for (std::uint32_t i = 0; i < dg.position_count; ++i) c.u16(dg.position_code[i]);  // bounded: kMaxDirectPositions
-  for (std::uint32_t i = 0; i < dg.bit_bytes; ++i) c.u8(dg.bits[i]);                 // bounded: kMaxDirectBitBytes
+  c.u32(dg.offset_bound_count);
+  c.f64(dg.offset_bound_quantum);
+  for (int j = 0; j < kOffsetBoundJoints; ++j) c.f64(dg.offset_max_velocity[j]);      // bounded: kOffsetBoundJoints
+  for (int j = 0; j < kOffsetBoundJoints; ++j) c.f64(dg.offset_max_acceleration[j]);  // bounded: kOffsetBoundJoints
+  for (std::uint32_t i = 0; i < dg.position_count; ++i) c.u16(dg.position_code[i]);   // bounded: kMaxDirectPositions
+  for (std::uint32_t i = 0; i < dg.bit_bytes; ++i) c.u8(dg.bits[i]);                  // bounded: kMaxDirectBitBytes
+  // bounded: offset_bound_count = groups x positions, both bounded above
+  for (std::uint32_t i = 0; i < dg.offset_bound_count; ++i) c.u8(dg.offset_bound[i]);
   if (computed != nullptr) *computed = c.value();
   return c.value() == dg.data_crc32 ? Status::kOk : Status::kTableCorrupt;
 }

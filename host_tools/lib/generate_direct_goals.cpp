@@ -4,8 +4,11 @@
 // 1 cm bound. Pure functions of the state, computed in parallel into per-state slots; the encoding is then built
 // in key order, so the output does not depend on the thread count.
 #include <pavise/direct_goals.hpp>
+#include <pavise/planner.hpp>
 #include <pavise/robot.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "ctmp_preprocess.hpp"
@@ -18,6 +21,88 @@ namespace generate {
 using pavise::JointVector;
 using pavise::LatticeState;
 using pavise::Status;
+
+namespace {
+
+//! Unit of the offset bounds [s]: 10 ms, so a byte spans 2.54 s, beyond the longest flight of the protocol (2.4 s).
+constexpr double kOffsetBoundQuantum = 0.01;
+
+// The limits the offset bounds are computed with: the right arm's of the table's profile (the table's frame is the
+// right arm's; the planner scales them for faster limits, e.g. the left arm's MoveIt wrist roll).
+void offset_limits(const GeneratorConfig& c, GeneratedTable* out) {
+  pavise::LimitProfile profile{};
+  pavise::JointLimits right;
+  if (pavise::limit_profile_from_name(c.limit_profile.c_str(), &profile) != Status::kOk ||
+      pavise::limit_profile_limits(profile, pavise::Arm::kRight, &right) != Status::kOk) {
+    throw std::runtime_error("direct goal states: offset bounds need a named limit profile, not " + c.limit_profile);
+  }
+  for (int j = 0; j < pavise::kArmJoints; ++j) {
+    out->direct_offset_velocity[static_cast<std::size_t>(j)] = right.max_velocity(j);
+    out->direct_offset_acceleration[static_cast<std::size_t>(j)] = right.max_acceleration(j);
+  }
+}
+
+// Offset bounds: per (group, listed position), the least segment_time_bound from home over the pose's states of the
+// wider window that the planner plans as one direct segment (Planner::lookup's rule: a direct goal state, or a
+// table state, window or extra, whose direct segment the table verified), in quanta rounded down.
+std::size_t offset_bounds(const GeneratorConfig& c, const pavise::CapGoalRegion& region, const pavise::Table& table,
+                          const pavise::DirectGoals& dg, bool show_progress, GeneratedTable* out) {
+  offset_limits(c, out);
+  out->direct_offset_quantum = kOffsetBoundQuantum;
+  pavise::JointLimits bound_limits;
+  for (int j = 0; j < pavise::kArmJoints; ++j) {
+    bound_limits.max_velocity(j) = out->direct_offset_velocity[static_cast<std::size_t>(j)];
+    bound_limits.max_acceleration(j) = out->direct_offset_acceleration[static_cast<std::size_t>(j)];
+  }
+  const std::vector<LatticeState> all = enumerate_cap_goal_states(region);
+  std::vector<double> t(all.size(), INFINITY);
+  std::vector<std::int64_t> entry(all.size(), -1);
+  {
+    ProgressBar bar("offset bounds " + c.name, all.size(), show_progress);
+    SharedProgress progress(bar, 4096);
+    parallel_for(all.size(), c.threads, [&](std::size_t k) {
+      progress.tick();
+      const LatticeState& s = all[k];
+      const std::int32_t at = pavise::direct_position_index(dg, pavise::position_code(table.spec, s));
+      const std::int32_t group = pavise::direct_goal_group(table, s);
+      if (at < 0 || group < 0) return;
+      std::uint32_t r = 0;
+      bool d = false;
+      if (!pavise::direct_goal_covered(table, dg, s) && !(pavise::table_lookup(table, s, &r, &d) == Status::kOk && d)) {
+        return;
+      }
+      JointVector q;
+      if (pavise::state_joints(table.spec, s, &q) != Status::kOk)
+        throw std::runtime_error("offset bounds: a direct state without IK");
+      t[k] = pavise::segment_time_bound(out->home_q, pavise::robot::unwrap_toward(out->home_q, q), bound_limits);
+      entry[k] = static_cast<std::int64_t>(group) * dg.position_count + at;
+    });
+    bar.finish();
+  }
+  const pavise::TableGoalRegion& g = table.goal;
+  const std::size_t groups = static_cast<std::size_t>(g.yaw_length) *
+                             static_cast<std::size_t>(g.pitch_max - g.pitch_min + 1) *
+                             static_cast<std::size_t>(pavise::roll_mask_count(g.roll_mask));
+  std::vector<double> least(groups * dg.position_count, INFINITY);
+  for (std::size_t k = 0; k < all.size(); ++k) {  // in state order: the same minimum for any thread count
+    if (entry[k] < 0) continue;
+    double& e = least.at(static_cast<std::size_t>(entry[k]));
+    e = std::min(e, t[k]);
+  }
+  out->direct_offset_bound.assign(least.size(), pavise::kNoOffsetBound);
+  std::size_t pairs = 0;
+  for (std::size_t e = 0; e < least.size(); ++e) {
+    if (!std::isfinite(least[e])) continue;
+    // Rounded down, and capped one below the "none" marker: still a lower bound.
+    const double units = std::floor(least[e] / kOffsetBoundQuantum);
+    out->direct_offset_bound[e] =
+        static_cast<std::uint8_t>(std::min(units, static_cast<double>(pavise::kNoOffsetBound - 1)));
+    ++pairs;
+  }
+  return pairs;
+}
+
+}  // namespace
 
 DirectGoalFacts direct_goal_states(const GeneratorConfig& c, const CollisionWorld& world, RobotOracle& oracle,
                                    bool show_progress, GeneratedTable* out) {
@@ -93,6 +178,7 @@ DirectGoalFacts direct_goal_states(const GeneratorConfig& c, const CollisionWorl
   // Every enumerated state through the runtime's lookup: direct goal states found, the others not.
   pavise::Table table = view;
   table.data_crc32 = table_data_crc32(view);
+  out->direct_offset_bound.clear();
   const pavise::DirectGoals dg = out->direct_view(table);
   if (pavise::validate_direct_goals(table, dg) != Status::kOk)
     throw std::runtime_error("the direct goal states fail validate_direct_goals");
@@ -101,6 +187,9 @@ DirectGoalFacts direct_goal_states(const GeneratorConfig& c, const CollisionWorl
       throw std::runtime_error("the runtime's direct goal lookup disagrees with the generator for a state");
     ++facts.reverified;
   }
+  facts.offset_pairs = offset_bounds(c, region, table, dg, show_progress, out);
+  if (pavise::validate_direct_goals(table, out->direct_view(table)) != Status::kOk)
+    throw std::runtime_error("the direct goal states with offset bounds fail validate_direct_goals");
   return facts;
 }
 
@@ -118,6 +207,13 @@ pavise::DirectGoals GeneratedTable::direct_view(const pavise::Table& table) cons
   d.bits = direct_bits.data();
   d.bit_bytes = static_cast<std::uint32_t>(direct_bits.size());
   d.state_count = direct_states;
+  d.offset_bound = direct_offset_bound.empty() ? nullptr : direct_offset_bound.data();
+  d.offset_bound_count = static_cast<std::uint32_t>(direct_offset_bound.size());
+  d.offset_bound_quantum = direct_offset_quantum;
+  for (int j = 0; j < pavise::kOffsetBoundJoints; ++j) {
+    d.offset_max_velocity[j] = direct_offset_velocity[static_cast<std::size_t>(j)];
+    d.offset_max_acceleration[j] = direct_offset_acceleration[static_cast<std::size_t>(j)];
+  }
   d.data_crc32 = direct_goals_data_crc32(d);
   return d;
 }

@@ -48,6 +48,13 @@ void emit_array(std::ostringstream& o, const char* type, const char* name, const
   o << "};\n";
 }
 
+template <std::size_t N>
+std::string joined(const double (&v)[N]) {
+  std::string s;
+  for (std::size_t k = 0; k < N; ++k) s += (k ? ", " : "") + num(v[k]);
+  return s;
+}
+
 std::string crc_hex(std::uint32_t v) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "0x%08xu", static_cast<unsigned>(v));
@@ -207,6 +214,9 @@ std::string emit_direct_source(const GeneratedTable& t, const std::string& confi
       o, "std::uint16_t", "kDirectPosition", t.direct_position, [](std::uint16_t x) { return std::to_string(x); }, 16);
   emit_array(
       o, "std::uint8_t", "kDirectBits", t.direct_bits, [](std::uint8_t x) { return std::to_string(x); }, 24);
+  emit_array(
+      o, "std::uint8_t", "kDirectOffsetBound", t.direct_offset_bound, [](std::uint8_t x) { return std::to_string(x); },
+      24);
   o << "\n}  // namespace\n\n"
     << "extern const DirectGoals direct_" << t.config.name << ";\n"
     << "const DirectGoals direct_" << t.config.name << " = {\n"
@@ -217,6 +227,10 @@ std::string emit_direct_source(const GeneratedTable& t, const std::string& confi
     << "    kDirectPosition, " << d.position_count << ",\n"
     << "    kDirectBits, " << d.bit_bytes << ",\n"
     << "    " << d.state_count << ",\n"
+    << "    kDirectOffsetBound, " << d.offset_bound_count << ",\n"
+    << "    " << num(d.offset_bound_quantum) << ",  // offset bound quantum [s]\n"
+    << "    {" << joined(d.offset_max_velocity) << "},  // offset bounds' velocity limits [rad/s]\n"
+    << "    {" << joined(d.offset_max_acceleration) << "},  // and acceleration limits [rad/s^2]\n"
     << "    " << crc_hex(d.data_crc32) << ",  // data_crc32 (docs/tables.md, \"Direct goal states\")\n"
     << "};\n\n}  // namespace tables\n}  // namespace pavise\n";
   return o.str();

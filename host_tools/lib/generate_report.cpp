@@ -75,14 +75,18 @@ void record_statistics(const RunFacts& f, GeneratedTable* out) {
                             out->waypoints.size() * 8 + out->extra_key.size() * 10 + sizeof(pavise::Table);
   s["table_bytes"] = bytes;
   if (out->config.direct_free_min >= 0) {
-    const std::size_t dbytes = out->direct_position.size() * 2 + out->direct_bits.size() + sizeof(pavise::DirectGoals);
+    const std::size_t dbytes = out->direct_position.size() * 2 + out->direct_bits.size() +
+                               out->direct_offset_bound.size() + sizeof(pavise::DirectGoals);
+    const std::size_t obytes = out->direct_offset_bound.size();
     s["direct_goals"] = {{"free_indices", {out->config.direct_free_min, out->config.direct_free_max}},
                          {"goal_states", f.direct_goals.goal_states},
                          {"valid", f.direct_goals.valid},
                          {"verified", f.direct_goals.verified},
                          {"reverified", f.direct_goals.reverified},
                          {"positions", out->direct_position.size()},
-                         {"bytes", dbytes}};
+                         {"bytes", dbytes},
+                         {"offset_pairs", f.direct_goals.offset_pairs},
+                         {"offset_bound_bytes", obytes}};
   }
 }
 
@@ -155,7 +159,8 @@ void quantities(const GeneratedTable& t, std::ostringstream& o) {
     << "| re-verified through the runtime lookup + greedy walk | " << s.value("reverified_states", 0) << " |\n";
   if (s.contains("direct_goals")) {
     const nlohmann::json& d = s["direct_goals"];
-    const std::size_t verified = d.value("verified", std::size_t{0}), bytes = d.value("bytes", std::size_t{0});
+    const std::size_t verified = d.value("verified", std::size_t{0}),
+                      bytes = d.value("bytes", std::size_t{0}) - d.value("offset_bound_bytes", std::size_t{0});
     char per_state[32];
     std::snprintf(per_state, sizeof per_state, "%.3f",
                   verified ? static_cast<double>(bytes) / static_cast<double>(verified) : 0.0);
@@ -166,7 +171,9 @@ void quantities(const GeneratedTable& t, std::ostringstream& o) {
       << d.value("goal_states", 0) << " / " << d.value("valid", 0) << " / " << verified << " |\n"
       << "| direct goal states: shared positions / bytes / bytes per state | " << d.value("positions", 0) << " / "
       << bytes << " / " << per_state << " |\n"
-      << "| direct goal states re-checked through the runtime lookup | " << d.value("reverified", 0) << " |\n";
+      << "| direct goal states re-checked through the runtime lookup | " << d.value("reverified", 0) << " |\n"
+      << "| offset bounds (shield-centre offsets): (orientation, position) pairs with a direct plan / bytes | "
+      << d.value("offset_pairs", 0) << " / " << d.value("offset_bound_bytes", 0) << " |\n";
   }
   o << "\n";
 }

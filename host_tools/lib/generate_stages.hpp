@@ -283,10 +283,11 @@ void measure_coverage(const GeneratorConfig& c, const CollisionWorld& world, boo
 
 //! What the report says of the direct goal states.
 struct DirectGoalFacts {
-  std::size_t goal_states = 0;  //!< G_S states of the wider window outside the table's
-  std::size_t valid = 0;        //!< of those, IK + collision free
-  std::size_t verified = 0;     //!< of those, a verified straight segment from home (the direct goal states)
-  std::size_t reverified = 0;   //!< states checked through the runtime's direct_goal_covered
+  std::size_t goal_states = 0;   //!< G_S states of the wider window outside the table's
+  std::size_t valid = 0;         //!< of those, IK + collision free
+  std::size_t verified = 0;      //!< of those, a verified straight segment from home (the direct goal states)
+  std::size_t reverified = 0;    //!< states checked through the runtime's direct_goal_covered
+  std::size_t offset_pairs = 0;  //!< (group, position) pairs with an offset bound (some direct plan)
 };
 //! The wider window's states outside the table's window: validity and the straight segment home -> state in the
 //! table's world, each in parallel into its own slot; then out's direct goal vectors, and every enumerated state

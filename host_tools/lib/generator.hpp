@@ -117,6 +117,10 @@ struct GeneratedTable {
   std::vector<std::uint16_t> direct_position;
   std::vector<std::uint8_t> direct_bits;
   std::uint32_t direct_states = 0;
+  //! Offset bounds (DirectGoals::offset_bound) and the limits they were computed with.
+  std::vector<std::uint8_t> direct_offset_bound;
+  double direct_offset_quantum = 0.0;
+  std::array<double, pavise::kArmJoints> direct_offset_velocity{}, direct_offset_acceleration{};
   // report
   nlohmann::json stats;
   std::vector<CoverageCell> coverage;

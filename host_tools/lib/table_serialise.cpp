@@ -136,8 +136,18 @@ std::vector<std::uint8_t> serialise_direct_goals(const pavise::DirectGoals& dg) 
   le(dg.position_count, 4);
   le(dg.bit_bytes, 4);
   le(dg.state_count, 4);
+  le(dg.offset_bound_count, 4);
+  auto f64 = [&le](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    le(bits, 8);
+  };
+  f64(dg.offset_bound_quantum);
+  for (int j = 0; j < pavise::kOffsetBoundJoints; ++j) f64(dg.offset_max_velocity[j]);
+  for (int j = 0; j < pavise::kOffsetBoundJoints; ++j) f64(dg.offset_max_acceleration[j]);
   for (std::uint32_t i = 0; i < dg.position_count; ++i) le(dg.position_code[i], 2);
   for (std::uint32_t i = 0; i < dg.bit_bytes; ++i) le(dg.bits[i], 1);
+  for (std::uint32_t i = 0; i < dg.offset_bound_count; ++i) le(dg.offset_bound[i], 1);
   return b;
 }
 

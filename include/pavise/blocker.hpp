@@ -33,8 +33,8 @@ struct BlockerOptions {
   //! [s] a plan starts, and every transition splices in, this long after the update that made it (the time the
   //! controller needs to switch). In [0, kMaxReactionLatency].
   double reaction_latency = 0.01;
-  //! A landing change smaller than this fraction of the disc radius (kShieldRadius) never triggers a replan:
-  //! the current goal still blocks it. In [0, 1].
+  //! A landing change smaller than this fraction of the disc radius (kShieldRadius), less the goal's shield-centre
+  //! offset (Plan::offset), never triggers a replan: the current goal still blocks it. In [0, 1].
   double replan_radius_fraction = 0.5;
   //! A landing change smaller than this many standard deviations of the estimate (along the change) never
   //! triggers a replan: the noise explains it. In [0, 10]. 0.5 measured best of {0, 0.25, 0.5, 1, 2} in the
@@ -168,6 +168,7 @@ class Blocker {
   double plan_start_ = 0.0;           // [s] absolute
   double transition_start_[2] = {};   // [s] absolute time of each transition's t = 0 (its splice)
   Vec3 goal_landing_ = Vec3::Zero();  // [m] the landing the current goal was chosen for
+  double goal_offset_ = 0.0;          // [m] Plan::offset of the current goal (0 after a replan)
   double execution_time_ = 0.0;       // [s] absolute
   JointVector goal_joints_ = JointVector::Zero();
   double last_now_ = 0.0;

@@ -11,6 +11,12 @@
 //! Lookup = a binary search of at most kDirectMaxSearchSteps steps in the shared list plus one bit test.
 //! Footprint: 2 bytes per listed position + ceil(positions / 8) bytes per (group, free angle).
 //!
+//! Shield-centre offsets (docs/planner.md, "Shield-centre offsets") need, per (orientation group, listed position),
+//! a lower bound on the motion time from the table's home to any direct plan of that pose: the planner then
+//! examines the few poses whose bound beats its best plan instead of every state around the landing. One byte per
+//! pair, in units of offset_bound_quantum, rounded down; valid for any limits no faster, joint by joint, than the
+//! ones it was computed with (offset_max_velocity/acceleration).
+//!
 //! A DirectGoals object extends exactly one table (its name and Table::data_crc32); PlanOptions::direct_goals
 //! hands it to the planner, which refuses one that belongs to another table. The generator writes it as
 //! gen/direct_<table>.cpp next to the table (config key "direct_free_indices").
@@ -24,7 +30,7 @@
 namespace pavise {
 
 //! Version of the layout below. A generated object static_asserts it equals the one it was written for.
-inline constexpr std::uint32_t kDirectGoalsSchemaVersion = 1;
+inline constexpr std::uint32_t kDirectGoalsSchemaVersion = 2;
 //! Positions the shared list can hold (16-bit position codes).
 inline constexpr std::uint32_t kMaxDirectPositions = 1u << 16;
 //! Binary search steps that cover the largest possible list (kMaxDirectPositions entries).
@@ -33,6 +39,10 @@ inline constexpr int kDirectMaxSearchSteps = 17;
 inline constexpr std::uint32_t kMaxDirectBitBytes = 1u << 24;
 //! Longest table name the binding check compares, terminator excluded.
 inline constexpr std::uint32_t kMaxDirectTableName = 63;
+//! DirectGoals::offset_bound of a pose without any direct plan (no direct goal state, no direct table state).
+inline constexpr std::uint8_t kNoOffsetBound = 0xFF;
+//! Joints of the limits the offset bounds hold for (the arm's; kArmJoints, spelled out for a plain array).
+inline constexpr int kOffsetBoundJoints = 7;
 
 struct DirectGoals {
   std::uint32_t schema_version;  //!< == kDirectGoalsSchemaVersion
@@ -49,6 +59,16 @@ struct DirectGoals {
   const std::uint8_t* bits;
   std::uint32_t bit_bytes;    //!< groups * slots * stride
   std::uint32_t state_count;  //!< set bits (direct goal states)
+  //! Offset bounds: entry g * position_count + i bounds, from below, the motion time [offset_bound_quantum]
+  //! from the table's home to every state of group g at position_code[i] with a free angle in free_min ..
+  //! free_max that the planner plans as one direct segment (a direct goal state, or a table state whose direct
+  //! segment the table verified); kNoOffsetBound if there is none. Null with offset_bound_count 0: no offsets.
+  const std::uint8_t* offset_bound;
+  std::uint32_t offset_bound_count;  //!< groups * position_count, or 0
+  double offset_bound_quantum;       //!< [s] per unit, > 0 when offset_bound_count > 0
+  //! The limits the bounds were computed with (rest-to-rest per joint, both arms' fastest of the table's profile)
+  double offset_max_velocity[kOffsetBoundJoints];      //!< [rad/s]
+  double offset_max_acceleration[kOffsetBoundJoints];  //!< [rad/s^2]
   //! CRC-32/ISO-HDLC of the object's data in the serialisation of docs/tables.md ("Direct goal states"), computed
   //! by the generator and checked by check_direct_goals_integrity. Not itself covered.
   std::uint32_t data_crc32;
@@ -71,6 +91,18 @@ Status check_direct_goals_integrity(const Table& table, const DirectGoals& dg,
 //! (yaw, pitch, roll) in the table's goal window, its position listed and its bit set. For a dg that
 //! validate_direct_goals accepted for this table.
 bool direct_goal_covered(const Table& table, const DirectGoals& dg, const LatticeState& s) noexcept;
+
+//! Index of position code `code` in dg's shared list (a bounded binary search), or -1 if it is not listed.
+std::int32_t direct_position_index(const DirectGoals& dg, std::uint32_t code) noexcept;
+
+//! The orientation group of s's (yaw, pitch, roll) in the table's goal window (the bitsets' and offset bounds'
+//! group index), or -1 outside it.
+std::int32_t direct_goal_group(const Table& table, const LatticeState& s) noexcept;
+
+//! direct_goal_covered for a state given by its group (direct_goal_group), free-angle index and position index
+//! (direct_position_index), when the caller has them already: no search. False for any out of range.
+bool direct_goal_bit(const Table& table, const DirectGoals& dg, std::int32_t group, std::int32_t fa,
+                     std::int32_t position) noexcept;
 
 //! Whether dg's position codes ascend strictly and lie inside the table's lattice (one pass over the list).
 bool direct_positions_ascending(const Table& table, const DirectGoals& dg) noexcept;

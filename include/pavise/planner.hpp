@@ -39,6 +39,21 @@ inline constexpr std::size_t kMaxArmCandidates = 2 * kMaxCandidates;
 //! docs/planner.md, "Earliest arrival"): the rest of them are not planned, which bounds the worst case when the
 //! screen cannot separate them. The table's own candidates are always solved.
 inline constexpr std::size_t kMaxGoalSolves = 16;
+//! Largest PlanOptions::shield_offset [m]: half the disc radius, so the object still crosses the disc 4 cm
+//! inside its rim.
+inline constexpr double kMaxShieldOffset = 0.04;
+//! Offset goal positions are the cells within +-kOffsetReach cells of the landing cell on each axis (setup
+//! requires shield_offset <= (kOffsetReach - 1) cells, so every disc the path crosses within shield_offset of its
+//! centre near the landing point is among them).
+inline constexpr std::int32_t kOffsetReach = 3;
+//! Offset poses (orientation x position) examined per arm and call, least bound first (their direct states get
+//! screens, goal IK and a timing; docs/planner.md, "Shield-centre offsets"): the worst case of the offset stage,
+//! whatever the screen and the bounds do.
+inline constexpr std::size_t kMaxOffsetExpansions = 6;
+//! Plan::candidate of a plan to an offset goal (not one of its arm's candidates).
+inline constexpr std::uint8_t kOffsetGoalCandidate = 0xFF;
+static_assert(kMaxCandidates < kOffsetGoalCandidate, "candidate indices must fit below the offset marker");
+static_assert(kOffsetBoundJoints == kArmJoints, "offset bounds hold one limit per arm joint");
 
 //! How the candidate is chosen among those that plan.
 enum class Choice : std::uint8_t {
@@ -86,20 +101,28 @@ struct PlanOptions {
   //! direct plans by construction); setup refuses an object that belongs to another table. Must outlive the
   //! planner (the generated ones are constants).
   const DirectGoals* direct_goals = nullptr;
+  //! Shield-centre offsets [m] (docs/planner.md, "Shield-centre offsets"): besides the goal centred on the
+  //! landing cell, direct goal states at neighbouring cells whose disc plane the object's path (the tangent line
+  //! at the landing point) crosses within this distance of the disc centre; the plan then arrives by that
+  //! crossing's time. 0: centred goals only. Needs earliest arrival and direct goals with offset bounds; setup
+  //! refuses otherwise (kInvalidInput), and above kMaxShieldOffset.
+  double shield_offset = 0.0;
 };
 
 //! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time). With two arms
 //! each count is the sum over both (at most twice the one-arm bound).
 struct PlanWork {
-  std::uint32_t candidates = 0;    //!< goal candidates enumerated
-  std::uint32_t lookups = 0;       //!< table lookups
-  std::uint32_t covered = 0;       //!< candidates whose state the table covers
-  std::uint32_t greedy_steps = 0;  //!< greedy successor steps walked
-  std::uint32_t ik_calls = 0;      //!< analytic IK solves (joint vectors of chain states)
-  std::uint32_t arm_screens = 0;   //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
-  std::uint32_t left_out = 0;      //!< direct goal states not solved past kMaxGoalSolves (0: the answer is exact)
-  std::uint32_t timings = 0;       //!< trajectories timed
-  LatticeWork lattice{};           //!< heuristic evaluations, goal tests
+  std::uint32_t candidates = 0;         //!< goal candidates enumerated
+  std::uint32_t lookups = 0;            //!< table lookups
+  std::uint32_t covered = 0;            //!< candidates whose state the table covers
+  std::uint32_t greedy_steps = 0;       //!< greedy successor steps walked
+  std::uint32_t ik_calls = 0;           //!< analytic IK solves (joint vectors of chain states)
+  std::uint32_t arm_screens = 0;        //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
+  std::uint32_t left_out = 0;           //!< direct goal states not solved past kMaxGoalSolves (0: the answer is exact)
+  std::uint32_t offset_poses = 0;       //!< offset poses whose bound beat the plan found so far (both arms)
+  std::uint32_t offset_expansions = 0;  //!< of them examined (<= kMaxOffsetExpansions)
+  std::uint32_t timings = 0;            //!< trajectories timed
+  LatticeWork lattice{};                //!< heuristic evaluations, goal tests
 };
 
 //! The answer of plan_block.
@@ -119,8 +142,11 @@ struct Plan {
   GreedyChain chain;      //!< goal ... attractor (just the goal when direct); table states, as goal_state
   Trajectory trajectory;  //!< home ... goal of `arm`, timed with its limits; its waypoints are the plan's waypoints
   double execution_time = 0.0;  //!< [s] trajectory duration: the shield is at the goal then
-  double arrival_time = 0.0;    //!< [s] when the object reaches the surface (landing.time)
-  double margin = 0.0;          //!< [s] arrival_time - execution_time (negative: late)
+  //! [s] when the object reaches the goal: landing.time, or for an offset goal (offset > 0) when it crosses the
+  //! disc's plane
+  double arrival_time = 0.0;
+  double offset = 0.0;  //!< [m] where the path crosses the disc plane, from its centre (0: centred goal)
+  double margin = 0.0;  //!< [s] arrival_time - execution_time (negative: late)
   PlanWork work{};
 };
 
@@ -180,6 +206,11 @@ class Planner {
   //! true). kOk; kNotCovered; kInvalidInput (outside the lattice, a null region, or not ready).
   Status lookup(const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) const noexcept;
   const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
+  //! True if the search starts direct candidates from their pose's offset bound (the direct goal states carry
+  //! offset bounds, earliest arrival): fewer cheap screens, the same answer.
+  bool pose_bounds() const noexcept { return pose_bounds_; }
+  //! The factor of the offset bounds for `arm`'s limits (offset_bound_scale), when pose_bounds().
+  double pose_bound_scale(Arm arm) const noexcept { return arm == Arm::kLeft ? bound_scale_left_ : bound_scale_; }
 
  private:
   const Table* table_ = nullptr;
@@ -188,6 +219,8 @@ class Planner {
   JointLimits limits_{};
   JointLimits limits_left_{};
   bool two_arms_ = false;
+  bool pose_bounds_ = false;
+  double bound_scale_ = 0.0, bound_scale_left_ = 0.0;
   JointVector home_ = JointVector::Zero();
   TableGoal goal_{};
   Heuristic heuristic_{};
@@ -203,6 +236,41 @@ bool table_serves_both_arms(const Table& table) noexcept;
 //! With direct goals (validated for this table), each orientation's free angles span their wider window.
 std::size_t goal_candidates(const Table& table, const LandingPrediction& landing, LatticeState* out,
                             std::size_t capacity, const DirectGoals* direct_goals = nullptr) noexcept;
+
+//! A lower bound on the motion time [s] from `from` to `to` at rest at both ends: the largest over the joints of
+//! the rest-to-rest minimum time within `limits` (what a straight segment takes, and no path can be faster).
+double motion_time_bound(const JointVector& from, const JointVector& to, const JointLimits& limits) noexcept;
+
+//! The least time [s] of the straight segment from `from` to `to` at rest at both ends within `limits`: along the
+//! line every joint moves in proportion, so the path speed is capped by the joint with the least v_j / |dq_j| and
+//! its acceleration by the least a_j / |dq_j| (rest to rest over a unit path). >= motion_time_bound; no timing of
+//! that segment (time_path) is faster, and slower limits never make it shorter.
+double segment_time_bound(const JointVector& from, const JointVector& to, const JointLimits& limits) noexcept;
+
+//! One pose (orientation and position) of shield-centre offset goal states (docs/planner.md).
+struct OffsetPose {
+  LatticeState state{};        //!< its position and orientation (free angle: dg.free_min)
+  double bound = 0.0;          //!< [s] dg's lower bound on the motion time to its direct plans
+  double crossing_time = 0.0;  //!< [s] when the object's path crosses its disc plane
+  double offset = 0.0;         //!< [m] where, from the disc centre
+  std::int32_t group = 0;      //!< its orientation group in dg (direct_goal_group)
+  std::int32_t position = 0;   //!< its position's index in dg's shared list
+};
+
+//! The offset poses of a landing: the listed positions within +-kOffsetReach cells of the landing cell but that
+//! cell x the landing's candidate orientations (goal_candidates' order) x the table's rolls, those whose disc faces
+//! the object and whose plane the tangent line of the landing crosses within `radius` of the centre, with a stored
+//! bound below `max_bound` [s] (INFINITY: all). Returns how many there are; the `capacity` of them with the least
+//! bounds are written to out[0 ..), ascending (ties: in (position cell, orientation, roll) order). For dg validated
+//! for the table; 0 for a landing without a point, radius <= 0 or no bounds.
+std::size_t offset_goal_poses(const Table& table, const DirectGoals& dg, const LandingPrediction& landing,
+                              double radius, double max_bound, OffsetPose* out, std::size_t capacity) noexcept;
+
+//! The factor that makes dg's offset bounds lower bounds for `limits` [1], in (0, 1]: 1 for limits no faster,
+//! joint by joint, than those the bounds were computed with; else 1 / c with c the largest ratio over the joints of
+//! the velocity limits and of the square roots of the acceleration limits (time scales as 1 / c when every velocity
+//! limit grows by c and every acceleration limit by c^2). 0 if dg has no offset bounds.
+double offset_bound_scale(const DirectGoals& dg, const JointLimits& limits) noexcept;
 
 //! One-shot convenience: Planner::setup then Planner::plan (sets the table up on every call: a loop should keep a
 //! Planner). Statuses: those of both; a setup failure is also written to out->status.

@@ -33,6 +33,7 @@ struct OptimizeHomeCli {
   bool quiet = false;
   bool no_mirror = false;
   bool evaluate_only = false;
+  double offset_radius = 0.0;    //!< --offset-radius [m]: a study of shield-centre offsets (evaluate only)
   std::vector<int> free_window;  //!< --free-window LO HI: the reference's free-angle window widened (a study)
   std::vector<int> rolls;        //!< --rolls: the reference's roll indices replaced (a study)
 };
@@ -120,6 +121,7 @@ int run(OptimizeHomeCli c) {
       static_cast<unsigned long long>(c.opt.test_seed), c.opt.evaluations, c.opt.starts.size(),
       c.opt.limits.name.c_str(), c.opt.threads);
   std::fflush(stdout);
+  const pavise::Table* const original = ref;
   pavise::Table widened = *ref;  // the goal set of --free-window / --rolls (only the window fields change)
   if (!c.free_window.empty() || !c.rolls.empty()) {
     const pavise::LatticeAxis& fa = ref->spec.axis[pavise::kAxisFree];
@@ -142,10 +144,20 @@ int run(OptimizeHomeCli c) {
     ref = &widened;
   }
   if (c.evaluate_only) {
-    const pavise_host::ThrowGoals fit =
-        pavise_host::precompute_throw_goals(*ref, world, c.opt.fit_seed, c.opt.fit_throws, c.opt.threads);
-    const pavise_host::ThrowGoals test =
-        pavise_host::precompute_throw_goals(*ref, world, c.opt.test_seed, c.opt.test_throws, c.opt.threads);
+    // Offsets: the planner's goal set with the reference's direct goal states and their offset bounds.
+    const pavise::DirectGoals* dg = nullptr;
+    if (c.offset_radius > 0.0) {
+      if (ref != original) throw std::runtime_error("--offset-radius: not with --free-window or --rolls");
+      dg = pavise::find_direct_goals(*ref);
+      if (dg == nullptr || dg->offset_bound_count == 0)
+        throw std::runtime_error("--offset-radius: the reference table has no direct goal states with offset bounds");
+      std::printf("goal set: the planner's with direct goal states and shield-centre offsets up to %.3f m\n",
+                  c.offset_radius);
+    }
+    const pavise_host::ThrowGoals fit = pavise_host::precompute_throw_goals(
+        *ref, world, c.opt.fit_seed, c.opt.fit_throws, c.opt.threads, {}, dg, c.offset_radius);
+    const pavise_host::ThrowGoals test = pavise_host::precompute_throw_goals(
+        *ref, world, c.opt.test_seed, c.opt.test_throws, c.opt.threads, {}, dg, c.offset_radius);
     std::printf(
         "\n| home | in time / on cap, seed %llu | seed %llu | mean execution of in-time throws [ms] | "
         "clearance: world / mirror [mm] |\n|---|---|---|---|---|\n",
@@ -257,6 +269,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
                 "keeps the reference's own window)")
       ->expected(2);
   c->add_option("--rolls", o->rolls, "the reference's roll indices replaced (a goal-set study)");
+  c->add_option("--offset-radius", o->offset_radius,
+                "with --evaluate-only: the planner's goal set with the reference's direct goal states and "
+                "shield-centre offsets up to R [m] (PlanOptions::shield_offset)")
+      ->check(CLI::Range(0.0, pavise::kMaxShieldOffset));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run(*o); });
 });

@@ -22,6 +22,7 @@ struct PlanCliOptions {
   std::vector<double> state;
   bool first_candidate = false;
   bool no_direct_goals = false;
+  double shield_offset = pavise::kMaxShieldOffset;
   std::string limits = "moveit";
 };
 
@@ -44,6 +45,12 @@ int run_plan(const PlanCliOptions& o) {
   if (!o.no_direct_goals) opt.direct_goals = pavise::find_direct_goals(*table);
   const pavise_host::LimitSelection limits = pavise_host::parse_limit_profile(o.limits);
   pavise_host::apply_limit_profile(limits, &opt);
+  if (o.shield_offset > 0.0 && !pavise_host::apply_shield_offset(o.shield_offset, &opt) && !o.no_direct_goals &&
+      !o.first_candidate) {
+    std::fprintf(stderr,
+                 "pavise plan: note: no shield-centre offsets (the table's direct goal states carry no "
+                 "offset bounds)\n");
+  }
   // A plan timed with other limits than the table's is still valid (every segment was verified for collisions, not
   // for timing), but its in-time answer is not the table's: warn, and plan.
   const std::string mismatch = pavise_host::limit_profile_mismatch(limits, *table);
@@ -96,6 +103,9 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_flag("--first-candidate", o->first_candidate, "the paper's choice: the first candidate that plans");
   c->add_flag("--no-direct-goals", o->no_direct_goals,
               "plan on the table's own goal window only (not its committed direct goal states)");
+  c->add_option("--shield-offset", o->shield_offset,
+                "shield-centre offsets up to R [m] where the direct goal states allow them (0: centred goals only)")
+      ->check(CLI::Range(0.0, pavise::kMaxShieldOffset));
   c->add_option("--limits", o->limits,
                 "limit profile the plan is timed with: moveit (default), urdf (URDF velocities, MoveIt "
                 "accelerations), or a JSON file {name, max_velocity[7], max_acceleration[7]}");

@@ -64,6 +64,7 @@ int run_simulate(SimulateOptions o) {
     s.loop.seed = o.eval.seed;
     s.loop.verify = !o.no_verify;
     s.loop.direct_goals = !o.no_direct_goals;
+    s.loop.shield_offset = o.eval.shield_offset;
     // --arc full: the whole arc of starts [-alpha, alpha] (both halves), as without perception.
     if (o.eval.full_arc) s.loop.distribution.azimuth_max = -s.loop.distribution.azimuth_min;
     if (o.landings == "cap") throw std::runtime_error("--perception stereo runs the straight §IV throws only");
@@ -224,6 +225,9 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
   c->add_flag("--no-verify", o->no_verify, "skip the independent verification of the plans");
   c->add_flag("--no-direct-goals", o->no_direct_goals,
               "plan on the table's own goal window only (not its committed direct goal states)");
+  c->add_option("--shield-offset", o->eval.shield_offset,
+                "shield-centre offsets up to R [m] where the direct goal states allow them (0: centred goals only)")
+      ->check(CLI::Range(0.0, pavise::kMaxShieldOffset));
   c->add_option_function<std::string>(
        "--arc", [o](const std::string& a) { o->eval.full_arc = a == "full"; },
        "right: the paper's right half [-alpha, 0] (default); full: [-alpha, alpha], both halves of the cap")

@@ -9,9 +9,11 @@
 #include <pavise/kinematics.hpp>
 #include <pavise/landing.hpp>
 #include <pavise/robot.hpp>
+
 #include <pavise/tables.hpp>
 #include <sstream>
 #include <stdexcept>
+#include "limit_profile.hpp"
 
 #include "hash.hpp"
 #include "progress.hpp"
@@ -304,6 +306,7 @@ std::vector<ClosedLoopThrow> run_closed_loop(const pavise::Table& table, const C
   static pavise::Planner planner;  // ~1 KiB
   pavise::PlanOptions po;
   if (o.direct_goals) po.direct_goals = pavise::find_direct_goals(table);
+  apply_shield_offset(o.shield_offset, &po);
   if (planner.setup(table, po) != pavise::Status::kOk) throw std::runtime_error("the table does not set up");
   std::unique_ptr<CollisionWorld> world;
   if (o.verify) world = std::make_unique<CollisionWorld>(verification_world_options(table));

@@ -133,6 +133,8 @@ struct ClosedLoopOptions {
   bool progress = true;
   //! Plan with the table's committed direct goal states (pavise::find_direct_goals).
   bool direct_goals = true;
+  //! Shield-centre offsets up to this radius [m] where they allow them (apply_shield_offset; 0: centred only).
+  double shield_offset = pavise::kMaxShieldOffset;
 };
 
 //! The sensor seed of throw `index`: the same draws for every policy and every noise scale.

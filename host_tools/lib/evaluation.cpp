@@ -135,6 +135,7 @@ void measure_paper_method(const ThrowSetup& t, const CollisionWorld& verify_worl
   pavise::PlanOptions po = t.o.plan_options(t.table);
   po.choice = pavise::Choice::kFirstCandidate;
   po.direct_segments = false;
+  po.shield_offset = 0.0;  // the paper's goal: centred
   r.pm_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &pm); });
   r.pm_planned = pm.has_plan;
   if (!pm.has_plan) return;
@@ -154,6 +155,7 @@ void measure_first_candidate(const ThrowSetup& t, ThrowRecord& r) {
   static pavise::Plan fc;  // ~10 KiB: off the stack, as a controller would keep it
   pavise::PlanOptions po = t.o.plan_options(t.table);
   po.choice = pavise::Choice::kFirstCandidate;
+  po.shield_offset = 0.0;  // offsets extend the earliest-arrival search only
   r.fc_plan_us = median_us(t.o.timing_repeats, [&] { pavise::plan_block(t.table, t.obj, po, &fc); });
   r.fc_status = fc.status;
   r.fc_planned = fc.has_plan;
@@ -414,8 +416,10 @@ void measure_in_time_ceilings(const pavise::Table& table, const EvaluationOption
                               TableEvaluation& te) {
   // The run's own throws (its distribution, e.g. --landings cap), not the default §IV draw.
   // The goal set the planner uses: the table's, widened by its direct goal states when it plans with them.
-  const ThrowGoals goals = precompute_throw_goals(table, world, o.seed, o.throws, 2, o.distribution,
-                                                  o.direct_goals ? pavise::find_direct_goals(table) : nullptr);
+  // The same for its shield-centre offsets.
+  const pavise::PlanOptions po = o.plan_options(table);
+  const ThrowGoals goals =
+      precompute_throw_goals(table, world, o.seed, o.throws, 2, o.distribution, po.direct_goals, po.shield_offset);
   HomeOptimizerOptions ho;
   ho.limits = o.limits;
   ho.threads = 2;

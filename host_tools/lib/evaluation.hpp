@@ -48,11 +48,15 @@ struct EvaluationOptions {
   //! Plan with the table's committed direct goal states (pavise::find_direct_goals; `--no-direct-goals`: false).
   bool direct_goals = true;
   //! The plan options of pavise's own plans on `table` (earliest arrival, direct segments, its direct goal states
-  //! if any and direct_goals) with `limits` applied.
+  //! if any and direct_goals, their shield-centre offsets) with `limits` applied.
+  //! Shield-centre offsets up to this radius [m] where the direct goal states allow them (apply_shield_offset;
+  //! `--shield-offset`, 0: centred goals only).
+  double shield_offset = pavise::kMaxShieldOffset;
   pavise::PlanOptions plan_options(const pavise::Table& table) const {
     pavise::PlanOptions p;
     apply_limit_profile(limits, &p);
     if (direct_goals) p.direct_goals = pavise::find_direct_goals(table);
+    apply_shield_offset(shield_offset, &p);
     return p;
   }
   //! The §IV protocol on the full arc [-alpha, alpha] (both halves of the cap; the left half is the left arm's on a

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <unordered_map>
@@ -66,7 +67,8 @@ bool throw_in_time(const ThrowGoals::Item& it, const CollisionWorld& world, cons
     unwrapped[k] = pavise::robot::unwrap_toward(home, it.goals[k]);
     const JointVector w[2] = {home, unwrapped[k]};
     if (pavise::time_path(w, 2, o.limits.limits, pavise::TimingOptions{}, &scratch) != pavise::Status::kOk) continue;
-    if (scratch.duration <= it.arrival) timed.emplace_back(scratch.duration, k);  // the planner's kOk: margin >= 0
+    const double deadline = k < it.deadline.size() ? it.deadline[k] : it.arrival;
+    if (scratch.duration <= deadline) timed.emplace_back(scratch.duration, k);  // the planner's kOk: margin >= 0
   }
   std::sort(timed.begin(), timed.end());  // ties: candidate order
   for (const auto& c : timed) {
@@ -105,6 +107,29 @@ class Normal {
   double spare_ = 0.0;
 };
 
+// The goal set's shield-centre offsets (PlanOptions::shield_offset): every state of G_S of the runtime's offset
+// poses (offset_goal_poses, all bounds), at the free angles of the direct goal states' window, after the centred
+// candidates and without repeating one; each with the time the object crosses its disc plane.
+void add_offset_goals(const pavise::Table& table, const pavise::DirectGoals& dg, const pavise::TableGoal& goal,
+                      const pavise::LandingPrediction& l, double radius, std::vector<pavise::LatticeState>* keep,
+                      std::vector<double>* deadline) {
+  std::set<std::uint64_t> seen;
+  for (const auto& s : *keep) seen.insert(s.key());
+  std::vector<pavise::OffsetPose> poses(2048);
+  const std::size_t n = pavise::offset_goal_poses(table, dg, l, radius, INFINITY, poses.data(), poses.size());
+  if (n > poses.size()) throw std::runtime_error("offset goal poses: more than the study's capacity");
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int fa = dg.free_min; fa <= dg.free_max; ++fa) {
+      pavise::LatticeState s = poses[k].state;
+      s.i[pavise::kAxisFree] = static_cast<std::int16_t>(fa);
+      if (seen.count(s.key()) || !pavise::table_goal_contains(goal, s)) continue;
+      seen.insert(s.key());
+      keep->push_back(s);
+      deadline->push_back(poses[k].crossing_time);
+    }
+  }
+}
+
 }  // namespace
 
 bool table_other_arm_mirrored(const pavise::Table& table) { return table.other_arm == pavise::OtherArm::kMirroredHome; }
@@ -117,7 +142,7 @@ JointVector mirrored_joints(const JointVector& q) {
 
 ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWorld& world, std::uint64_t seed,
                                   std::size_t throws, int threads, const ThrowDistribution& dist,
-                                  const pavise::DirectGoals* direct) {
+                                  const pavise::DirectGoals* direct, double offset_radius) {
   // With direct goal states the goal set is the table's widened to their free-angle window (only the window's
   // bounds change; the extra goal states stay).
   pavise::Table reference = table;
@@ -132,6 +157,9 @@ ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWor
   out.throws = throws;
   std::vector<std::vector<pavise::LatticeState>> states;
   std::vector<double> arrival;
+  std::vector<std::vector<double>> deadlines;  // per goal state: when the object crosses its disc plane
+  if (offset_radius > 0.0 && (direct == nullptr || direct->offset_bound_count == 0))
+    throw std::runtime_error("shield-centre offsets need direct goal states with offset bounds");
   for (std::size_t i = 0; i < throws; ++i) {
     const Throw th = sampler.next();
     const pavise::LandingPrediction l = pavise::predict_landing(th.start, goal.cap.params.surface);
@@ -145,7 +173,10 @@ ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWor
     std::vector<pavise::LatticeState> keep;
     for (std::size_t k = 0; k < n; ++k)
       if (pavise::table_goal_contains(goal, st[k])) keep.push_back(st[k]);  // what a table can cover
+    std::vector<double> deadline(keep.size(), l.time);
+    if (offset_radius > 0.0) add_offset_goals(table, *direct, goal, l, offset_radius, &keep, &deadline);
     states.push_back(std::move(keep));
+    deadlines.push_back(std::move(deadline));
     arrival.push_back(l.time);
   }
   // Goal configurations and their validity: home independent, computed once per distinct state.
@@ -164,10 +195,12 @@ ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWor
   for (std::size_t i = 0; i < states.size(); ++i) {
     ThrowGoals::Item it;
     it.arrival = arrival[i];
-    for (const auto& s : states[i]) {
+    for (std::size_t g = 0; g < states[i].size(); ++g) {
       const std::size_t k =
-          static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), s.key()) - keys.begin());
-      if (valid[k]) it.goals.push_back(q[k]);
+          static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), states[i][g].key()) - keys.begin());
+      if (!valid[k]) continue;
+      it.goals.push_back(q[k]);
+      it.deadline.push_back(deadlines[i][g]);
     }
     out.items.push_back(std::move(it));
   }

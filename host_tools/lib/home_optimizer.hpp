@@ -70,6 +70,8 @@ struct ThrowGoals {
   struct Item {
     double arrival = 0.0;                    //!< [s]
     std::vector<pavise::JointVector> goals;  //!< [rad] in candidate order
+    //! [s] per goal: when the object crosses its disc plane (arrival for a centred goal, the crossing for an offset)
+    std::vector<double> deadline;
   };
   std::vector<Item> items;
   std::size_t throws = 0;  //!< throws drawn (on cap or not)
@@ -78,10 +80,11 @@ struct ThrowGoals {
 //! Draws `throws` throws of `seed` from `dist` (default: the §IV protocol as written) and keeps what the objective
 //! needs. `reference` supplies the goal region and lattice (its home is not used).
 //! With `direct` (direct goal states of `reference`), the goal set is the one the planner uses with them: the
-//! table's window widened to their free angles.
+//! table's window widened to their free angles; with offset_radius > 0 [m] also its shield-centre offsets
+//! (PlanOptions::shield_offset; `direct` must then carry offset bounds).
 ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
                                   std::size_t throws, int threads, const ThrowDistribution& dist = {},
-                                  const pavise::DirectGoals* direct = nullptr);
+                                  const pavise::DirectGoals* direct = nullptr, double offset_radius = 0.0);
 
 //! The objective of `home` (see above).
 HomeScore score_home(const ThrowGoals& goals, const CollisionWorld& world, const pavise::JointVector& home,

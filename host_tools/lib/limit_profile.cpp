@@ -102,4 +102,14 @@ void apply_limit_profile(const LimitSelection& s, pavise::PlanOptions* options) 
   if (s.profile == pavise::LimitProfile::kCustom) options->limits = s.limits;
 }
 
+bool apply_shield_offset(double radius, pavise::PlanOptions* options) {
+  options->shield_offset = 0.0;
+  if (!(radius > 0.0) || options->direct_goals == nullptr || !options->direct_segments ||
+      options->choice != pavise::Choice::kEarliestArrival || options->direct_goals->offset_bound_count == 0) {
+    return false;
+  }
+  options->shield_offset = radius;
+  return true;
+}
+
 }  // namespace pavise_host

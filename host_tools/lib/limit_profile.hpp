@@ -35,4 +35,10 @@ std::string limit_profile_mismatch(const LimitSelection& s, const pavise::Table&
 //! Applies the selection to plan options (profile, and the limits for a user file).
 void apply_limit_profile(const LimitSelection& s, pavise::PlanOptions* options);
 
+//! Shield-centre offsets up to `radius` [m] for plan options whose direct goal states and limits are already set:
+//! true and options->shield_offset = radius when the planner can use them (direct goal states with offset bounds,
+//! direct segments, earliest arrival); else false and shield_offset = 0 (radius 0: always that). The host tools'
+//! default radius is pavise::kMaxShieldOffset.
+bool apply_shield_offset(double radius, pavise::PlanOptions* options);
+
 }  // namespace pavise_host

@@ -89,6 +89,7 @@ pavise_add_test(NAME test_planner SOURCES test_planner.cpp SCALE ${_pavise_emula
 pavise_add_test(NAME test_two_arms SOURCES test_two_arms.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_mirror.cpp LABELS runtime)
 pavise_add_test(NAME test_direct_goals SOURCES test_direct_goals.cpp ${PROJECT_SOURCE_DIR}/gen/regression/table_patch_direct.cpp
                 ${PROJECT_SOURCE_DIR}/gen/regression/direct_patch_direct.cpp LABELS runtime)
+pavise_add_test(NAME test_shield_offsets SOURCES test_shield_offsets.cpp LABELS runtime)
 pavise_add_test(NAME test_table_integrity SOURCES test_table_integrity.cpp LABELS runtime)
 pavise_add_test(NAME test_motion_check SOURCES test_motion_check.cpp LABELS runtime)
 pavise_add_test(NAME test_replan SOURCES test_replan.cpp LABELS runtime)

@@ -32,9 +32,12 @@ void require_within_bound(const pavise::Table& t, const pavise::PlanWork& w) {
   const std::uint32_t c = static_cast<std::uint32_t>(pavise::table_serves_both_arms(t) ? pavise::kMaxArmCandidates
                                                                                        : pavise::kMaxCandidates);
   const std::uint32_t chain = t.max_chain;
-  require(w.candidates <= c && w.lookups <= c && w.timings <= c);
+  // Offsets: per arm kMaxOffsetExpansions poses of <= kMaxCandidates free angles, each a lookup, <= 1 IK, <= 1 timing.
+  const std::uint32_t o = 2 * static_cast<std::uint32_t>(pavise::kMaxOffsetExpansions * pavise::kMaxCandidates);
+  require(w.candidates <= c && w.lookups <= c + o && w.timings <= c + o);
+  require(w.offset_expansions <= 2 * pavise::kMaxOffsetExpansions);
   require(w.greedy_steps <= c * chain);
-  require(w.ik_calls <= c * (2 + chain));
+  require(w.ik_calls <= c * (2 + chain) + o);
   require(w.lattice.heuristic_evals <= c * chain * static_cast<std::uint32_t>(pavise::kNumPrimitives));
 }
 
@@ -51,6 +54,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t n_tables = pavise::table_count();
   const pavise::Table& t =
       (flags >> 2) % 4u == 3u ? *pavise::table_at((flags >> 4) % n_tables) : pavise::default_table();
+  // Now and then the default table with its direct goal states and shield-centre offsets (the host tools' setting).
+  if ((flags & 0xC3u) == 0x80u && &t == &pavise::default_table()) {
+    opt.direct_goals = pavise::default_direct_goals();
+    opt.shield_offset = pavise::kMaxShieldOffset;
+  }
 
   const Status st = pavise::plan_block(t, s, opt, &g_plan);
   require(st == g_plan.status);

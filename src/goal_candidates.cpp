@@ -58,21 +58,29 @@ void table_rolls(const Table& t, Rolls* out) noexcept {
   }
 }
 
+// The landing's ideal shield pose snapped to the lattice (at free-angle index `free_index`) and the ideal normal n
+// (against the incoming velocity): false for a landing without a point or speed, or a pose outside the lattice.
+bool snapped_ideal(const Table& t, const LandingPrediction& landing, std::int32_t free_index, Vec3* n,
+                   LatticeState* base) noexcept {
+  if (!landing.has_landing) return false;
+  const double speed = detail::norm3(landing.velocity);
+  if (!(speed > 0.0) || !std::isfinite(speed)) return false;
+  // The best shield pose: centre at the landing point, normal against the incoming velocity (roll free).
+  *n = -landing.velocity / speed;
+  const double yaw = pm::atan2(n->y(), n->x());
+  // |n.z| <= 1 up to rounding of the normalisation; fmin/fmax only absorb that rounding.
+  const double pitch = -pm::asin(std::fmax(-1.0, std::fmin(1.0, n->z())));
+  return snap_euler(t.spec, landing.point, 0.0, pitch, yaw, axis_value(t.spec.axis[kAxisFree], free_index), base) ==
+         Status::kOk;
+}
+
 }  // namespace
 
 std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, LatticeState* out, std::size_t capacity,
                             const DirectGoals* dg) noexcept {
-  if (out == nullptr || !landing.has_landing) return 0;
-  const double speed = detail::norm3(landing.velocity);
-  if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
-  // The best shield pose: centre at the landing point, normal against the incoming velocity (roll free).
-  const Vec3 n = -landing.velocity / speed;
-  const double yaw = pm::atan2(n.y(), n.x());
-  // |n.z| <= 1 up to rounding of the normalisation; fmin/fmax only absorb that rounding.
-  const double pitch = -pm::asin(std::fmax(-1.0, std::fmin(1.0, n.z())));
+  Vec3 n;
   LatticeState base;
-  const double free_min = axis_value(t.spec.axis[kAxisFree], t.goal.free_min);
-  if (snap_euler(t.spec, landing.point, 0.0, pitch, yaw, free_min, &base) != Status::kOk) return 0;
+  if (out == nullptr || !snapped_ideal(t, landing, t.goal.free_min, &n, &base)) return 0;
 
   Orientation o[kOrientationCandidates];
   const std::size_t no = orientations(t.spec, base, n, o);
@@ -132,18 +140,12 @@ std::size_t goal_candidates(const Table& t, const LandingPrediction& landing, La
 
 std::size_t offset_goal_poses(const Table& t, const DirectGoals& dg, const LandingPrediction& landing, double radius,
                               double max_bound, OffsetPose* out, std::size_t capacity) noexcept {
-  if (!landing.has_landing || !(radius > 0.0) || !std::isfinite(radius) || dg.offset_bound_count == 0) return 0;
-  const double speed = detail::norm3(landing.velocity);
-  if (!(speed > 0.0) || !std::isfinite(speed)) return 0;
+  if (!(radius > 0.0) || !std::isfinite(radius) || dg.offset_bound_count == 0) return 0;
   // The orientations of goal_candidates: the same snap of the ideal normal and its neighbours, in that order.
-  const Vec3 n = -landing.velocity / speed;
-  const double yaw = pm::atan2(n.y(), n.x());
-  const double pitch = -pm::asin(std::fmax(-1.0, std::fmin(1.0, n.z())));
+  Vec3 n;
   LatticeState base;
-  if (snap_euler(t.spec, landing.point, 0.0, pitch, yaw, axis_value(t.spec.axis[kAxisFree], dg.free_min), &base) !=
-      Status::kOk) {
-    return 0;
-  }
+  if (!snapped_ideal(t, landing, dg.free_min, &n, &base)) return 0;
+  const double speed = detail::norm3(landing.velocity);
   Rolls rolls;
   table_rolls(t, &rolls);
   if (rolls.count == 0) return 0;

@@ -2,11 +2,12 @@
 //
 // Per call: one landing prediction; up to kMaxCandidates goal candidates (snapped orientation and its lattice
 // neighbours x (the table's rolls x free angles + its extra goal states of that cell and orientation)); for each,
-// one table lookup and, when covered, one IK call for the goal's joints, from which a lower bound on the execution
-// time follows (every joint must travel from home to the goal from rest to rest within its limits). Candidates are
-// then examined in order of that bound: greedy walk to the attractor, IK of the chain, the joined path timed; the
-// search stops once the bound of the next candidate cannot beat the best plan.
-// The result is the earliest-arriving plan among all candidates, exactly.
+// one table lookup and a lower bound on the execution time, tightened lazily (the pose's stored offset bound, the
+// cheap screen, the goal IK's: every joint must travel from home to the goal from rest to rest within its limits).
+// Candidates are examined in order of that bound: greedy walk to the attractor, IK of the chain, the joined path
+// timed; the search stops once the bound of the next candidate cannot beat the best plan. The result is the
+// earliest-arriving plan among all candidates, exactly up to the kMaxGoalSolves cap. With shield-centre offsets, the
+// offset poses' direct plans are examined first (within one bound quantum of the fastest, up to their cap).
 //
 // Two arms (docs/planner.md, "Two arms"): when the table serves both, the left arm's candidates are those of the
 // landing's mirror image on the same table, with the left arm's limits; both arms' candidates go into one list
@@ -294,7 +295,7 @@ std::size_t covered_candidates(const Planner& planner, Arm arm, const LatticeSta
 
 // Stage 2: the examination order, a binary min-heap of candidate indices by (bound, rank) (ties: the lower rank,
 // i.e. candidate order with the right arm's first). Pops and pushes cost O(log n): the search pops each candidate at
-// most twice (screened, then exact) and usually stops after a handful.
+// most three times (pose bound, screened, exact) and usually stops after a handful.
 class CandidateHeap {
  public:
   CandidateHeap(const Candidate* cands, std::size_t n) noexcept : c_(cands) {
@@ -447,11 +448,11 @@ std::size_t candidate_path(const Planner& planner, const Candidate& c, const Joi
   return build_path(table, planner.home(), r, *chain, waypoints, work, status);
 }
 
-// Stage 4, shield-centre offsets (docs/planner.md, "Shield-centre offsets"): after the centred search, the offset
-// poses of each arm whose stored bound is more than one quantum below the best plan, least bound first; each one's
-// direct states get the screen, the goal IK and the straight segment's timing, and a strictly earlier one replaces
-// the plan (ties keep the centred plan). At most kMaxOffsetExpansions poses per call; poses left unexamined are
-// counted in left_out.
+// Stage 2b, shield-centre offsets (docs/planner.md, "Shield-centre offsets"), before the centred search: the offset
+// poses of each arm whose stored bound is more than one quantum below the best plan so far, least bound first; each
+// one's direct states get the screen, the goal IK and the straight segment's timing, and a strictly earlier one
+// becomes the plan (the centred search after it keeps a centred plan that ties). At most kMaxOffsetExpansions poses
+// per arm; poses left unexamined that might have won are counted in left_out.
 class OffsetStage {
  public:
   OffsetStage(const Planner& planner, Plan* plan, double* best) noexcept
@@ -755,7 +756,7 @@ Status Planner::plan(const ObjectState& object, Plan* out) const noexcept {
   // Best first with lazy bounds: the candidate with the least bound comes up; a screened one gets its exact bound
   // (the goal IK) and goes back, an exact one is planned. Since screen <= exact, the candidates are planned in the
   // order of their exact bounds, as if all had been solved first, and the search stops when the least remaining
-  // bound cannot beat the best plan: every candidate comes up at most twice.
+  // bound cannot beat the best plan: every candidate comes up at most three times (pose bound, screen, exact).
   GoalSolves solves;
   PoseCache cache = home_cache(*this);  // of the screens of candidates that come up with their pose bound
   // Offsets first (step 8): they win most throws, and the best plan they give prunes the centred search below. A

@@ -1,6 +1,7 @@
 // `pavise optimize-home`: the home configuration that maximises the in-time share of on-cap §IV throws, written as
 // a table config (host_tools/tables/), with the fit and held-out figures (docs/tables.md, "Optimising the home").
 #include <pavise/planner.hpp>
+#include <pavise/robot.hpp>
 #include <pavise/tables.hpp>
 
 #include <nlohmann/json.hpp>
@@ -34,6 +35,7 @@ struct OptimizeHomeCli {
   bool no_mirror = false;
   bool evaluate_only = false;
   double offset_radius = 0.0;    //!< --offset-radius [m]: a study of shield-centre offsets (evaluate only)
+  double cone_deg = 0.0;         //!< --cone-deg: a study of a wider blocking cone (evaluate only)
   std::vector<int> free_window;  //!< --free-window LO HI: the reference's free-angle window widened (a study)
   std::vector<int> rolls;        //!< --rolls: the reference's roll indices replaced (a study)
 };
@@ -144,6 +146,9 @@ int run(OptimizeHomeCli c) {
     ref = &widened;
   }
   if (c.evaluate_only) {
+    const double cone = c.cone_deg * pavise::robot::kPi / 180.0;
+    if (cone > 0.0)
+      std::printf("goal set: also every lattice orientation within %.1f deg of the ideal normal\n", c.cone_deg);
     // Offsets: the planner's goal set with the reference's direct goal states and their offset bounds.
     const pavise::DirectGoals* dg = nullptr;
     if (c.offset_radius > 0.0) {
@@ -155,9 +160,9 @@ int run(OptimizeHomeCli c) {
                   c.offset_radius);
     }
     const pavise_host::ThrowGoals fit = pavise_host::precompute_throw_goals(
-        *ref, world, c.opt.fit_seed, c.opt.fit_throws, c.opt.threads, {}, dg, c.offset_radius);
+        *ref, world, c.opt.fit_seed, c.opt.fit_throws, c.opt.threads, {}, dg, c.offset_radius, cone);
     const pavise_host::ThrowGoals test = pavise_host::precompute_throw_goals(
-        *ref, world, c.opt.test_seed, c.opt.test_throws, c.opt.threads, {}, dg, c.offset_radius);
+        *ref, world, c.opt.test_seed, c.opt.test_throws, c.opt.threads, {}, dg, c.offset_radius, cone);
     std::printf(
         "\n| home | in time / on cap, seed %llu | seed %llu | mean execution of in-time throws [ms] | "
         "clearance: world / mirror [mm] |\n|---|---|---|---|---|\n",
@@ -273,6 +278,10 @@ const bool registered = pavise_cli::add([](CLI::App& app) {
                 "with --evaluate-only: the planner's goal set with the reference's direct goal states and "
                 "shield-centre offsets up to R [m] (PlanOptions::shield_offset)")
       ->check(CLI::Range(0.0, pavise::kMaxShieldOffset));
+  c->add_option("--cone-deg", o->cone_deg,
+                "with --evaluate-only: also every lattice orientation within D deg of the ideal normal beyond the "
+                "planner's +-1 neighbours, at the landing cell (a goal-set study of the blocking cone)")
+      ->check(CLI::Range(0.0, 45.0));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->callback([o]() { pavise_cli::exit_code_ref() = run(*o); });
 });

@@ -130,6 +130,49 @@ void add_offset_goals(const pavise::Table& table, const pavise::DirectGoals& dg,
   }
 }
 
+// The cone study: the lattice orientations beyond the +-1 neighbours of the snapped ideal normal (up to 4 yaw and 3
+// pitch steps away) whose normal lies within `cone` of the ideal one, at the landing cell, with the window's free
+// angles and rolls, those in G_S not already candidates.
+void add_cone_goals(const pavise::Table& reference, const pavise::TableGoal& goal, const pavise::LandingPrediction& l,
+                    double cone, std::vector<pavise::LatticeState>* keep, std::vector<double>* deadline) {
+  std::set<std::uint64_t> seen;
+  for (const auto& s : *keep) seen.insert(s.key());
+  const pavise::LatticeSpec& spec = reference.spec;
+  const pavise::Vec3 n = -l.velocity.normalized();
+  pavise::LatticeState base;
+  if (pavise::snap_euler(spec, l.point, 0.0, -std::asin(std::clamp(n.z(), -1.0, 1.0)), std::atan2(n.y(), n.x()),
+                         pavise::axis_value(spec.axis[pavise::kAxisFree], reference.goal.free_min),
+                         &base) != pavise::Status::kOk)
+    return;
+  const int yaw_count = spec.axis[pavise::kAxisYaw].count;
+  for (int dy = -4; dy <= 4; ++dy) {
+    for (int dp = -3; dp <= 3; ++dp) {
+      if (std::abs(dy) <= 1 && std::abs(dp) <= 1) continue;  // the planner's own orientations
+      pavise::LatticeState s = base;
+      s.i[pavise::kAxisYaw] =
+          static_cast<std::int16_t>(((base.i[pavise::kAxisYaw] + dy) % yaw_count + yaw_count) % yaw_count);
+      s.i[pavise::kAxisPitch] = static_cast<std::int16_t>(base.i[pavise::kAxisPitch] + dp);
+      if (!pavise::state_in_spec(spec, s)) continue;
+      const pavise::Vec3 normal =
+          pavise::rotation_zyx(0.0, pavise::axis_value(spec.axis[pavise::kAxisPitch], s.i[pavise::kAxisPitch]),
+                               pavise::axis_value(spec.axis[pavise::kAxisYaw], s.i[pavise::kAxisYaw]))
+              .col(0);
+      if (std::acos(std::clamp(normal.dot(n), -1.0, 1.0)) > cone) continue;
+      for (int roll = 0; roll < pavise::kRollMaskBits; ++roll) {
+        if (!pavise::roll_mask_has(reference.goal.roll_mask, roll)) continue;
+        for (int fa = reference.goal.free_min; fa <= reference.goal.free_max; ++fa) {
+          s.i[pavise::kAxisRoll] = static_cast<std::int16_t>(roll);
+          s.i[pavise::kAxisFree] = static_cast<std::int16_t>(fa);
+          if (seen.count(s.key()) || !pavise::table_goal_contains(goal, s)) continue;
+          seen.insert(s.key());
+          keep->push_back(s);
+          deadline->push_back(l.time);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool table_other_arm_mirrored(const pavise::Table& table) { return table.other_arm == pavise::OtherArm::kMirroredHome; }
@@ -142,7 +185,7 @@ JointVector mirrored_joints(const JointVector& q) {
 
 ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWorld& world, std::uint64_t seed,
                                   std::size_t throws, int threads, const ThrowDistribution& dist,
-                                  const pavise::DirectGoals* direct, double offset_radius) {
+                                  const pavise::DirectGoals* direct, double offset_radius, double cone) {
   // With direct goal states the goal set is the table's widened to their free-angle window (only the window's
   // bounds change; the extra goal states stay).
   pavise::Table reference = table;
@@ -175,6 +218,7 @@ ThrowGoals precompute_throw_goals(const pavise::Table& table, const CollisionWor
       if (pavise::table_goal_contains(goal, st[k])) keep.push_back(st[k]);  // what a table can cover
     std::vector<double> deadline(keep.size(), l.time);
     if (offset_radius > 0.0) add_offset_goals(table, *direct, goal, l, offset_radius, &keep, &deadline);
+    if (cone > 0.0) add_cone_goals(reference, goal, l, cone, &keep, &deadline);
     states.push_back(std::move(keep));
     deadlines.push_back(std::move(deadline));
     arrival.push_back(l.time);

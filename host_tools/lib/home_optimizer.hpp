@@ -81,10 +81,13 @@ struct ThrowGoals {
 //! needs. `reference` supplies the goal region and lattice (its home is not used).
 //! With `direct` (direct goal states of `reference`), the goal set is the one the planner uses with them: the
 //! table's window widened to their free angles; with offset_radius > 0 [m] also its shield-centre offsets
-//! (PlanOptions::shield_offset; `direct` must then carry offset bounds).
+//! (PlanOptions::shield_offset; `direct` must then carry offset bounds). With cone > 0 [rad] (a study of a blocking
+//! cone wider than the planner's +-1 lattice neighbours) also every other lattice orientation whose normal lies
+//! within `cone` of the ideal one, at the landing cell, each with the window's free angles and rolls.
 ThrowGoals precompute_throw_goals(const pavise::Table& reference, const CollisionWorld& world, std::uint64_t seed,
                                   std::size_t throws, int threads, const ThrowDistribution& dist = {},
-                                  const pavise::DirectGoals* direct = nullptr, double offset_radius = 0.0);
+                                  const pavise::DirectGoals* direct = nullptr, double offset_radius = 0.0,
+                                  double cone = 0.0);
 
 //! The objective of `home` (see above).
 HomeScore score_home(const ThrowGoals& goals, const CollisionWorld& world, const pavise::JointVector& home,

@@ -67,7 +67,8 @@ nlohmann::json plan_to_json(const pavise::Plan& p, const pavise::Table& table, d
     j["times"] = t;
     j["lattice_path"] = chain;
     j["execution_time"] = p.execution_time;
-    j["arrival_time"] = p.arrival_time;
+    j["arrival_time"] = p.arrival_time;  // for an offset goal: when the object crosses its disc plane
+    j["offset"] = p.offset;              // [m] where it crosses, from the disc centre (0: centred goal)
     j["margin"] = p.margin;
     j["samples"] = samples_json(tr, tr.duration);
   } else {

@@ -147,7 +147,8 @@ json throw_json(const ReplayThrow& r, double dt) {
   }
   j["has_plan"] = p.has_plan;
   j["in_time"] = p.status == pavise::Status::kOk;
-  j["arrival_time"] = rounded(p.arrival_time);
+  j["arrival_time"] = rounded(p.arrival_time);  // the crossing of the goal's disc plane for an offset goal
+  j["offset"] = rounded(p.offset);              // [m] where the path crosses the disc, from its centre
   j["execution_time"] = p.has_plan ? json(rounded(p.execution_time)) : json(nullptr);
   j["margin"] = p.has_plan ? json(rounded(p.margin)) : json(nullptr);
   j["plan_us"] = rounded(r.plan_us);

@@ -92,7 +92,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   require(tr.waypoints[tr.waypoints.size() - 1] == g_plan.goal_joints);
   require(std::isfinite(g_plan.execution_time) && g_plan.execution_time > 0.0);
   require(tr.duration == g_plan.execution_time);
-  require(g_plan.arrival_time == l.time);
+  // A centred goal arrives by the landing time; an offset goal by its disc plane's crossing, within 2 cm of the
+  // sphere (a shell cell) and so within a few ms of it at any speed that reaches the cap.
+  require(g_plan.offset >= 0.0 && g_plan.offset <= pavise::kMaxShieldOffset);
+  if (g_plan.offset > 0.0) {
+    require(std::isfinite(g_plan.arrival_time) && std::fabs(g_plan.arrival_time - l.time) <= 0.5);
+  } else {
+    require(g_plan.arrival_time == l.time);
+  }
   require(std::fabs(g_plan.margin - (g_plan.arrival_time - g_plan.execution_time)) <= 1e-12);
   require((st == Status::kLate) == (g_plan.margin < 0.0));
   // Independent check of the goal: its forward kinematics is the goal pose, which lies in the landing's cell.

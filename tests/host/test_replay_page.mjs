@@ -146,11 +146,15 @@ check(doc.throws.every((t) => Math.abs((t.arm.length - 1) * t.dt - t.execution_t
 const last = t0.shield[t0.shield.length - 1];
 check(Math.hypot(last[0] - t0.goal.p[0], last[1] - t0.goal.p[1], last[2] - t0.goal.p[2]) < 1e-3,
       'export: the shield ends at the goal pose');
-// p(t) = p0 + v0 t - g/2 t^2 e_z: at the arrival time it is the landing point, and every sample k lies on it at k dt.
+// p(t) = p0 + v0 t - g/2 t^2 e_z: at the landing time it is the landing point (the arrival time is the crossing of
+// the goal's disc plane, a few ms off it for a shield-centre offset), and every sample k lies on it at k dt.
 const flight = (t, s) => t.throw.p0.map((p, i) => p + t.throw.v0[i] * s - (i === 2 ? 0.5 * doc.gravity * s * s : 0));
 const gap = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-check(doc.throws.every((t) => gap(flight(t, t.arrival_time), t.landing.p) < 1e-3),
-      'export: the flight reaches the landing point at the arrival time');
+check(doc.throws.every((t) => t.landing === null || gap(flight(t, t.landing.t), t.landing.p) < 1e-3),
+      'export: the flight reaches the landing point at the landing time');
+check(doc.throws.every((t) => t.landing === null || (t.offset === 0 ? t.arrival_time === t.landing.t
+                                                                    : Math.abs(t.arrival_time - t.landing.t) < 0.05)),
+      'export: a centred goal arrives by the landing time, an offset one within 50 ms of it');
 check(doc.throws.every((t) => t.object.every((o, k) => gap(o, flight(t, k * t.dt)) < 1e-4)),
       'export: object samples on the parabola every dt');
 const perThrow = statSync(exportPath).size / doc.throws.length;

@@ -102,11 +102,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   require(std::fabs(g_plan.margin - (g_plan.arrival_time - g_plan.execution_time)) <= 1e-12);
   require((st == Status::kLate) == (g_plan.margin < 0.0));
-  // Independent check of the goal: its forward kinematics is the goal pose, which lies in the landing's cell.
+  // Independent check of the goal: its forward kinematics is the goal pose, which lies in the landing's cell (a
+  // centred goal) or whose disc the landing's tangent line crosses Plan::offset from its centre (an offset goal).
   pavise::Pose fk;
   require(pavise::shield_pose(g_plan.arm, g_plan.goal_joints, &fk) == Status::kOk);
   require((fk.position - g_plan.goal_pose.position).norm() < 1e-9);
   require((fk.rotation - g_plan.goal_pose.rotation).cwiseAbs().maxCoeff() < 1e-9);
-  require((g_plan.goal_pose.position - l.point).norm() < 0.0174);  // half a cell diagonal (docs/tables.md)
+  if (g_plan.offset == 0.0) {
+    require((g_plan.goal_pose.position - l.point).norm() < 0.0174);  // half a cell diagonal (docs/tables.md)
+    return 0;
+  }
+  // An offset goal: the landing's tangent line crosses its disc plane Plan::offset from the centre (<= 4 cm).
+  const pavise::Vec3 n = fk.rotation.col(0);
+  const double nv = n.dot(l.velocity);
+  require(nv < 0.0);
+  const double tau = n.dot(fk.position - l.point) / nv;
+  const double miss = (l.point + tau * l.velocity - fk.position).norm();
+  require(std::fabs(miss - g_plan.offset) <= 1e-9 && miss <= pavise::kMaxShieldOffset);
+  require(std::fabs(g_plan.arrival_time - (l.time + tau)) <= 1e-9);
   return 0;
 }

@@ -112,13 +112,15 @@ struct PlanOptions {
 //! Work done by one call: the quantities the worst-case bound counts (tests assert them, not time). With two arms
 //! each count is the sum over both (at most twice the one-arm bound).
 struct PlanWork {
-  std::uint32_t candidates = 0;         //!< goal candidates enumerated
-  std::uint32_t lookups = 0;            //!< table lookups
-  std::uint32_t covered = 0;            //!< candidates whose state the table covers
-  std::uint32_t greedy_steps = 0;       //!< greedy successor steps walked
-  std::uint32_t ik_calls = 0;           //!< analytic IK solves (joint vectors of chain states)
-  std::uint32_t arm_screens = 0;        //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
-  std::uint32_t left_out = 0;           //!< direct goal states not solved past kMaxGoalSolves (0: the answer is exact)
+  std::uint32_t candidates = 0;    //!< goal candidates enumerated
+  std::uint32_t lookups = 0;       //!< table lookups
+  std::uint32_t covered = 0;       //!< candidates whose state the table covers
+  std::uint32_t greedy_steps = 0;  //!< greedy successor steps walked
+  std::uint32_t ik_calls = 0;      //!< analytic IK solves (joint vectors of chain states)
+  std::uint32_t arm_screens = 0;   //!< cheap bounds of earliest-arrival candidates (ik_arm_angles: no wrist stage)
+  //! direct goal states not solved past kMaxGoalSolves, and offset poses that might have won but were not examined
+  //! past kMaxOffsetExpansions (0: the answer is exact, within one offset bound quantum for offset goals)
+  std::uint32_t left_out = 0;
   std::uint32_t offset_poses = 0;       //!< offset poses whose bound beat the plan found so far (both arms)
   std::uint32_t offset_expansions = 0;  //!< of them examined (<= kMaxOffsetExpansions)
   std::uint32_t timings = 0;            //!< trajectories timed
@@ -207,7 +209,7 @@ class Planner {
   Status lookup(const LatticeState& s, std::uint32_t* region, bool* direct = nullptr) const noexcept;
   const Heuristic& heuristic() const noexcept { return heuristic_; }  //!< the table's greedy heuristic
   //! True if the search starts direct candidates from their pose's offset bound (the direct goal states carry
-  //! offset bounds, earliest arrival): fewer cheap screens, the same answer.
+  //! offset bounds, earliest arrival): fewer cheap screens, the same answer unless kMaxGoalSolves binds.
   bool pose_bounds() const noexcept { return pose_bounds_; }
   //! The factor of the offset bounds for `arm`'s limits (offset_bound_scale), when pose_bounds().
   double pose_bound_scale(Arm arm) const noexcept { return arm == Arm::kLeft ? bound_scale_left_ : bound_scale_; }
@@ -238,7 +240,7 @@ std::size_t goal_candidates(const Table& table, const LandingPrediction& landing
                             std::size_t capacity, const DirectGoals* direct_goals = nullptr) noexcept;
 
 //! A lower bound on the motion time [s] from `from` to `to` at rest at both ends: the largest over the joints of
-//! the rest-to-rest minimum time within `limits` (what a straight segment takes, and no path can be faster).
+//! the rest-to-rest minimum time within `limits`: no path can be faster (segment_time_bound is the straight one's).
 double motion_time_bound(const JointVector& from, const JointVector& to, const JointLimits& limits) noexcept;
 
 //! The least time [s] of the straight segment from `from` to `to` at rest at both ends within `limits`: along the

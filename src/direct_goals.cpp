@@ -113,6 +113,14 @@ std::int32_t direct_position_index(const DirectGoals& dg, std::uint32_t code) no
   return -1;
 }
 
+bool direct_offset_bound(const DirectGoals& dg, std::int32_t group, std::int32_t at, double* bound) noexcept {
+  if (group < 0 || at < 0 || static_cast<std::uint32_t>(at) >= dg.position_count) return false;
+  const std::uint64_t entry = static_cast<std::uint64_t>(group) * dg.position_count + static_cast<std::uint64_t>(at);
+  if (entry >= dg.offset_bound_count || dg.offset_bound[entry] == kNoOffsetBound) return false;
+  *bound = static_cast<double>(dg.offset_bound[entry]) * dg.offset_bound_quantum;
+  return true;
+}
+
 std::int32_t direct_goal_group(const Table& t, const LatticeState& s) noexcept {
   return state_in_spec(t.spec, s) ? group_of(t, s) : -1;
 }

@@ -145,7 +145,7 @@ std::size_t offset_goal_poses(const Table& t, const DirectGoals& dg, const Landi
   Vec3 n;
   LatticeState base;
   if (!snapped_ideal(t, landing, dg.free_min, &n, &base)) return 0;
-  const double speed = detail::norm3(landing.velocity);
+  const Vec3 along = -n;  // the unit direction of the path
   Rolls rolls;
   table_rolls(t, &rolls);
   if (rolls.count == 0) return 0;
@@ -167,7 +167,6 @@ std::size_t offset_goal_poses(const Table& t, const DirectGoals& dg, const Landi
     s.i[kAxisRoll] = rolls.index[0];
     group[k] = direct_goal_group(t, s);
   }
-  const Vec3 along = landing.velocity / speed;
   const Vec3 res(t.spec.axis[kAxisX].res, t.spec.axis[kAxisY].res, t.spec.axis[kAxisZ].res);
   const Vec3 centre0(axis_value(t.spec.axis[kAxisX], base.i[kAxisX]), axis_value(t.spec.axis[kAxisY], base.i[kAxisY]),
                      axis_value(t.spec.axis[kAxisZ], base.i[kAxisZ]));
@@ -206,12 +205,10 @@ std::size_t offset_goal_poses(const Table& t, const DirectGoals& dg, const Landi
           if (!(off2 <= radius * radius)) continue;
           const double off = std::sqrt(off2);
           for (std::size_t r = 0; r < rolls.count; ++r) {  // bounded: kRollMaskBits
-            const std::uint64_t entry =
-                static_cast<std::uint64_t>(group[k] + static_cast<std::int32_t>(r)) * dg.position_count +
-                static_cast<std::uint64_t>(at);
-            if (entry >= dg.offset_bound_count || dg.offset_bound[entry] == kNoOffsetBound) continue;
-            const double bound = static_cast<double>(dg.offset_bound[entry]) * dg.offset_bound_quantum;
-            if (!(bound < max_bound)) continue;
+            double bound = 0.0;
+            if (!direct_offset_bound(dg, group[k] + static_cast<std::int32_t>(r), at, &bound) || !(bound < max_bound)) {
+              continue;
+            }
             ++count;
             // Keep the `capacity` least bounds, ascending (ties: the earlier pose first).
             if (out == nullptr || capacity == 0 || (kept == capacity && !(bound < out[kept - 1].bound))) continue;

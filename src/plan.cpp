@@ -239,11 +239,9 @@ bool landing_cell_in_goal(const Planner& planner, const LandingPrediction& landi
 bool pose_bound(const Table& table, const DirectGoals& dg, const LatticeState& s, std::int32_t at, bool direct,
                 double scale, Candidate* c) noexcept {
   if (!direct || s.i[kAxisFree] < dg.free_min || s.i[kAxisFree] > dg.free_max) return false;
-  const std::int32_t group = direct_goal_group(table, s);
-  if (group < 0) return false;
-  const std::uint64_t entry = static_cast<std::uint64_t>(group) * dg.position_count + static_cast<std::uint64_t>(at);
-  if (entry >= dg.offset_bound_count || dg.offset_bound[entry] == kNoOffsetBound) return false;
-  c->bound = static_cast<double>(dg.offset_bound[entry]) * dg.offset_bound_quantum * scale;
+  double bound = 0.0;
+  if (!direct_offset_bound(dg, direct_goal_group(table, s), at, &bound)) return false;
+  c->bound = bound * scale;
   c->tier = kTierPose;
   return true;
 }

@@ -29,17 +29,14 @@ constexpr double kOffsetBoundQuantum = 0.01;
 
 // The limits the offset bounds are computed with: the right arm's of the table's profile (the table's frame is the
 // right arm's; the planner scales them for faster limits, e.g. the left arm's MoveIt wrist roll).
-void offset_limits(const GeneratorConfig& c, GeneratedTable* out) {
+pavise::JointLimits offset_limits(const GeneratorConfig& c) {
   pavise::LimitProfile profile{};
   pavise::JointLimits right;
   if (pavise::limit_profile_from_name(c.limit_profile.c_str(), &profile) != Status::kOk ||
       pavise::limit_profile_limits(profile, pavise::Arm::kRight, &right) != Status::kOk) {
     throw std::runtime_error("direct goal states: offset bounds need a named limit profile, not " + c.limit_profile);
   }
-  for (int j = 0; j < pavise::kArmJoints; ++j) {
-    out->direct_offset_velocity[static_cast<std::size_t>(j)] = right.max_velocity(j);
-    out->direct_offset_acceleration[static_cast<std::size_t>(j)] = right.max_acceleration(j);
-  }
+  return right;
 }
 
 // Offset bounds: per (group, listed position), the least segment_time_bound from home over the pose's states of the
@@ -47,12 +44,11 @@ void offset_limits(const GeneratorConfig& c, GeneratedTable* out) {
 // table state, window or extra, whose direct segment the table verified), in quanta rounded down.
 std::size_t offset_bounds(const GeneratorConfig& c, const pavise::CapGoalRegion& region, const pavise::Table& table,
                           const pavise::DirectGoals& dg, bool show_progress, GeneratedTable* out) {
-  offset_limits(c, out);
+  const pavise::JointLimits bound_limits = offset_limits(c);
   out->direct_offset_quantum = kOffsetBoundQuantum;
-  pavise::JointLimits bound_limits;
   for (int j = 0; j < pavise::kArmJoints; ++j) {
-    bound_limits.max_velocity(j) = out->direct_offset_velocity[static_cast<std::size_t>(j)];
-    bound_limits.max_acceleration(j) = out->direct_offset_acceleration[static_cast<std::size_t>(j)];
+    out->direct_offset_velocity[static_cast<std::size_t>(j)] = bound_limits.max_velocity(j);
+    out->direct_offset_acceleration[static_cast<std::size_t>(j)] = bound_limits.max_acceleration(j);
   }
   const std::vector<LatticeState> all = enumerate_cap_goal_states(region);
   std::vector<double> t(all.size(), INFINITY);

@@ -104,6 +104,10 @@ std::int32_t direct_goal_group(const Table& table, const LatticeState& s) noexce
 bool direct_goal_bit(const Table& table, const DirectGoals& dg, std::int32_t group, std::int32_t fa,
                      std::int32_t position) noexcept;
 
+//! The offset bound of (group, position index) [s] in *bound (its byte times offset_bound_quantum): true, or false
+//! when dg has none for that pose (kNoOffsetBound, no offset bounds, or out of range).
+bool direct_offset_bound(const DirectGoals& dg, std::int32_t group, std::int32_t position, double* bound) noexcept;
+
 //! Whether dg's position codes ascend strictly and lie inside the table's lattice (one pass over the list).
 bool direct_positions_ascending(const Table& table, const DirectGoals& dg) noexcept;
 
